@@ -1,0 +1,66 @@
+/**
+ * One `burst` subcommand. src/cli/main.ts lists them; each lives in src/cli/commands/NAME.ts and
+ * default-exports a Command.
+ */
+export interface Command {
+  name: string;
+  /** One line for `burst --help`. */
+  summary: string;
+  /** Full usage text for `burst NAME --help`. */
+  usage: string;
+  /**
+   * Runs the command with the arguments after its name. Resolves to the exit code. Throws a
+   * CliError (or any Error with a clear message) for bad arguments; main.ts prints it and exits 2.
+   */
+  run(args: string[]): Promise<number>;
+}
+
+export class CliError extends Error {
+  constructor(message: string) {
+    super(message);
+    this.name = 'CliError';
+  }
+}
+
+/**
+ * Parses `--flag value` and `--flag=value` and bare `--switch` arguments against a list of known
+ * flags. Unknown flags throw a CliError that names them. Positional arguments are returned in order.
+ */
+export function parseArgs(
+  args: string[],
+  spec: Record<string, 'string' | 'boolean'>,
+): { flags: Record<string, string | boolean>; positional: string[] } {
+  const flags: Record<string, string | boolean> = {};
+  const positional: string[] = [];
+  for (let i = 0; i < args.length; i++) {
+    const a = args[i]!;
+    if (!a.startsWith('--')) {
+      positional.push(a);
+      continue;
+    }
+    const eq = a.indexOf('=');
+    const name = eq >= 0 ? a.slice(2, eq) : a.slice(2);
+    const kind = spec[name];
+    if (kind === undefined) throw new CliError(`unknown flag --${name}`);
+    if (kind === 'boolean') {
+      if (eq >= 0) throw new CliError(`flag --${name} takes no value`);
+      flags[name] = true;
+    } else {
+      let value: string | undefined;
+      if (eq >= 0) value = a.slice(eq + 1);
+      else value = args[++i];
+      if (value === undefined) throw new CliError(`flag --${name} needs a value`);
+      flags[name] = value;
+    }
+  }
+  return { flags, positional };
+}
+
+/** Reads a finite number flag, or throws a CliError naming the flag and the value. */
+export function numberFlag(flags: Record<string, string | boolean>, name: string, fallback: number): number {
+  const v = flags[name];
+  if (v === undefined) return fallback;
+  const n = typeof v === 'string' ? Number(v) : NaN;
+  if (!Number.isFinite(n)) throw new CliError(`--${name}: expected a number, got "${String(v)}"`);
+  return n;
+}
