@@ -1,0 +1,142 @@
+/**
+ * The dynamic response's inputs and result (paper sections 4 and 5).
+ *
+ * Times are seconds, distances metres, angles radians unless a name ends in Deg; world frame Y up,
+ * right-handed. Poses use the layout of ../character/layout.ts (POSE_STRIDE floats a frame).
+ */
+
+/** A strike between two mocap-driven characters. */
+export interface Scenario {
+  /** The attacker's clip (a library clip name), e.g. "humanoid3d_kick". */
+  attackerClip: string;
+  /** The recipient's clip, e.g. "humanoid3d_walk". */
+  recipientClip: string;
+  /** Recipient facing relative to the attacker, degrees: 0 faces the attacker, 180 has its back turned, 90 shows its left side. */
+  facingDeg: number;
+  /** Reaction delay before the active response, seconds, in [0, 0.5]. Default 0.15. */
+  delay?: number;
+  /** Ground friction of the second pass (Coulomb mu). Default 0.5; the first pass uses 1.0. */
+  friction?: number;
+  /** Root-to-root horizontal distance at the start, metres. Default: the distance at which the strike lands on the recipient's trunk. */
+  distance?: number;
+  /** Strike strength: the attacker's playback speed multiplier (1 = as captured). Default 1. */
+  strength?: number;
+  /** Time in the attacker clip where the scene starts, seconds. Default 0. */
+  attackerStart?: number;
+  /** Time in the recipient clip where the scene starts, seconds. Default 0. */
+  recipientStart?: number;
+}
+
+/** A game's own hit: the recipient's current state and an impulse on one of its bodies, with no attacker. */
+export interface ImpulseScenario {
+  /** The recipient's pose now (POSE_STRIDE floats) and its velocity (VEL_STRIDE floats). */
+  pose: Float32Array;
+  velocity: Float32Array;
+  /** The clip the recipient was playing and the time in it (for the "previous motion" of the blend). */
+  recipientClip: string;
+  recipientTime: number;
+  /** Body index (layout.ts) that is hit, the world point (metres) and the impulse (N s, world). */
+  body: number;
+  point: [number, number, number];
+  impulse: [number, number, number];
+  delay?: number;
+  friction?: number;
+}
+
+/** Which part of the recipient's motion a frame belongs to (the paper's Figure 1 colours). */
+export const enum Segment {
+  /** Mocap before the impact (blue). */
+  Before = 0,
+  /** The synthesized transition (red). */
+  Transition = 1,
+  /** The found clip after the transition (green). */
+  After = 2,
+}
+
+/** Cost of a candidate broken down by body group, position and orientation terms. */
+export interface CostBreakdown {
+  [group: string]: { position: number; orientation: number };
+}
+
+export interface MatchCandidate {
+  clip: string;
+  /** Time in the clip where the character re-enters motion capture, seconds. */
+  clipTime: number;
+  /** Hand-over time after the impact, seconds (the transition's length). */
+  handoverTime: number;
+  /** Root alignment mapping the clip onto the simulation: rotation about +Y (radians), then translation (x, z). */
+  alignment: { yaw: number; x: number; z: number };
+  distance: number;
+  breakdown: CostBreakdown;
+}
+
+export interface SpliceQuality {
+  /** Worst joint rotation error across the seam, degrees. */
+  poseDeg: number;
+  /** Root velocity jump across the seam, m/s. */
+  rootVelocityJump: number;
+}
+
+export interface Quality {
+  spliceIn: SpliceQuality;
+  spliceOut: SpliceQuality;
+  /** Largest horizontal slide of a planted foot during the transition, centimetres. */
+  footSkateCm: number;
+  /** Deepest any body goes below the ground in the result, centimetres (0 if none). */
+  maxPenetrationCm: number;
+  /** The recipient's centre-of-mass displacement from the impact to the end of the transition, metres, world [x, y, z]. */
+  comShift: [number, number, number];
+  /** The pelvis ends the transition below FELL_PELVIS_HEIGHT. */
+  fell: boolean;
+}
+
+export interface Timings {
+  sim1Ms: number;
+  searchMs: number;
+  sim2Ms: number;
+  blendMs: number;
+  totalMs: number;
+}
+
+/** One character's motion at the display rate. */
+export interface Track {
+  /** frameCount * POSE_STRIDE floats. */
+  poses: Float32Array;
+}
+
+export interface ResponseResult {
+  /** Whether any contact happened; if not, the clips simply play through and match/transition are null. */
+  contact: boolean;
+  /** The scenario as resolved: every default filled in, and each root's world position at the impact (metres). */
+  scenario: Required<Scenario> & {
+    attackerRootAtImpact: [number, number, number];
+    recipientRootAtImpact: [number, number, number];
+  };
+  /** Display rate, frames per second, and the number of frames of both tracks. */
+  fps: number;
+  frameCount: number;
+  /** Scene time of the impact (the rewound mocap frame where simulation starts), seconds; -1 without contact. */
+  impactTime: number;
+  recipient: Track & { segment: Uint8Array };
+  attacker: Track;
+  match: (MatchCandidate & { alternatives: MatchCandidate[] }) | null;
+  /** Scene times of the transition, seconds. */
+  transition: { start: number; end: number } | null;
+  /**
+   * Trajectories for the plots, sampled at `fps` from the impact: the waist (abdomen joint) height of
+   * simulation 1, simulation 2 and the final blend, metres; and simulation 2's applied torque norm
+   * (N m, summed over joints) per frame.
+   */
+  trajectories: {
+    times: Float32Array;
+    sim1WaistY: Float32Array;
+    sim2WaistY: Float32Array;
+    blendWaistY: Float32Array;
+    sim2TorqueNorm: Float32Array;
+  } | null;
+  timings: Timings;
+  quality: Quality | null;
+}
+
+/** Pelvis height below which a result counts as a fall, metres (standing is about 0.9 m). */
+export const FELL_PELVIS_HEIGHT = 0.5;
