@@ -1,0 +1,125 @@
+/**
+ * Quaternion and vector helpers over flat arrays with offsets, allocation-free.
+ *
+ * Quaternions are (x, y, z, w) at a[o..o+3], unit length where a rotation is meant; vectors are
+ * (x, y, z). Every function writes into `out` at `oo` and returns nothing; `out` may alias an input
+ * (each function reads all of its inputs before writing). Arrays are Float32Array, Float64Array or
+ * number[] (the ArrayLike type below).
+ */
+
+export type Num = Float32Array | Float64Array | number[];
+
+/** out = a * b (apply b, then a). */
+export function quatMul(a: Num, ao: number, b: Num, bo: number, out: Num, oo: number): void {
+  const ax = a[ao]!, ay = a[ao + 1]!, az = a[ao + 2]!, aw = a[ao + 3]!;
+  const bx = b[bo]!, by = b[bo + 1]!, bz = b[bo + 2]!, bw = b[bo + 3]!;
+  out[oo] = aw * bx + ax * bw + ay * bz - az * by;
+  out[oo + 1] = aw * by - ax * bz + ay * bw + az * bx;
+  out[oo + 2] = aw * bz + ax * by - ay * bx + az * bw;
+  out[oo + 3] = aw * bw - ax * bx - ay * by - az * bz;
+}
+
+/** out = conj(a) * b, the rotation from a to b expressed in a's frame. */
+export function quatMulConjA(a: Num, ao: number, b: Num, bo: number, out: Num, oo: number): void {
+  const ax = -a[ao]!, ay = -a[ao + 1]!, az = -a[ao + 2]!, aw = a[ao + 3]!;
+  const bx = b[bo]!, by = b[bo + 1]!, bz = b[bo + 2]!, bw = b[bo + 3]!;
+  out[oo] = aw * bx + ax * bw + ay * bz - az * by;
+  out[oo + 1] = aw * by - ax * bz + ay * bw + az * bx;
+  out[oo + 2] = aw * bz + ax * by - ay * bx + az * bw;
+  out[oo + 3] = aw * bw - ax * bx - ay * by - az * bz;
+}
+
+/** out = a * conj(b). */
+export function quatMulConjB(a: Num, ao: number, b: Num, bo: number, out: Num, oo: number): void {
+  const ax = a[ao]!, ay = a[ao + 1]!, az = a[ao + 2]!, aw = a[ao + 3]!;
+  const bx = -b[bo]!, by = -b[bo + 1]!, bz = -b[bo + 2]!, bw = b[bo + 3]!;
+  out[oo] = aw * bx + ax * bw + ay * bz - az * by;
+  out[oo + 1] = aw * by - ax * bz + ay * bw + az * bx;
+  out[oo + 2] = aw * bz + ax * by - ay * bx + az * bw;
+  out[oo + 3] = aw * bw - ax * bx - ay * by - az * bz;
+}
+
+/** Normalises q in place at o; a zero quaternion becomes the identity. */
+export function quatNormalize(q: Num, o: number): void {
+  const x = q[o]!, y = q[o + 1]!, z = q[o + 2]!, w = q[o + 3]!;
+  const n = Math.sqrt(x * x + y * y + z * z + w * w);
+  if (n === 0) {
+    q[o] = 0; q[o + 1] = 0; q[o + 2] = 0; q[o + 3] = 1;
+    return;
+  }
+  const s = 1 / n;
+  q[o] = x * s; q[o + 1] = y * s; q[o + 2] = z * s; q[o + 3] = w * s;
+}
+
+/** out = q rotating v (a vector at vo). */
+export function quatRotate(q: Num, qo: number, v: Num, vo: number, out: Num, oo: number): void {
+  const qx = q[qo]!, qy = q[qo + 1]!, qz = q[qo + 2]!, qw = q[qo + 3]!;
+  const vx = v[vo]!, vy = v[vo + 1]!, vz = v[vo + 2]!;
+  // t = 2 (q.xyz x v); v' = v + w t + q.xyz x t
+  const tx = 2 * (qy * vz - qz * vy);
+  const ty = 2 * (qz * vx - qx * vz);
+  const tz = 2 * (qx * vy - qy * vx);
+  out[oo] = vx + qw * tx + (qy * tz - qz * ty);
+  out[oo + 1] = vy + qw * ty + (qz * tx - qx * tz);
+  out[oo + 2] = vz + qw * tz + (qx * ty - qy * tx);
+}
+
+/**
+ * out = slerp(a, b, t), taking the shorter arc (b is negated when a . b < 0), normalised. Falls back
+ * to normalised linear interpolation when the quaternions are nearly equal.
+ */
+export function quatSlerp(a: Num, ao: number, b: Num, bo: number, t: number, out: Num, oo: number): void {
+  const ax = a[ao]!, ay = a[ao + 1]!, az = a[ao + 2]!, aw = a[ao + 3]!;
+  let bx = b[bo]!, by = b[bo + 1]!, bz = b[bo + 2]!, bw = b[bo + 3]!;
+  let d = ax * bx + ay * by + az * bz + aw * bw;
+  if (d < 0) {
+    d = -d; bx = -bx; by = -by; bz = -bz; bw = -bw;
+  }
+  let s0: number, s1: number;
+  if (d > 0.9995) {
+    s0 = 1 - t;
+    s1 = t;
+  } else {
+    const th = Math.acos(d);
+    const sn = Math.sin(th);
+    s0 = Math.sin((1 - t) * th) / sn;
+    s1 = Math.sin(t * th) / sn;
+  }
+  out[oo] = s0 * ax + s1 * bx;
+  out[oo + 1] = s0 * ay + s1 * by;
+  out[oo + 2] = s0 * az + s1 * bz;
+  out[oo + 3] = s0 * aw + s1 * bw;
+  quatNormalize(out, oo);
+}
+
+/** out = the quaternion for a rotation of `angle` radians about the unit axis (ax, ay, az). */
+export function quatFromAxisAngle(ax: number, ay: number, az: number, angle: number, out: Num, oo: number): void {
+  const s = Math.sin(angle / 2);
+  out[oo] = ax * s;
+  out[oo + 1] = ay * s;
+  out[oo + 2] = az * s;
+  out[oo + 3] = Math.cos(angle / 2);
+}
+
+/**
+ * out = the rotation vector (axis * angle, radians, angle in [0, pi]) of q: the logarithm map used
+ * for angular velocities. q and -q give the same vector.
+ */
+export function quatToRotationVector(q: Num, qo: number, out: Num, oo: number): void {
+  let x = q[qo]!, y = q[qo + 1]!, z = q[qo + 2]!, w = q[qo + 3]!;
+  if (w < 0) {
+    x = -x; y = -y; z = -z; w = -w;
+  }
+  const s = Math.sqrt(x * x + y * y + z * z);
+  // 2 atan2(s, w) / s, with its limit 2 / w (w ~ 1) for tiny rotations.
+  const k = s < 1e-9 ? 2 / w : (2 * Math.atan2(s, w)) / s;
+  out[oo] = x * k;
+  out[oo + 1] = y * k;
+  out[oo + 2] = z * k;
+}
+
+/** The rotation angle (radians, 0..pi) between unit quaternions a and b. */
+export function quatAngleBetween(a: Num, ao: number, b: Num, bo: number): number {
+  const d = Math.abs(a[ao]! * b[bo]! + a[ao + 1]! * b[bo + 1]! + a[ao + 2]! * b[bo + 2]! + a[ao + 3]! * b[bo + 3]!);
+  return 2 * Math.acos(Math.min(1, d));
+}
