@@ -44,14 +44,16 @@ export interface ImpulseScenario {
 }
 
 /** Which part of the recipient's motion a frame belongs to (the paper's Figure 1 colours). */
-export const enum Segment {
+export const SEGMENT = {
   /** Mocap before the impact (blue). */
-  Before = 0,
+  Before: 0,
   /** The synthesized transition (red). */
-  Transition = 1,
+  Transition: 1,
   /** The found clip after the transition (green). */
-  After = 2,
-}
+  After: 2,
+} as const;
+
+export type Segment = (typeof SEGMENT)[keyof typeof SEGMENT];
 
 /** Cost of a candidate broken down by body group, position and orientation terms. */
 export interface CostBreakdown {
