@@ -1,0 +1,165 @@
+import { describe, expect, test } from 'vitest';
+import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE } from '../../src/core/character/layout.ts';
+import { HUMANOID } from '../../src/core/character/humanoid.ts';
+import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
+import { quatFromAxisAngle, quatNormalize } from '../../src/core/motion/quat.ts';
+import { blendAttacker, blendTransition } from '../../src/core/response/blend.ts';
+import { headingOf, placementFor, placePose, placePoint } from '../../src/core/response/placement.ts';
+import { capsuleProxies, segmentDistanceSq } from '../../src/core/response/proxies.ts';
+import { bodyLowestY, poseErrorDeg } from '../../src/core/response/quality.ts';
+
+const EPS = 1e-6;
+
+// A deterministic pseudo-random generator (mulberry32).
+function rng(seed: number): () => number {
+  let a = seed >>> 0;
+  return () => {
+    a = (a + 0x6d2b79f5) >>> 0;
+    let t = a;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}
+
+function randomPose(r: () => number, out: Float32Array, o: number): void {
+  out[o] = r() * 2 - 1;
+  out[o + 1] = 0.9 + r() * 0.1;
+  out[o + 2] = r() * 2 - 1;
+  for (let q = 0; q <= JOINT_COUNT; q++) {
+    const k = o + (q === 0 ? POSE_ROOT_ROT : POSE_JOINT_ROT + 4 * (q - 1));
+    for (let c = 0; c < 4; c++) out[k + c] = r() * 2 - 1;
+    quatNormalize(out, k);
+  }
+}
+
+describe('final blend', () => {
+  test('starts on simulation 2, ends exactly on the clip, and spreads the root error linearly', () => {
+    const r = rng(7);
+    const frames = 11;
+    const sim = new Float32Array(frames * POSE_STRIDE);
+    const clip = new Float32Array(frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) {
+      randomPose(r, sim, k * POSE_STRIDE);
+      randomPose(r, clip, k * POSE_STRIDE);
+    }
+    const out = new Float32Array(frames * POSE_STRIDE);
+    blendTransition(sim, clip, frames, out);
+    expect(poseErrorDeg(out, 0, sim, 0)).toBeLessThan(1e-3);
+    const last = (frames - 1) * POSE_STRIDE;
+    expect(Array.from(out.subarray(last))).toEqual(Array.from(clip.subarray(last)));
+    // Root position: halfway through, half the final error is added to the simulation.
+    const mid = 5 * POSE_STRIDE;
+    for (let a = 0; a < 3; a++) {
+      const err = clip[last + a]! - sim[last + a]!;
+      expect(out[mid + a]).toBeCloseTo(sim[mid + a]! + 0.5 * err, 5);
+    }
+  });
+
+  test('the attacker follows its simulation, then returns to its clip', () => {
+    const r = rng(3);
+    const frames = 12;
+    const sim = new Float32Array(frames * POSE_STRIDE);
+    const clip = new Float32Array(frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) {
+      randomPose(r, sim, k * POSE_STRIDE);
+      randomPose(r, clip, k * POSE_STRIDE);
+    }
+    const out = new Float32Array(frames * POSE_STRIDE);
+    blendAttacker(sim, clip, frames, 3, 4, out);
+    for (let k = 0; k <= 3; k++) expect(poseErrorDeg(out, k * POSE_STRIDE, sim, k * POSE_STRIDE)).toBeLessThan(1e-9);
+    for (let k = 7; k < frames; k++) expect(poseErrorDeg(out, k * POSE_STRIDE, clip, k * POSE_STRIDE)).toBeLessThan(1e-9);
+    expect(poseErrorDeg(out, 5 * POSE_STRIDE, sim, 5 * POSE_STRIDE)).toBeGreaterThan(0.1);
+  });
+});
+
+describe('placement', () => {
+  test('placementFor puts a root at the target position and heading', () => {
+    const r = rng(11);
+    for (let i = 0; i < 50; i++) {
+      const pose = new Float32Array(POSE_STRIDE);
+      randomPose(r, pose, 0);
+      const h = headingOf(pose, POSE_ROOT_ROT);
+      const tx = r() * 4 - 2, tz = r() * 4 - 2, th = r() * 6 - 3;
+      const pl = placementFor(pose[0]!, pose[2]!, h, tx, tz, th);
+      placePose(pl, pose);
+      expect(pose[0]).toBeCloseTo(tx, 5);
+      expect(pose[2]).toBeCloseTo(tz, 5);
+      const d = Math.atan2(Math.sin(headingOf(pose, POSE_ROOT_ROT) - th), Math.cos(headingOf(pose, POSE_ROOT_ROT) - th));
+      expect(Math.abs(d)).toBeLessThan(1e-4);
+    }
+  });
+
+  test('a quarter turn maps +Z to +X, as a rotation about +Y does', () => {
+    const [x, z] = placePoint({ yaw: Math.PI / 2, x: 0, z: 0 }, 0, 1);
+    expect(x).toBeCloseTo(1, 12);
+    expect(z).toBeCloseTo(0, 12);
+  });
+});
+
+describe('geometry', () => {
+  test('segment distance matches a dense sampling of both segments', () => {
+    const r = rng(5);
+    for (let i = 0; i < 200; i++) {
+      const p = Float64Array.from({ length: 6 }, () => r() * 2 - 1);
+      const q = Float64Array.from({ length: 6 }, () => r() * 2 - 1);
+      if (i % 10 === 0) q.set([p[0]!, p[1]!, p[2]!, p[0]! + 0.5, p[1]!, p[2]!]); // touching, parallel-ish
+      let best = Infinity;
+      const n = 200;
+      for (let a = 0; a <= n; a++) {
+        for (let b = 0; b <= n; b++) {
+          const s = a / n, t = b / n;
+          const dx = p[0]! + s * (p[3]! - p[0]!) - q[0]! - t * (q[3]! - q[0]!);
+          const dy = p[1]! + s * (p[4]! - p[1]!) - q[1]! - t * (q[4]! - q[1]!);
+          const dz = p[2]! + s * (p[5]! - p[2]!) - q[2]! - t * (q[5]! - q[2]!);
+          best = Math.min(best, dx * dx + dy * dy + dz * dz);
+        }
+      }
+      const d = Math.sqrt(segmentDistanceSq(p, 0, q, 0));
+      expect(d).toBeLessThanOrEqual(Math.sqrt(best) + EPS);
+      expect(d).toBeGreaterThan(Math.sqrt(best) - 0.02);
+    }
+  });
+
+  test('the lowest point of each body is the minimum over points sampled on its shape', () => {
+    const r = rng(9);
+    const pose = new Float32Array(POSE_STRIDE);
+    randomPose(r, pose, 0);
+    const bodies = new Float32Array(BODY_FRAME_STRIDE);
+    computeBodyTransforms(HUMANOID, pose, 1, bodies);
+    const proxies = capsuleProxies(HUMANOID);
+    expect(proxies.length).toBe(7 * 16);
+    for (let b = 0; b < 16; b++) {
+      const s = HUMANOID.bodies[b]!.shape;
+      const t = b * 7;
+      const [qx, qy, qz, qw] = [bodies[t + 3]!, bodies[t + 4]!, bodies[t + 5]!, bodies[t + 6]!];
+      const yOf = (v: number[]) => {
+        // world y of body-frame point v
+        const tx = 2 * (qy * v[2]! - qz * v[1]!), tz = 2 * (qx * v[1]! - qy * v[0]!);
+        return bodies[t + 1]! + v[1]! + qw * (2 * (qz * v[0]! - qx * v[2]!)) + (qz * tx - qx * tz);
+      };
+      let low = Infinity;
+      if (s.kind === 'box') {
+        for (const sx of [-1, 1]) for (const sy of [-1, 1]) for (const sz of [-1, 1])
+          low = Math.min(low, yOf([s.center[0] + sx * s.halfExtents[0], s.center[1] + sy * s.halfExtents[1], s.center[2] + sz * s.halfExtents[2]]));
+      } else {
+        const ax = s.axis === 'x' ? 0 : s.axis === 'y' ? 1 : 2;
+        for (const e of [-1, 1]) {
+          const c = [...s.center];
+          c[ax] += e * s.halfLength;
+          low = Math.min(low, yOf(c) - s.radius);
+        }
+      }
+      expect(bodyLowestY(HUMANOID, bodies, 0, b)).toBeCloseTo(low, 5);
+    }
+  });
+
+  test('pose error is the worst joint angle, in degrees', () => {
+    const a = new Float32Array(POSE_STRIDE);
+    for (let q = 0; q <= JOINT_COUNT; q++) a[(q === 0 ? POSE_ROOT_ROT : POSE_JOINT_ROT + 4 * (q - 1)) + 3] = 1;
+    const b = a.slice();
+    quatFromAxisAngle(0, 0, 1, (30 * Math.PI) / 180, b, POSE_JOINT_ROT + 4 * 9);
+    quatFromAxisAngle(1, 0, 0, (10 * Math.PI) / 180, b, POSE_JOINT_ROT + 4 * 2);
+    expect(poseErrorDeg(a, 0, b, 0)).toBeCloseTo(30, 3);
+  });
+});
