@@ -1,0 +1,151 @@
+/**
+ * Frame windows and the paper's window distance D(W1, W2) (section 3) over typed arrays.
+ *
+ * Alignment: a window is expressed relative to the root (pelvis) of its FIRST frame, on the ground
+ * plane only: translated so that the root's (x, z) is at the origin and turned about +Y so that the
+ * root's heading (frame-math.ts headingOf) is 0. Height and tilt are kept, so they still count.
+ * Comparing two windows localised this way is the same as aligning the second onto the first by
+ * the yaw and the (x, z) translation of their first frames' roots.
+ *
+ * A localised window is L * BODY_FRAME_STRIDE float64s, frame-major (the body-transform layout).
+ * Nothing here allocates.
+ */
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE } from '../character/layout.ts';
+import { headingOf } from './frame-math.ts';
+
+// Hot-loop copies of the layout strides as module-local literals: V8 folds these, while it reloads
+// imported bindings on every use (measured: about 4x slower in this kernel).
+const NB = 16;
+const FS = 112;
+const BS = 7;
+if (NB !== BODY_COUNT || FS !== BODY_FRAME_STRIDE || BS !== BODY_STRIDE) {
+  throw new Error('Burst.Search: window.ts: the layout strides changed; update NB, FS and BS');
+}
+
+/** Floats of an alignment record: cos h, sin h, sin(h/2), cos(h/2), root x, root z. */
+export const ALIGN_STRIDE = 6;
+
+/** Writes the alignment record of the frame at `offset` (its pelvis's heading and (x, z)). */
+export function alignmentOf(frames: ArrayLike<number>, offset: number, out: Float64Array, oo: number): void {
+  const h = headingOf(frames, offset + 3);
+  out[oo] = Math.cos(h);
+  out[oo + 1] = Math.sin(h);
+  out[oo + 2] = Math.sin(h / 2);
+  out[oo + 3] = Math.cos(h / 2);
+  out[oo + 4] = frames[offset]!;
+  out[oo + 5] = frames[offset + 2]!;
+}
+
+/**
+ * Localises `frames` frames start .. start+L-1 (frame-major body transforms, BODY_FRAME_STRIDE
+ * floats a frame) relative to the alignment record `align` at `ao` (normally that of frame `start`), into
+ * out at `oo`.
+ */
+export function localizeWindow(
+  frames: ArrayLike<number>,
+  start: number,
+  L: number,
+  align: Float64Array,
+  ao: number,
+  out: Float64Array,
+  oo: number,
+): void {
+  const c = align[ao]!;
+  const s = align[ao + 1]!;
+  const sh = align[ao + 2]!;
+  const ch = align[ao + 3]!;
+  const rx = align[ao + 4]!;
+  const rz = align[ao + 5]!;
+  const n = L * FS;
+  const src = start * FS;
+  for (let k = 0; k < n; k += BS) {
+    const dx = frames[src + k]! - rx;
+    const dz = frames[src + k + 2]! - rz;
+    // Rotation by -h about +Y.
+    out[oo + k] = c * dx - s * dz;
+    out[oo + k + 1] = frames[src + k + 1]!;
+    out[oo + k + 2] = s * dx + c * dz;
+    // (0, -sin(h/2), 0, cos(h/2)) * q
+    const qx = frames[src + k + 3]!;
+    const qy = frames[src + k + 4]!;
+    const qz = frames[src + k + 5]!;
+    const qw = frames[src + k + 6]!;
+    out[oo + k + 3] = ch * qx - sh * qz;
+    out[oo + k + 4] = ch * qy - sh * qw;
+    out[oo + k + 5] = ch * qz + sh * qx;
+    out[oo + k + 6] = ch * qw + sh * qy;
+  }
+}
+
+/**
+ * D(A, B) between two localised windows of L frames: sum_i win_i sum_b (wp_b |dp| + wo_b angle),
+ * with the body weights read from `table` at `to` (BODY_COUNT position weights, then
+ * BODY_COUNT orientation weights; see weights.ts). Stops early and returns the partial sum as soon as it
+ * exceeds `threshold` (pass Infinity for the full sum): every term is >= 0, so the full sum is then
+ * larger still.
+ */
+export function windowCost(
+  A: Float64Array,
+  ao: number,
+  B: Float64Array,
+  bo: number,
+  L: number,
+  win: Float64Array,
+  table: Float64Array,
+  to: number,
+  threshold: number,
+): number {
+  let sum = 0;
+  for (let i = 0; i < L; i++) {
+    const fo = i * FS;
+    let fs = 0;
+    for (let b = 0; b < NB; b++) {
+      const a = ao + fo + b * BS;
+      const c = bo + fo + b * BS;
+      const dx = A[a]! - B[c]!;
+      const dy = A[a + 1]! - B[c + 1]!;
+      const dz = A[a + 2]! - B[c + 2]!;
+      let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
+      if (d < 0) d = -d;
+      const ang = d >= 1 ? 0 : 2 * Math.acos(d);
+      fs += table[to + b]! * Math.sqrt(dx * dx + dy * dy + dz * dz) + table[to + NB + b]! * ang;
+    }
+    sum += win[i]! * fs;
+    if (sum > threshold) return sum;
+  }
+  return sum;
+}
+
+/**
+ * Per-body window distances with unit body weights: out[b] = sum_i win_i |dp_b|, out[BODY_COUNT + b]
+ * = sum_i win_i angle_b (2 * BODY_COUNT floats at oo). For any body weights, D = sum_b wp_b out[b]
+ * + wo_b out[BODY_COUNT + b].
+ */
+export function windowBodyDistances(
+  A: Float64Array,
+  ao: number,
+  B: Float64Array,
+  bo: number,
+  L: number,
+  win: Float64Array,
+  out: Float64Array,
+  oo: number,
+): void {
+  for (let b = 0; b < 2 * NB; b++) out[oo + b] = 0;
+  for (let i = 0; i < L; i++) {
+    const fo = i * FS;
+    const wi = win[i]!;
+    for (let b = 0; b < NB; b++) {
+      const a = ao + fo + b * BS;
+      const c = bo + fo + b * BS;
+      const dx = A[a]! - B[c]!;
+      const dy = A[a + 1]! - B[c + 1]!;
+      const dz = A[a + 2]! - B[c + 2]!;
+      let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
+      if (d < 0) d = -d;
+      const ang = d >= 1 ? 0 : 2 * Math.acos(d);
+      out[oo + b]! += wi * Math.sqrt(dx * dx + dy * dy + dz * dz);
+      out[oo + NB + b]! += wi * ang;
+    }
+  }
+}
