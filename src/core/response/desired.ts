@@ -1,0 +1,38 @@
+/**
+ * The controller's desired joint rotations over the transition, theta_d(t) (paper section 4): a
+ * slerp from the previous motion's posture to the found clip's, with an ease-in/ease-out weight
+ * that starts after the reaction delay. Before the delay the recipient is passive (no torques):
+ * that is when the delay shows as "stunned"; at delay 0 the active response starts at the impact.
+ */
+import { JOINT_COUNT, POSE_JOINT_ROT, POSE_STRIDE } from '../character/layout.ts';
+import { quatSlerp } from '../motion/quat.ts';
+
+/** Ease-in/ease-out weight on [0, 1]: 3u^2 - 2u^3 (zero slope at both ends). */
+export function easeInOut(u: number): number {
+  const x = u < 0 ? 0 : u > 1 ? 1 : u;
+  return x * x * (3 - 2 * x);
+}
+
+/**
+ * Writes the desired joint rotations (JOINT_COUNT quats, x y z w, 4 * JOINT_COUNT floats a tick)
+ * for `ticks` control ticks at `rate` Hz from the impact into `out`. `prev` and `next` hold the
+ * previous clip's and the found clip's poses (POSE layout) at the same ticks; the blend weight is
+ * 0 until `delay` and rises with easeInOut to 1 at `duration` (the hand-over).
+ */
+export function desiredRotations(
+  prev: Float32Array,
+  next: Float32Array,
+  ticks: number,
+  rate: number,
+  delay: number,
+  duration: number,
+  out: Float32Array,
+): void {
+  const span = Math.max(1e-6, duration - delay);
+  for (let i = 0; i < ticks; i++) {
+    const w = easeInOut((i / rate - delay) / span);
+    const p = i * POSE_STRIDE + POSE_JOINT_ROT;
+    const o = i * 4 * JOINT_COUNT;
+    for (let j = 0; j < JOINT_COUNT; j++) quatSlerp(prev, p + 4 * j, next, p + 4 * j, w, out, o + 4 * j);
+  }
+}
