@@ -13,12 +13,15 @@ import { capsuleProxies, deepestOverlap, worldSegments, type Proxies } from './p
 
 /** Rate of the kinematic contact check, Hz (the paper's 30 fps). */
 export const CONTACT_CHECK_RATE = 30;
-/** How deep the strike's body reaches into the recipient's trunk at the default distance, metres. */
+/** How deep the striking body reaches into the recipient's trunk or head at the default distance, metres. */
 export const DEFAULT_STRIKE_DEPTH = 0.06;
 /** Bodies that can deliver a strike: the hands and the feet. */
 export const STRIKING_BODIES: readonly number[] = [6, 9, 12, 15];
-/** The recipient's trunk: pelvis, abdomen, chest (a mask over bodies). */
-export const TRUNK_MASK = 0b111;
+/** Where a strike is aimed: the recipient's trunk (pelvis, abdomen, chest) and head (a mask over bodies). */
+export const TARGET_MASK = 0b1111;
+/** Range of the default root-to-root distance, metres. */
+export const MIN_DISTANCE = 0.3;
+export const MAX_DISTANCE = 2.5;
 
 /** A clip played from `start` at `speed` times its captured rate, placed in the world. */
 export interface Track {
@@ -63,29 +66,45 @@ function trackBodies(def: CharacterDefinition, tr: Track, t: number, out: Float6
   computeBodyTransforms(def, _pose, 1, out);
 }
 
-/** The strike: which body delivers it, when (clip time of its peak speed) and where it is. */
+/** The strike: which body delivers it, when and how fast. */
 export interface Strike {
   body: number;
-  /** Time in the attacker clip, seconds. */
+  /**
+   * Time in the attacker clip where the strike lands, seconds: the striking body's greatest
+   * horizontal reach from the attacker's root within STRIKE_WINDOW of its peak speed.
+   */
   clipTime: number;
-  /** Peak speed of the striking body's frame origin, m/s (at speed 1). */
+  /** Peak speed of the striking body's frame origin, m/s (at playback speed 1). */
   peakSpeed: number;
 }
 
+/** Half-width of the window around the peak speed in which the strike's full reach is sought, seconds. */
+export const STRIKE_WINDOW = 0.25;
+
 /** Finds the strike of an attacker clip from `start`: the hand or foot with the highest peak speed. */
-export function findStrike(def: CharacterDefinition, clip: Clip, start: number): Strike {
+export function findStrike(clip: Clip, start: number): Strike {
   const bodies = clip.bodies;
-  let best: Strike = { body: STRIKING_BODIES[0]!, clipTime: start, peakSpeed: 0 };
+  let body = STRIKING_BODIES[0]!, peak = 0, peakFrame = 0;
   const f0 = Math.max(1, Math.ceil(start * clip.fps));
   for (let f = f0; f < clip.frameCount; f++) {
     for (const b of STRIKING_BODIES) {
       const p = (f - 1) * BODY_FRAME_STRIDE + b * BODY_STRIDE, q = f * BODY_FRAME_STRIDE + b * BODY_STRIDE;
       const v = Math.hypot(bodies[q]! - bodies[p]!, bodies[q + 1]! - bodies[p + 1]!, bodies[q + 2]! - bodies[p + 2]!) * clip.fps;
-      if (v > best.peakSpeed) best = { body: b, clipTime: (f - 0.5) / clip.fps, peakSpeed: v };
+      if (v > peak) {
+        peak = v; body = b; peakFrame = f;
+      }
     }
   }
-  void def;
-  return best;
+  const w = Math.round(STRIKE_WINDOW * clip.fps);
+  let reach = -1, reachFrame = peakFrame;
+  for (let f = Math.max(f0 - 1, peakFrame - w); f <= Math.min(clip.frameCount - 1, peakFrame + w); f++) {
+    const o = f * BODY_FRAME_STRIDE, q = o + body * BODY_STRIDE;
+    const r = Math.hypot(bodies[q]! - bodies[o]!, bodies[q + 2]! - bodies[o + 2]!);
+    if (r > reach) {
+      reach = r; reachFrame = f;
+    }
+  }
+  return { body, clipTime: reachFrame / clip.fps, peakSpeed: peak };
 }
 
 /** A scenario placed in the world: both tracks, the strike and its scene time. */
@@ -116,7 +135,7 @@ export function placeScene(
   samplePose(attackerClip, opts.attackerStart, _pose);
   const a0: Placement = placementFor(_pose[0]!, _pose[2]!, headingOf(_pose, POSE_ROOT_ROT), 0, 0, 0);
   const attacker: Track = { clip: attackerClip, start: opts.attackerStart, speed: opts.strength, placement: a0 };
-  const strike = findStrike(def, attackerClip, opts.attackerStart);
+  const strike = findStrike(attackerClip, opts.attackerStart);
   const strikeTime = Math.max(0, (strike.clipTime - opts.attackerStart) / opts.strength);
 
   trackBodies(def, attacker, strikeTime, _bodiesA);
@@ -150,14 +169,15 @@ export function placeScene(
       worldSegments(proxies, _bodiesB, 0, _segB);
       return strikeDepth(proxies, strike.body, _segA, _segB);
     };
-    // The depth falls as the recipient moves away: bisect for the requested depth.
-    let lo = 0.15, hi = 3;
-    for (let i = 0; i < 40; i++) {
-      const mid = (lo + hi) / 2;
-      if (depthAt(mid) > DEFAULT_STRIKE_DEPTH) lo = mid;
-      else hi = mid;
+    // The largest distance at which the strike reaches DEFAULT_STRIKE_DEPTH into the target
+    // (the depth is not monotonic near the attacker, so scan inward from far away).
+    distance = MIN_DISTANCE;
+    for (let d = MAX_DISTANCE; d >= MIN_DISTANCE; d -= 0.01) {
+      if (depthAt(d) >= DEFAULT_STRIKE_DEPTH) {
+        distance = d;
+        break;
+      }
     }
-    distance = (lo + hi) / 2;
   }
   return { attacker, recipient: recipientAt(distance), strike, strikeTime, distance, direction: [dx, dz] };
 }
@@ -166,7 +186,7 @@ function strikeDepth(proxies: Proxies, body: number, segA: Float64Array, segB: F
   // Only the striking body against the trunk.
   const one = new Float64Array(6 * BODY_COUNT).fill(1e9);
   one.set(segA.subarray(6 * body, 6 * body + 6), 6 * body);
-  return deepestOverlap(proxies, one, segB, TRUNK_MASK).depth;
+  return deepestOverlap(proxies, one, segB, TARGET_MASK).depth;
 }
 
 /** The first contact of the kinematic playback, checked at CONTACT_CHECK_RATE. */
@@ -196,4 +216,27 @@ export function firstContact(def: CharacterDefinition, scene: PlacedScene, until
     }
   }
   return null;
+}
+
+/**
+ * Places the scene as placeScene does, and if the two characters already overlap at its first
+ * frame (a walking recipient placed for the strike can start inside the attacker), starts the
+ * scene later, both clips together, one contact-check period at a time, until they start apart or
+ * the strike is one period away. Returns the scene with the start times it used.
+ */
+export function placeSceneApart(
+  def: CharacterDefinition,
+  attackerClip: Clip,
+  recipientClip: Clip,
+  opts: { facing: number; distance?: number; strength: number; attackerStart: number; recipientStart: number },
+): { scene: PlacedScene; contact: KinematicContact | null; attackerStart: number; recipientStart: number } {
+  let { attackerStart, recipientStart } = opts;
+  const dt = 1 / CONTACT_CHECK_RATE;
+  for (;;) {
+    const scene = placeScene(def, attackerClip, recipientClip, { ...opts, attackerStart, recipientStart });
+    const contact = firstContact(def, scene);
+    if (contact === null || contact.time > 0 || scene.strikeTime <= dt) return { scene, contact, attackerStart, recipientStart };
+    attackerStart += dt * opts.strength;
+    recipientStart += dt;
+  }
 }
