@@ -1,0 +1,194 @@
+// Contact forces. All contacts are penalty forces computed from the state at the start of the
+// substep, so the multibody can be advanced directly (no constraint solver):
+//
+// - Ground: analytic against the plane y = groundY. Each body carries fixed points (a capsule's two
+//   end-sphere centres, a box's eight corners). A point below the plane gets a spring-damper normal
+//   force (never pulling) and a tangential spring to an anchor with a Coulomb cap: while the cap
+//   holds the point sticks, past it the anchor slides (no creep under load). Support bodies (the
+//   feet) use the foot stiffness and add the paper's friction against spinning about the normal.
+// - Character against character: a bounding-box test of the two characters, then of body pairs,
+//   then Bullet's narrowphase (capsule and box algorithms) for the pairs that overlap; each point
+//   gets a spring-damper normal force and a Coulomb-capped viscous friction force.
+#include <cmath>
+
+#include "BulletCollision/BroadphaseCollision/btDispatcher.h"
+#include "BulletCollision/CollisionDispatch/btCollisionDispatcher.h"
+#include "BulletCollision/CollisionDispatch/btCollisionObject.h"
+#include "BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h"
+#include "BulletCollision/CollisionDispatch/btManifoldResult.h"
+#include "BulletCollision/BroadphaseCollision/btCollisionAlgorithm.h"
+#include "BulletDynamics/Featherstone/btMultiBody.h"
+#include "bw_world.h"
+#include "burst_physics.h"
+
+namespace bw {
+
+static void record(World *w, int substep, int kind, int charA, int bodyA, int charB, int bodyB,
+                   const btVector3 &p, const btVector3 &n, double normalImpulse, const btVector3 &imp) {
+	if (w->params[BW_W_RECORD_CONTACTS] == 0) return;
+	double r[BW_CONTACT_STRIDE] = {double(substep), double(kind), double(charA), double(bodyA),
+	                               double(charB), double(bodyB), p.x(), p.y(), p.z(), n.x(), n.y(), n.z(),
+	                               normalImpulse, imp.x(), imp.y(), imp.z()};
+	w->contacts.insert(w->contacts.end(), r, r + BW_CONTACT_STRIDE);
+}
+
+static void add_force_at(Character *c, int b, const btVector3 &point, const btVector3 &f) {
+	btVector3 t = (point - c->pos[b]).cross(f);
+	if (b == 0) {
+		c->mb->addBaseForce(f);
+		c->mb->addBaseTorque(t);
+	} else {
+		c->mb->addLinkForce(b - 1, f);
+		c->mb->addLinkTorque(b - 1, t);
+	}
+}
+
+void character_ground_contacts(Character *c, int substepIndex) {
+	World *w = c->world;
+	const double *P = w->params;
+	const double groundY = P[BW_W_GROUND_Y];
+	const double mu = P[BW_W_FRICTION];
+	const double dt = P[BW_W_DT];
+	const bool enabled = P[BW_W_GROUND_ENABLED] != 0;
+	for (int b = 0; b < c->bodyCount; b++) {
+		Anchor *anchors = c->anchors[b];
+		if (!enabled || c->aabbMin[b].y() >= groundY) {
+			for (int i = 0; i < c->pointCount[b]; i++) anchors[i].active = 0;
+			continue;
+		}
+		const bool support = c->defs[b].support;
+		const double k = support ? P[BW_W_FOOT_STIFFNESS] : P[BW_W_BODY_STIFFNESS];
+		const double damp = support ? P[BW_W_FOOT_DAMPING] : P[BW_W_BODY_DAMPING];
+		const btMatrix3x3 &R = c->R[b];
+		btVector3 total(0, 0, 0), centre(0, 0, 0);
+		double normalTotal = 0;
+		for (int i = 0; i < c->pointCount[b]; i++) {
+			const GroundPoint &gp = c->points[b][i];
+			btVector3 rel = R * gp.local;
+			btVector3 p = c->pos[b] + rel;
+			double depth = groundY + gp.radius - p.y();
+			if (depth <= 0) {
+				anchors[i].active = 0;
+				continue;
+			}
+			btVector3 cp(p.x(), groundY, p.z());
+			btVector3 v = c->vel[b] + c->omega[b].cross(cp - c->pos[b]);
+			double fn = k * depth - damp * v.y();
+			if (fn < 0) fn = 0;
+			Anchor &a = anchors[i];
+			if (a.active == 0) {
+				a.active = 1;
+				a.x = cp.x();
+				a.y = groundY;
+				a.z = cp.z();
+			}
+			double fx = -k * (cp.x() - a.x) - damp * v.x();
+			double fz = -k * (cp.z() - a.z) - damp * v.z();
+			double ft = std::sqrt(fx * fx + fz * fz);
+			double cap = mu * fn;
+			if (ft > cap) {
+				double s = ft > 0 ? cap / ft : 0;
+				fx *= s;
+				fz *= s;
+				// Slide the anchor so that the spring alone would give the capped force.
+				a.x = cp.x() + (fx + damp * v.x()) / k;
+				a.z = cp.z() + (fz + damp * v.z()) / k;
+			}
+			btVector3 f(fx, fn, fz);
+			add_force_at(c, b, cp, f);
+			total += f;
+			centre += cp * fn;
+			normalTotal += fn;
+		}
+		if (normalTotal <= 0) continue;
+		if (support) {
+			double spin = c->omega[b].y();
+			double tau = -P[BW_W_FOOT_SPIN_DAMPING] * spin;
+			double cap = mu * normalTotal * P[BW_W_FOOT_SPIN_RADIUS];
+			if (tau > cap) tau = cap;
+			if (tau < -cap) tau = -cap;
+			btVector3 t(0, tau, 0);
+			if (b == 0) c->mb->addBaseTorque(t);
+			else c->mb->addLinkTorque(b - 1, t);
+		}
+		record(w, substepIndex, 0, c->handle, b, 0, -1, centre / normalTotal, btVector3(0, 1, 0),
+		       normalTotal * dt, total * dt);
+	}
+}
+
+namespace {
+
+struct PointCollector : public btManifoldResult {
+	static constexpr int kMax = 16;
+	int count = 0;
+	btVector3 normal[kMax], point[kMax];
+	double depth[kMax];
+	PointCollector(const btCollisionObjectWrapper *a, const btCollisionObjectWrapper *b) : btManifoldResult(a, b) {}
+	void addContactPoint(const btVector3 &normalOnBInWorld, const btVector3 &pointInWorld, btScalar d) override {
+		if (d >= 0 || count >= kMax) return;
+		normal[count] = normalOnBInWorld;
+		point[count] = pointInWorld;
+		depth[count] = d;
+		count++;
+	}
+};
+
+bool overlap(const btVector3 &amin, const btVector3 &amax, const btVector3 &bmin, const btVector3 &bmax) {
+	return amin.x() <= bmax.x() && bmin.x() <= amax.x() && amin.y() <= bmax.y() && bmin.y() <= amax.y() &&
+	       amin.z() <= bmax.z() && bmin.z() <= amax.z();
+}
+
+void place_collider(Character *c, int b) {
+	btTransform t(c->R[b], c->pos[b] + c->R[b] * c->shapeOffset[b]);
+	c->colliders[b]->setWorldTransform(t);
+}
+
+}  // namespace
+
+void characters_collide(Character *a, Character *b, int substepIndex) {
+	if (!overlap(a->allMin, a->allMax, b->allMin, b->allMax)) return;
+	World *w = a->world;
+	const double *P = w->params;
+	const double k = P[BW_W_CHAR_STIFFNESS], damp = P[BW_W_CHAR_DAMPING], mu = P[BW_W_CHAR_FRICTION];
+	const double dt = P[BW_W_DT];
+	btDispatcherInfo info;
+	for (int i = 0; i < a->bodyCount; i++) {
+		if (!overlap(a->aabbMin[i], a->aabbMax[i], b->allMin, b->allMax)) continue;
+		for (int j = 0; j < b->bodyCount; j++) {
+			if (!overlap(a->aabbMin[i], a->aabbMax[i], b->aabbMin[j], b->aabbMax[j])) continue;
+			place_collider(a, i);
+			place_collider(b, j);
+			btCollisionObjectWrapper wa(nullptr, a->shapes[i], a->colliders[i], a->colliders[i]->getWorldTransform(), -1, i);
+			btCollisionObjectWrapper wb(nullptr, b->shapes[j], b->colliders[j], b->colliders[j]->getWorldTransform(), -1, j);
+			btCollisionAlgorithm *algo = w->dispatcher->findAlgorithm(&wa, &wb, nullptr, BT_CONTACT_POINT_ALGORITHMS);
+			if (!algo) continue;
+			PointCollector res(&wa, &wb);
+			algo->processCollision(&wa, &wb, info, &res);
+			algo->~btCollisionAlgorithm();
+			w->dispatcher->freeCollisionAlgorithm(algo);
+			for (int n = 0; n < res.count; n++) {
+				const btVector3 &nrm = res.normal[n];  // from B into A
+				btVector3 p = res.point[n] + nrm * (0.5 * res.depth[n]);
+				btVector3 va = a->vel[i] + a->omega[i].cross(p - a->pos[i]);
+				btVector3 vb = b->vel[j] + b->omega[j].cross(p - b->pos[j]);
+				btVector3 vr = va - vb;
+				double vn = vr.dot(nrm);
+				double fn = k * (-res.depth[n]) - damp * vn;
+				if (fn <= 0) continue;
+				btVector3 vt = vr - nrm * vn;
+				double speed = vt.length();
+				btVector3 f = nrm * fn;
+				if (speed > 1e-12) {
+					double ft = damp * speed;
+					if (ft > mu * fn) ft = mu * fn;
+					f -= vt * (ft / speed);
+				}
+				add_force_at(a, i, p, f);
+				add_force_at(b, j, p, -f);
+				record(w, substepIndex, 1, a->handle, i, b->handle, j, p, nrm, fn * dt, f * dt);
+			}
+		}
+	}
+}
+
+}  // namespace bw
