@@ -1,0 +1,85 @@
+/**
+ * A game's hit: the recipient's own state and an impulse on one of its bodies, with no attacker.
+ * The burst starts at once (there is no kinematic contact check); the result's frames start at the
+ * impact, so every frame is the transition or the found clip after it.
+ */
+import { POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
+import { DEFAULT_RESPONSE_OPTIONS, finishRecipient, resolveClip, runBurst, type ResponseContext } from './pipeline.ts';
+import { headingOf, placementFor } from './placement.ts';
+import { RECORD_RATE } from './passes.ts';
+import type { Track } from './scene.ts';
+import { samplePose } from '../motion/sample.ts';
+import type { ImpulseScenario, ResponseResult } from './types.ts';
+
+const E = 'Burst.Respond: impulse';
+
+function checkVector(name: string, v: unknown, n: number): void {
+  if (!Array.isArray(v) || v.length !== n || !v.every((x) => typeof x === 'number' && Number.isFinite(x))) {
+    throw new Error(`${E}: ${name}: expected ${n} finite numbers, got ${JSON.stringify(v)}`);
+  }
+}
+
+export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseScenario): Promise<ResponseResult> {
+  const t0 = performance.now();
+  const o = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options };
+  const prevClip = resolveClip(ctx.library, s.recipientClip, 'recipientClip');
+  if (!(s.pose instanceof Float32Array) || s.pose.length !== POSE_STRIDE) throw new Error(`${E}: pose: expected a Float32Array of ${POSE_STRIDE} numbers`);
+  if (!(s.velocity instanceof Float32Array) || s.velocity.length !== VEL_STRIDE) throw new Error(`${E}: velocity: expected a Float32Array of ${VEL_STRIDE} numbers`);
+  for (let i = 0; i < POSE_STRIDE; i++) if (!Number.isFinite(s.pose[i]!)) throw new Error(`${E}: pose[${i}]: expected a finite number, got ${s.pose[i]}`);
+  for (let i = 0; i < VEL_STRIDE; i++) if (!Number.isFinite(s.velocity[i]!)) throw new Error(`${E}: velocity[${i}]: expected a finite number, got ${s.velocity[i]}`);
+  if (!Number.isInteger(s.body) || s.body < 0 || s.body >= ctx.character.bodies.length) {
+    throw new Error(`${E}: body: expected a body index 0 to ${ctx.character.bodies.length - 1}, got ${s.body}`);
+  }
+  checkVector('point', s.point, 3);
+  checkVector('impulse', s.impulse, 3);
+  const delay = s.delay ?? 0.15;
+  const friction = s.friction ?? 0.5;
+  if (!(delay >= 0 && delay <= 0.5)) throw new Error(`${E}: delay: expected 0 to 0.5 s, got ${delay}`);
+  if (!(friction >= 0 && friction <= 5)) throw new Error(`${E}: friction: expected 0 to 5, got ${friction}`);
+
+  // The previous motion, placed where the game's character is now.
+  const at = new Float32Array(POSE_STRIDE);
+  samplePose(prevClip, s.recipientTime, at);
+  const placement = placementFor(at[0]!, at[2]!, headingOf(at, 3), s.pose[0]!, s.pose[2]!, headingOf(s.pose, 3));
+  const previous: Track = { clip: prevClip, start: s.recipientTime, speed: 1, placement };
+  const b = await runBurst(ctx, o, {
+    recipient: { pose: s.pose, vel: s.velocity },
+    previous,
+    previousStart: 0,
+    delay,
+    friction,
+    impulse: { body: s.body, point: s.point, impulse: s.impulse },
+  });
+  const out = finishRecipient(ctx.character, o, b, new Float32Array(0), s.pose);
+  const { tA, tB, tC, tD } = b.times;
+  const tE = performance.now();
+  return {
+    contact: true,
+    scenario: {
+      attackerClip: '',
+      recipientClip: s.recipientClip,
+      facingDeg: NaN,
+      delay,
+      friction,
+      distance: NaN,
+      strength: NaN,
+      attackerStart: NaN,
+      recipientStart: s.recipientTime,
+      attackerRootAtImpact: [NaN, NaN, NaN],
+      recipientRootAtImpact: [s.pose[0]!, s.pose[1]!, s.pose[2]!],
+    },
+    fps: RECORD_RATE,
+    frameCount: out.frameCount,
+    impactTime: 0,
+    recipient: { poses: out.poses, segment: out.segment },
+    attacker: { poses: new Float32Array(0) },
+    match: {
+      clip: b.m.clipName, clipTime: b.m.clipTime, handoverTime: b.m.handoverTime, alignment: b.m.alignment, distance: b.m.distance, breakdown: b.m.breakdown,
+      alternatives: b.found.alternatives.map((m) => ({ clip: m.clipName, clipTime: m.clipTime, handoverTime: m.handoverTime, alignment: m.alignment, distance: m.distance, breakdown: m.breakdown })),
+    },
+    transition: { start: 0, end: b.T },
+    trajectories: out.trajectories,
+    timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0 },
+    quality: out.quality,
+  };
+}

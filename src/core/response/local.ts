@@ -1,0 +1,74 @@
+/**
+ * The in-process services: the physics module and the search in the calling thread (Node tests,
+ * the CLI, or inside the page's workers themselves).
+ */
+import type { CharacterDefinition } from '../character/types.ts';
+import type { MotionLibrary } from '../motion/clip.ts';
+import { loadPhysics, type Physics, type PhysicsSource } from '../physics/index.ts';
+import type { World } from '../physics/world.ts';
+import { buildSearchDatabase, type DatabaseOptions, type SearchDatabase } from '../search/database.ts';
+import type { SearchOptions, SearchQuery } from '../search/query.ts';
+import { MotionSearcher, type SearchResult } from '../search/search.ts';
+import { runPass, SIM_DT, type PassRecord, type PassSpec } from './passes.ts';
+import type { PhysicsService, SearchService } from './pipeline.ts';
+
+/** Runs passes on one world of one physics module. free() MUST be called. */
+export class LocalPhysics implements PhysicsService {
+  readonly physics: Physics;
+  readonly character: CharacterDefinition;
+  #world: World | null;
+
+  constructor(physics: Physics, character: CharacterDefinition) {
+    this.physics = physics;
+    this.character = character;
+    this.#world = physics.createWorld({ dt: SIM_DT });
+  }
+
+  static async load(character: CharacterDefinition, source?: PhysicsSource): Promise<LocalPhysics> {
+    return new LocalPhysics(await loadPhysics(source), character);
+  }
+
+  /** Runs one pass synchronously. */
+  runSync(spec: PassSpec): PassRecord {
+    if (!this.#world) throw new Error('Burst.Respond: LocalPhysics.run: used after free()');
+    return runPass(this.#world, this.character, spec);
+  }
+
+  run(spec: PassSpec): Promise<PassRecord> {
+    try {
+      return Promise.resolve(this.runSync(spec));
+    } catch (e) {
+      return Promise.reject(e);
+    }
+  }
+
+  free(): void {
+    this.#world?.free();
+    this.#world = null;
+  }
+}
+
+/** The search over one library, in-process. */
+export class LocalSearch implements SearchService {
+  #searcher: MotionSearcher;
+
+  constructor(library: MotionLibrary, character: CharacterDefinition, options: Partial<DatabaseOptions> = {}) {
+    this.#searcher = new MotionSearcher(buildSearchDatabase(library, character, options));
+  }
+
+  get database(): SearchDatabase {
+    return this.#searcher.db;
+  }
+
+  querySync(q: SearchQuery, options?: Partial<SearchOptions>): SearchResult {
+    return this.#searcher.search(q, options);
+  }
+
+  query(q: SearchQuery, options?: Partial<SearchOptions>): Promise<SearchResult> {
+    try {
+      return Promise.resolve(this.querySync(q, options));
+    } catch (e) {
+      return Promise.reject(e);
+    }
+  }
+}

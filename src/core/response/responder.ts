@@ -1,0 +1,102 @@
+/**
+ * The responder: Burst's main entry for games and tools. It owns the physics and search services
+ * and turns scenarios into responses (pipeline.ts).
+ */
+import { HUMANOID } from '../character/humanoid.ts';
+import type { CharacterDefinition } from '../character/types.ts';
+import type { MotionLibrary } from '../motion/clip.ts';
+import { DEFAULT_DATABASE_OPTIONS } from '../search/database.ts';
+import { computeImpulseResponse } from './impulse.ts';
+import { computeResponse, type PhysicsService, type ResponseOptions, type SearchService } from './pipeline.ts';
+import type { ImpulseScenario, ResponseResult, Scenario } from './types.ts';
+
+/** What a responder runs on: the physics and the search, in-process or in workers. */
+export interface ResponderServices {
+  physics: PhysicsService;
+  search: SearchService & { setLibrary?(lib: MotionLibrary): Promise<void> };
+  /** Search database window length (frames) and rate (Hz). */
+  searchWindowFrames: number;
+  searchRate: number;
+  free(): void;
+}
+
+export interface ResponderConfig {
+  /** The motion library to search and play (e.g. the shipped one, merged with your own). */
+  library: MotionLibrary;
+  /** The character; default HUMANOID. */
+  character?: CharacterDefinition;
+  /** Tuning (pipeline.ts DEFAULT_RESPONSE_OPTIONS). */
+  options?: Partial<ResponseOptions>;
+}
+
+export class Responder {
+  #library: MotionLibrary;
+  readonly character: CharacterDefinition;
+  readonly options: Partial<ResponseOptions>;
+  #services: Promise<ResponderServices>;
+  #queue: Promise<unknown> = Promise.resolve();
+  #freed = false;
+
+  /** Internal: use createResponder (src/index.ts) or createLocalResponder (Node). */
+  constructor(config: ResponderConfig, services: Promise<ResponderServices>) {
+    this.#library = config.library;
+    this.character = config.character ?? HUMANOID;
+    this.options = config.options ?? {};
+    this.#services = services;
+  }
+
+  get library(): MotionLibrary {
+    return this.#library;
+  }
+
+  /** Resolves once the physics module is loaded and the search database built. */
+  async ready(): Promise<void> {
+    await this.#services;
+  }
+
+  // One response at a time: the services hold one world and one searcher each.
+  #serial<T>(job: (s: ResponderServices) => Promise<T>): Promise<T> {
+    if (this.#freed) return Promise.reject(new Error('Burst.Responder: used after free()'));
+    const run = this.#queue.then(async () => job(await this.#services));
+    this.#queue = run.catch(() => undefined);
+    return run;
+  }
+
+  /** Computes the response to a strike between two mocap characters. */
+  respond(scenario: Scenario): Promise<ResponseResult> {
+    return this.#serial((s) =>
+      computeResponse(
+        { character: this.character, library: this.#library, physics: s.physics, search: s.search, searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
+        scenario,
+      ),
+    );
+  }
+
+  /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. */
+  respondToImpulse(scenario: ImpulseScenario): Promise<ResponseResult> {
+    return this.#serial((s) =>
+      computeImpulseResponse(
+        { character: this.character, library: this.#library, physics: s.physics, search: s.search, searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
+        scenario,
+      ),
+    );
+  }
+
+  /** Replaces the library (the search database is rebuilt); the old one stays in use until it is ready. */
+  setLibrary(library: MotionLibrary): Promise<void> {
+    return this.#serial(async (s) => {
+      if (!s.search.setLibrary) throw new Error('Burst.Responder: this search service cannot change its library');
+      await s.search.setLibrary(library);
+      this.#library = library;
+    });
+  }
+
+  /** Releases the physics module and the workers. MUST be called when done; idempotent. */
+  free(): void {
+    if (this.#freed) return;
+    this.#freed = true;
+    void this.#services.then((s) => s.free(), () => undefined);
+  }
+}
+
+export const DEFAULT_SEARCH_WINDOW = { frames: DEFAULT_DATABASE_OPTIONS.windowFrames, rate: DEFAULT_DATABASE_OPTIONS.rate };
