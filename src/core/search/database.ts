@@ -16,6 +16,8 @@
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, SUPPORT_BODIES } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { MotionLibrary } from '../motion/clip.ts';
+import { buildPivots, weightRadii } from './pivots.ts';
+import type { PivotIndex } from './pivots.ts';
 import { resampleBodies } from './resample.ts';
 import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowBodyDistances } from './window.ts';
 import { DEFAULT_WINDOW_FLOOR, DEFAULT_WINDOW_FRAMES, buildWeightTables, quadraticWindowWeights } from './weights.ts';
@@ -29,6 +31,8 @@ export interface DatabaseOptions {
   windowFloor: number;
   /** Unique-frame tolerance, in units of D (weighted metres; default 0.25). 0 keeps every start. */
   uniqueTolerance: number;
+  /** Pivot windows for the search's lower bounds (pivots.ts; default 12). */
+  pivotCount: number;
 }
 
 export const DEFAULT_DATABASE_OPTIONS: DatabaseOptions = {
@@ -36,6 +40,7 @@ export const DEFAULT_DATABASE_OPTIONS: DatabaseOptions = {
   windowFrames: DEFAULT_WINDOW_FRAMES,
   windowFloor: DEFAULT_WINDOW_FLOOR,
   uniqueTolerance: 0.25,
+  pivotCount: 12,
 };
 
 export interface SearchDatabase {
@@ -67,6 +72,9 @@ export interface SearchDatabase {
   /** clusterCount * 2 * BODY_COUNT: per body, largest position then orientation window distance. */
   clusterRadius: Float64Array;
   clusterCount: number;
+  /** 2 * clusterCount: the radii weighted by the default lower-bound tables (query foot 0, then 1). */
+  clusterRadiusDefault: Float64Array;
+  pivots: PivotIndex;
   /** Masses and centres of mass of the character, for the support-foot choice of queries. */
   bodyMass: Float64Array;
   /** BODY_COUNT * 3: centre of mass in each body frame, metres. */
@@ -136,6 +144,9 @@ function checkOptions(o: DatabaseOptions): void {
   }
   if (!(o.uniqueTolerance >= 0) || !Number.isFinite(o.uniqueTolerance)) {
     throw new Error(`${E}: options: uniqueTolerance must be a finite number >= 0, got ${o.uniqueTolerance}`);
+  }
+  if (!Number.isInteger(o.pivotCount) || o.pivotCount < 1) {
+    throw new Error(`${E}: options: pivotCount must be a whole number >= 1, got ${o.pivotCount}`);
   }
 }
 
@@ -217,6 +228,9 @@ export function buildSearchDatabase(
       `${E}: library: no clip is as long as one window (${L} frames at ${rate} Hz = ${((L - 1) / rate).toFixed(3)} s)`,
     );
   }
+  const clusterRadiusDefault = new Float64Array(2 * index.clusterCount);
+  weightRadii(index.clusterRadius, index.clusterCount, buildWeightTables(undefined, window).body, clusterRadiusDefault);
+  const pivots = buildPivots({ frames, align, windowFrames: L, window, ...index }, o.pivotCount);
   return {
     rate,
     windowFrames: L,
@@ -232,6 +246,8 @@ export function buildSearchDatabase(
     align,
     support,
     ...index,
+    clusterRadiusDefault,
+    pivots,
     bodyMass,
     bodyCom,
   };

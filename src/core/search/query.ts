@@ -35,6 +35,11 @@ export interface SearchOptions {
   alternatives: number;
   /** Two matches in the same clip closer than this in clip time (s) count as one (default 0.5). */
   separation: number;
+  /**
+   * Alternatives are kept only when their distance is at most this times the best's (default 1.5,
+   * >= 1). The search prunes with it, so a smaller band is faster; the best match is exact anyway.
+   */
+  alternativeBand: number;
 }
 
 export const DEFAULT_SEARCH_OPTIONS: SearchOptions = {
@@ -44,6 +49,7 @@ export const DEFAULT_SEARCH_OPTIONS: SearchOptions = {
   weights: {},
   alternatives: 4,
   separation: 0.5,
+  alternativeBand: 1.5,
 };
 
 const E = 'Burst.Search: query';
@@ -63,6 +69,9 @@ export function handoverRange(db: SearchDatabase, contactEndTime: number, o: Sea
   }
   if (!Number.isInteger(o.alternatives) || o.alternatives < 0) {
     throw new Error(`${E}: options: alternatives must be a whole number >= 0, got ${o.alternatives}`);
+  }
+  if (!(o.alternativeBand >= 1) || !Number.isFinite(o.alternativeBand)) {
+    throw new Error(`${E}: options: alternativeBand must be a finite number >= 1, got ${o.alternativeBand}`);
   }
   if (!Number.isFinite(contactEndTime) || contactEndTime < 0) {
     throw new Error(`${E}: contactEndTime must be a finite number >= 0 s, got ${contactEndTime}`);

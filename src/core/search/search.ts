@@ -21,6 +21,7 @@ import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from './quer
 import type { SearchOptions, SearchQuery } from './query.ts';
 import { BODY_GROUPS, buildWeightTables } from './weights.ts';
 import type { BodyGroup, WeightTables } from './weights.ts';
+import { weightPivots, weightRadii } from './pivots.ts';
 import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowBodyDistances, windowCost } from './window.ts';
 
 /** Cost of a match split by body group, position and orientation; the parts sum to the distance. */
@@ -57,7 +58,10 @@ export interface SearchStats {
 
 export interface SearchResult {
   best: SearchMatch;
-  /** The next best matches, best first: distinct clips, or clip times at least `separation` apart. */
+  /**
+   * The next best matches, best first: distinct clips, or clip times at least `separation` apart,
+   * each with a distance at most `alternativeBand` times the best's.
+   */
   alternatives: SearchMatch[];
   stats: SearchStats;
 }
@@ -67,8 +71,128 @@ interface Prepared {
   first: number;
   tables: WeightTables;
   qSupport: Uint8Array;
-  /** Max over window frames of query window weight / database window weight. */
+  /** Max and min over window frames of query window weight / database window weight. */
   ratio: number;
+  ratioMin: number;
+  /** True when the body weights are the defaults (the pivot tables are then precomputed). */
+  defaultBodyWeights: boolean;
+}
+
+/** Seeding: every SEED_STRIDE-th cluster is bounded, and the SEED_COUNT lowest pairs evaluated. */
+const SEED_STRIDE = 8;
+const SEED_COUNT = 16;
+
+/**
+ * max over pivots of the triangle-inequality bound |D(Q, P) - D(P, U)| (with the window-weight
+ * ratios rmax and rmin, see pivots.ts), taking pivots in `order`, and returning as soon as the
+ * bound exceeds `stop`. Shrunk by a relative 1e-9 for rounding.
+ */
+function pivotBound(
+  QP: Float64Array,
+  qo: number,
+  PU: Float64Array,
+  po: number,
+  np: number,
+  order: Int32Array,
+  rmax: number,
+  rmin: number,
+  stop: number,
+): number {
+  let m = 0;
+  for (let k = 0; k < np; k++) {
+    const j = order[qo + k]!;
+    const a = QP[qo + j]!;
+    const d = PU[po + j]!;
+    const v1 = a - rmax * d;
+    const v2 = rmin * d - a;
+    if (v1 > m) m = v1;
+    if (v2 > m) m = v2;
+    if (m * (1 - 1e-9) > stop) break;
+  }
+  return m * (1 - 1e-9);
+}
+
+function rmaxOf(p: Prepared): number {
+  return p.ratio;
+}
+
+/** Hand-over starts per block of the block bounds. */
+const BLOCK = 7;
+
+/**
+ * Lower bound on D from any hand-over window of block g to any window of cluster u: for each
+ * query foot present in the block, the largest distance of a pivot's D(P, U) from the block's
+ * interval of D(Q, P), minus the cluster's radius; the smaller over the feet. Infinity when the
+ * block is empty.
+ */
+function blockBound(
+  IV: Float64Array,
+  g: number,
+  np: number,
+  PU: Float64Array,
+  K: number,
+  u: number,
+  r0: number,
+  r1: number,
+  rmax: number,
+  rmin: number,
+  cut: number,
+): number {
+  let best = Infinity;
+  for (let s = 0; s < 2; s++) {
+    const o = ((g * 2 + s) * 2) * np;
+    if (IV[o]! === Infinity) continue;
+    const r = s === 0 ? r0 : r1;
+    const po = (s * K + u) * np;
+    let m = 0;
+    for (let j = 0; j < np; j++) {
+      const d = PU[po + j]!;
+      const v1 = IV[o + j]! - rmax * d;
+      const v2 = rmin * d - IV[o + np + j]!;
+      if (v1 > m) m = v1;
+      if (v2 > m) m = v2;
+      if (m * (1 - 1e-9) - r > cut) break;
+    }
+    const lb = m * (1 - 1e-9) - r;
+    if (lb < best) best = lb;
+    if (best <= cut) return best;
+  }
+  return best;
+}
+
+/** The `cap` lowest (value, item) pairs offered, unordered except for tracking the worst. */
+class LowestFew {
+  value = new Float64Array(0);
+  item = new Int32Array(0);
+  n = 0;
+  cap = 0;
+  private worst = 0;
+  reset(cap: number): void {
+    if (this.value.length < cap) {
+      this.value = new Float64Array(cap);
+      this.item = new Int32Array(cap);
+    }
+    this.cap = cap;
+    this.n = 0;
+  }
+  offer(v: number, item: number): void {
+    if (this.n < this.cap) {
+      this.value[this.n] = v;
+      this.item[this.n] = item;
+      this.n++;
+      if (this.n === this.cap) this.findWorst();
+      return;
+    }
+    if (v >= this.value[this.worst]!) return;
+    this.value[this.worst] = v;
+    this.item[this.worst] = item;
+    this.findWorst();
+  }
+  private findWorst(): void {
+    let w = 0;
+    for (let k = 1; k < this.n; k++) if (this.value[k]! > this.value[w]!) w = k;
+    this.worst = w;
+  }
 }
 
 /**
@@ -90,7 +214,12 @@ export class MotionSearcher {
   private topN = 0;
   private topCap = 0;
   private separationFrames = 0;
+  private band = 1;
   private evaluations = 0;
+  private buffers: Partial<Record<'qp' | 'pu' | 'iv' | 'rw', Float64Array>> = {};
+  private mark = new Uint8Array(0);
+  private orderBuf = new Int32Array(0);
+  private readonly seeds = new LowestFew();
 
   constructor(db: SearchDatabase) {
     this.db = db;
@@ -104,37 +233,131 @@ export class MotionSearcher {
     const p = this.prepare(query, o);
     const db = this.db;
     const L = db.windowFrames;
-    const W = L * BODY_FRAME_STRIDE;
+    const W = L * 112;
     const T = p.tables.body;
     const win = p.tables.window;
     const qWin = this.qWin;
     const qSup = p.qSupport;
-    const rad = db.clusterRadius;
-    // Per cluster and query foot: the weighted radius.
-    const radW = new Float64Array(2);
-    const mark = new Uint8Array(p.nq);
+    const nq = p.nq;
+    const K = db.clusterCount;
+    const piv = db.pivots;
+    const np = piv.count;
+    // Weighted cluster radii per query foot (precomputed for the default weights).
+    let RW = db.clusterRadiusDefault;
+    if (!p.defaultBodyWeights) {
+      RW = this.scratch('rw', 2 * K);
+      weightRadii(db.clusterRadius, K, T, RW);
+    }
+    const rscale = rmaxOf(p) * (1 + 1e-9);
+
+    // D from every hand-over window to every pivot, with the query foot's lower-bound table.
+    const QP = this.scratch('qp', nq * np);
+    for (let qi = 0; qi < nq; qi++) {
+      const to = 3 * qSup[qi]! * 32;
+      for (let j = 0; j < np; j++) QP[qi * np + j] = windowCost(qWin, qi * W, piv.windows, j * W, L, win, T, to, Infinity);
+    }
+    this.evaluations += nq * np;
+    let PU = piv.defaults;
+    if (!p.defaultBodyWeights) {
+      PU = this.scratch('pu', 2 * K * np);
+      weightPivots(piv, K, p.tables, PU);
+    }
+    const rmax = p.ratio;
+    const rmin = p.ratioMin;
+
+    // Pivots in order of their distance to each hand-over window: the nearest bound best.
+    const order = this.order(nq * np);
+    for (let qi = 0; qi < nq; qi++) {
+      for (let j = 0; j < np; j++) order[qi * np + j] = j;
+      const sub = order.subarray(qi * np, (qi + 1) * np);
+      sub.sort((a, b) => QP[qi * np + a]! - QP[qi * np + b]!);
+    }
+
+    // Seeds: the pairs with the lowest bounds among every SEED_STRIDE-th cluster, evaluated in
+    // full, so that the cut-off is low from the start.
+    const seeds = this.seeds;
+    seeds.reset(SEED_COUNT);
+    for (let u = 0; u < K; u += SEED_STRIDE) {
+      const r0 = RW[u]! * rscale + 1e-12;
+      const r1 = RW[K + u]! * rscale + 1e-12;
+      for (let qi = 0; qi < nq; qi++) {
+        const s = qSup[qi]!;
+        const lb = pivotBound(QP, qi * np, PU, (s * K + u) * np, np, order, rmax, rmin, Infinity) - (s === 0 ? r0 : r1);
+        seeds.offer(lb, u * nq + qi);
+      }
+    }
+    for (let k = 0; k < seeds.n; k++) {
+      const pair = seeds.item[k]!;
+      const u = (pair / nq) | 0;
+      const qi = pair - u * nq;
+      const rep = db.clusterStart[u]!;
+      localizeWindow(db.frames, rep, L, db.align, rep * ALIGN_STRIDE, this.repWin, 0);
+      const to = (2 * qSup[qi]! + db.support[rep]!) * 32;
+      const cut = this.cutoff();
+      const d = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, to, cut);
+      this.evaluations++;
+      if (d <= cut) this.offer(d, rep, qi);
+    }
+
+    // Intervals of D(Q, P) over blocks of hand-over starts (block nb is all of them), per query
+    // foot: a cluster whose pivot distances lie far outside a block's intervals is skipped for
+    // the whole block at once.
+    const nb = Math.ceil(nq / BLOCK);
+    const IV = this.scratch('iv', (nb + 1) * 2 * 2 * np);
+    IV.fill(Infinity);
+    for (let g = 0; g <= nb; g++) {
+      for (let sft = 0; sft < 2; sft++) {
+        const o = ((g * 2 + sft) * 2) * np;
+        for (let j = 0; j < np; j++) IV[o + np + j] = -Infinity;
+      }
+    }
+    for (let qi = 0; qi < nq; qi++) {
+      const sft = qSup[qi]!;
+      for (const g of [(qi / BLOCK) | 0, nb]) {
+        const o = ((g * 2 + sft) * 2) * np;
+        for (let j = 0; j < np; j++) {
+          const a = QP[qi * np + j]!;
+          if (a < IV[o + j]!) IV[o + j] = a;
+          if (a > IV[o + np + j]!) IV[o + np + j] = a;
+        }
+      }
+    }
+
+    // Every cluster: the block bounds, then each start's pivot bound (stopping once it passes the
+    // cut-off), then D to the kept window minus the radius, then, if that bound holds too, every
+    // window of the interval.
+    const mark = this.mark;
     let expanded = 0;
-    for (let u = 0; u < db.clusterCount; u++) {
+    for (let u = 0; u < K; u++) {
+      const r0 = RW[u]! * rscale + 1e-12;
+      const r1 = RW[K + u]! * rscale + 1e-12;
+      let cut = this.cutoff();
+      if (blockBound(IV, nb, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut) continue;
       const rep = db.clusterStart[u]!;
       const end = db.clusterEnd[u]!;
-      localizeWindow(db.frames, rep, L, db.align, rep * ALIGN_STRIDE, this.repWin, 0);
-      for (let s = 0; s < 2; s++) {
-        const to = (3 * s) * 2 * BODY_COUNT;
-        let r = 0;
-        for (let b = 0; b < 2 * BODY_COUNT; b++) r += T[to + b]! * rad[u * 2 * BODY_COUNT + b]!;
-        // A relative slack covers rounding in the bound.
-        radW[s] = r * p.ratio * (1 + 1e-9) + 1e-12;
-      }
       const repSup = db.support[rep]!;
+      let localized = false;
       let any = false;
-      for (let qi = 0; qi < p.nq; qi++) {
-        const s = qSup[qi]!;
-        const cut = this.cutoff();
-        const to = (3 * s) * 2 * BODY_COUNT;
-        const d = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, to, cut + radW[s]!);
-        this.evaluations++;
+      for (let qi = 0; qi < nq; qi++) {
         mark[qi] = 0;
-        if (d - radW[s]! > cut) continue;
+        cut = this.cutoff();
+        if (qi % BLOCK === 0 && blockBound(IV, (qi / BLOCK) | 0, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut) {
+          const stop = Math.min(nq, qi + BLOCK);
+          for (let k = qi + 1; k < stop; k++) mark[k] = 0;
+          qi = stop - 1;
+          continue;
+        }
+        const s = qSup[qi]!;
+        const r = s === 0 ? r0 : r1;
+        const lb = pivotBound(QP, qi * np, PU, (s * K + u) * np, np, order, rmax, rmin, cut + r) - r;
+        if (lb > cut) continue;
+        if (!localized) {
+          localizeWindow(db.frames, rep, L, db.align, rep * ALIGN_STRIDE, this.repWin, 0);
+          localized = true;
+        }
+        const d = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, 3 * s * 32, cut + r);
+        this.evaluations++;
+        if (d - r > cut) continue;
         if (s === repSup) {
           // The bound's weights are the kept window's own: d is its exact cost.
           if (d <= cut) this.offer(d, rep, qi);
@@ -148,18 +371,32 @@ export class MotionSearcher {
       for (let f = rep; f < end; f++) {
         localizeWindow(db.frames, f, L, db.align, f * ALIGN_STRIDE, this.memWin, 0);
         const fs = db.support[f]!;
-        for (let qi = 0; qi < p.nq; qi++) {
+        for (let qi = 0; qi < nq; qi++) {
           if (mark[qi] === 0) continue;
           const s = qSup[qi]!;
           if (f === rep && s === repSup) continue;
           const cut = this.cutoff();
-          const d = windowCost(qWin, qi * W, this.memWin, 0, L, win, T, (2 * s + fs) * 2 * BODY_COUNT, cut);
+          const d = windowCost(qWin, qi * W, this.memWin, 0, L, win, T, (2 * s + fs) * 32, cut);
           this.evaluations++;
           if (d <= cut) this.offer(d, f, qi);
         }
       }
     }
     return this.result(p, expanded);
+  }
+
+  private order(n: number): Int32Array {
+    if (this.orderBuf.length < n) this.orderBuf = new Int32Array(n);
+    return this.orderBuf;
+  }
+
+  private scratch(name: 'qp' | 'pu' | 'iv' | 'rw', n: number): Float64Array {
+    let a = this.buffers[name];
+    if (a === undefined || a.length < n) {
+      a = new Float64Array(n);
+      this.buffers[name] = a;
+    }
+    return a;
   }
 
   /** The slow obvious search: D in full for every window and every hand-over start. */
@@ -204,7 +441,15 @@ export class MotionSearcher {
       supportOfFrames(traj.subarray(f * BODY_FRAME_STRIDE, (f + 1) * BODY_FRAME_STRIDE), 1, db.bodyMass, db.bodyCom, this.qSupport, qi);
     }
     let ratio = 0;
-    for (let i = 0; i < L; i++) ratio = Math.max(ratio, tables.window[i]! / db.window[i]!);
+    let ratioMin = Infinity;
+    for (let i = 0; i < L; i++) {
+      ratio = Math.max(ratio, tables.window[i]! / db.window[i]!);
+      ratioMin = Math.min(ratioMin, tables.window[i]! / db.window[i]!);
+    }
+    if (this.mark.length < nq) this.mark = new Uint8Array(nq);
+    const w = o.weights;
+    const defaultBodyWeights =
+      w.position === undefined && w.orientation === undefined && w.supportPosition === undefined && w.supportOrientation === undefined;
     const cap = o.alternatives + 1;
     if (this.topCost.length < cap) {
       this.topCost = new Float64Array(cap);
@@ -214,13 +459,19 @@ export class MotionSearcher {
     this.topCap = cap;
     this.topN = 0;
     this.separationFrames = o.separation * db.rate;
+    this.band = o.alternativeBand;
     this.evaluations = 0;
-    return { nq, first: range.first, tables, qSupport: this.qSupport, ratio };
+    return { nq, first: range.first, tables, qSupport: this.qSupport, ratio, ratioMin, defaultBodyWeights };
   }
 
   /** The cost above which a candidate cannot enter the best few. */
   private cutoff(): number {
-    return this.topN < this.topCap ? Infinity : this.topCost[this.topN - 1]!;
+    let c = this.topN < this.topCap ? Infinity : this.topCost[this.topN - 1]!;
+    if (this.topN > 0) {
+      const b = this.topCost[0]! * this.band;
+      if (b < c) c = b;
+    }
+    return c;
   }
 
   /** True when (cost, frame, q) ranks before entry j: lower cost, then earlier frame, then earlier start. */
@@ -279,7 +530,11 @@ export class MotionSearcher {
 
   private result(p: Prepared, expanded: number): SearchResult {
     const matches: SearchMatch[] = [];
-    for (let j = 0; j < this.topN; j++) matches.push(this.match(p, this.topFrame[j]!, this.topQ[j]!));
+    const limit = this.topCost[0]! * this.band;
+    for (let j = 0; j < this.topN; j++) {
+      if (j > 0 && this.topCost[j]! > limit) break;
+      matches.push(this.match(p, this.topFrame[j]!, this.topQ[j]!));
+    }
     const stats: SearchStats = {
       handoverStarts: p.nq,
       pairs: this.db.windowCount * p.nq,

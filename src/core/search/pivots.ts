@@ -1,0 +1,118 @@
+/**
+ * Pivot windows for exact lower bounds on D (the LAESA idea): a few kept windows chosen far apart
+ * (farthest-point order), with the per-body window distance of every pivot to every cluster's kept
+ * window stored at build time. Since D is a metric for fixed weights, for a query window Q, pivot P
+ * and kept window U:  D(Q, U) >= |D(Q, P) - D(P, U)|.  The search computes D(Q, P) once per query
+ * and hand-over start, so bounding a (cluster, start) pair costs a few subtractions instead of
+ * evaluating D.
+ *
+ * Layout: `unit` holds clusterCount * count * 2 * BODY_COUNT float64s: for cluster u and pivot j,
+ * the BODY_COUNT position then BODY_COUNT orientation distances with unit body weights and the
+ * database's window weights (window.ts windowBodyDistances). `defaults` holds the same weighted by
+ * the two default lower-bound tables (query foot 0 or 1 raised): 2 * clusterCount * count.
+ */
+import { BODY_COUNT, BODY_FRAME_STRIDE } from '../character/layout.ts';
+import { buildWeightTables } from './weights.ts';
+import type { WeightTables } from './weights.ts';
+import { ALIGN_STRIDE, localizeWindow, windowBodyDistances } from './window.ts';
+
+export interface PivotIndex {
+  count: number;
+  /** Window start frame of each pivot. */
+  start: Int32Array;
+  /** The pivots' localised windows (window.ts), count * windowFrames * BODY_FRAME_STRIDE float64s. */
+  windows: Float64Array;
+  unit: Float64Array;
+  defaults: Float64Array;
+}
+
+interface Frames {
+  frames: Float32Array;
+  align: Float64Array;
+  windowFrames: number;
+  window: Float64Array;
+  clusterStart: Int32Array;
+  clusterCount: number;
+}
+
+const B2 = 2 * BODY_COUNT;
+if (B2 !== 32) throw new Error('Burst.Search: pivots.ts: the body count changed; update the literal 32');
+
+/** Chooses `count` pivots among the kept windows (farthest-point) and fills the distance tables. */
+export function buildPivots(db: Frames, count: number): PivotIndex {
+  const K = db.clusterCount;
+  const n = Math.min(count, K);
+  const L = db.windowFrames;
+  const tables = buildWeightTables(undefined, db.window);
+  // Farthest-point order under the defaults with both feet raised (table 1).
+  const sel = 1 * B2;
+  const unit = new Float64Array(K * n * B2);
+  const start = new Int32Array(n);
+  const minD = new Float64Array(K).fill(Infinity);
+  const W = L * BODY_FRAME_STRIDE;
+  const windows = new Float64Array(n * W);
+  const P = new Float64Array(W);
+  const U = new Float64Array(L * BODY_FRAME_STRIDE);
+  const dist = new Float64Array(B2);
+  let next = 0;
+  for (let j = 0; j < n; j++) {
+    const ps = db.clusterStart[next]!;
+    start[j] = ps;
+    localizeWindow(db.frames, ps, L, db.align, ps * ALIGN_STRIDE, P, 0);
+    windows.set(P, j * W);
+    let far = 0;
+    let farD = -1;
+    for (let u = 0; u < K; u++) {
+      const us = db.clusterStart[u]!;
+      localizeWindow(db.frames, us, L, db.align, us * ALIGN_STRIDE, U, 0);
+      windowBodyDistances(P, 0, U, 0, L, db.window, dist, 0);
+      unit.set(dist, (u * n + j) * B2);
+      let d = 0;
+      for (let b = 0; b < B2; b++) d += tables.body[sel + b]! * dist[b]!;
+      if (d < minD[u]!) minD[u] = d;
+      if (minD[u]! > farD) {
+        farD = minD[u]!;
+        far = u;
+      }
+    }
+    next = far;
+  }
+  const index: PivotIndex = { count: n, start, windows, unit, defaults: new Float64Array(2 * K * n) };
+  weightPivots(index, K, tables, index.defaults);
+  return index;
+}
+
+/**
+ * Weighs the unit pivot distances by the two lower-bound tables of `tables` (query foot 0 or 1
+ * raised, tables 0 and 3) into out (2 * clusterCount * count float64s: foot-major).
+ */
+export function weightPivots(index: PivotIndex, clusterCount: number, tables: WeightTables, out: Float64Array): void {
+  const n = index.count;
+  const T = tables.body;
+  const unit = index.unit;
+  for (let s = 0; s < 2; s++) {
+    const to = 3 * s * 32;
+    const base = s * clusterCount * n;
+    for (let k = 0; k < clusterCount * n; k++) {
+      const o = k * 32;
+      let d = 0;
+      for (let b = 0; b < 32; b++) d += T[to + b]! * unit[o + b]!;
+      out[base + k] = d;
+    }
+  }
+}
+
+/**
+ * Weighs cluster radii (clusterCount * 2 * BODY_COUNT, database.ts) by the two lower-bound tables
+ * (query foot 0 or 1 raised: tables 0 and 3) into out (2 * clusterCount: foot-major).
+ */
+export function weightRadii(rad: Float64Array, K: number, T: Float64Array, out: Float64Array): void {
+  for (let s = 0; s < 2; s++) {
+    const to = 3 * s * 32;
+    for (let u = 0; u < K; u++) {
+      let r = 0;
+      for (let b = 0; b < 32; b++) r += T[to + b]! * rad[u * 32 + b]!;
+      out[s * K + u] = r;
+    }
+  }
+}
