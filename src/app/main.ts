@@ -1,37 +1,363 @@
 /**
- * The demo page's entry: the three.js scene. (The full demo lands with issue 7.)
+ * The demo page: loads the shipped library, starts the responder (physics and search in two Web
+ * Workers), and renders. The main thread only renders and routes messages: every response is
+ * computed in the workers, and results are turned into display frames once each.
  */
+import './style.css';
 import * as THREE from 'three';
+import { HUMANOID } from '../core/character/humanoid.ts';
+import type { Clip, MotionLibrary } from '../core/motion/clip.ts';
+import { mergeLibraries } from '../core/motion/library-file.ts';
+import { fetchLibrary, SHIPPED_LIBRARY_PUBLIC_PATH } from '../core/motion/shipped.ts';
+import type { ResponseResult } from '../core/response/types.ts';
+import { CameraRig } from './camera-rig.ts';
+import { CandidatesPanel } from './candidates.ts';
+import {
+  controlsFromQuery, controlsToQuery, DEFAULT_CONTROLS, RESPONSE_KEYS, scenarioKey, scenarioOf, type Controls,
+} from './controls-state.ts';
+import { download, fileStem, resultToJson } from './export.ts';
+import { Figure1Plot } from './figure1-plot.ts';
+import { ControlPanel } from './gui.ts';
+import { hashBytes, type BurstHook } from './hook.ts';
+import { LibraryPanel, type LibraryEntry } from './library-panel.ts';
+import { importBvhFiles, JOINT_MAPS, resultToBvh } from './motion-io.ts';
+import { Playback } from './playback.ts';
+import type { FramesMessage } from './render/protocol.ts';
+import { RenderClient } from './render-client.ts';
+import { startResponder } from './responder-link.ts';
+import { ROW_FACINGS_DEG, rowExtent } from './row-layout.ts';
+import { ResponseSession } from './session.ts';
+import { shownFromPreview, shownFromResult, type Shown } from './shown.ts';
+import { Timeline } from './timeline.ts';
 
-const host = document.getElementById('viewport')!;
-const renderer = new THREE.WebGLRenderer({ antialias: true, preserveDrawingBuffer: true });
-renderer.setPixelRatio(Math.min(window.devicePixelRatio, 2));
-renderer.setSize(host.clientWidth, host.clientHeight);
-renderer.shadowMap.enabled = true;
-host.appendChild(renderer.domElement);
+const $ = (id: string): HTMLElement => document.getElementById(id)!;
+const statusLine = $('status');
+const banner = $('banner');
 
-const scene = new THREE.Scene();
-scene.background = new THREE.Color(0x23262d);
-const camera = new THREE.PerspectiveCamera(45, host.clientWidth / host.clientHeight, 0.05, 100);
-camera.position.set(3.5, 2.2, 4.5);
-camera.lookAt(0, 0.9, 0);
+// --- state -----------------------------------------------------------------------------------
+const fromUrl = controlsFromQuery(location.search, DEFAULT_CONTROLS);
+const controls: Controls = fromUrl.controls;
+const playback = new Playback();
+playback.speed = controls.speed;
+playback.loop = controls.loop;
+let entries: LibraryEntry[] = [];
+let library: MotionLibrary = { clips: [] };
+const clipByName = new Map<string, Clip>();
+let shown: Shown | null = null;
+let session: ResponseSession | null = null;
+let framedOnce = false;
 
-scene.add(new THREE.HemisphereLight(0xdde6ff, 0x35302a, 1.2));
-const sun = new THREE.DirectionalLight(0xffffff, 2.0);
-sun.position.set(4, 8, 3);
-sun.castShadow = true;
-scene.add(sun);
+const hook: BurstHook = {
+  ready: false,
+  responder: 'starting',
+  recomputeCount: 0,
+  busy: false,
+  counts: { requested: 0, shown: 0, stale: 0, failed: 0, background: 0 },
+  lastResult: null,
+  controls,
+  library: [],
+  errors: [],
+  workerEvents: [],
+  facingRow: { filled: 0, size: ROW_FACINGS_DEG.length },
+  render: null,
+  playback: { time: 0, duration: 0, playing: true },
+  query: '',
+  setControl: (name, value) => panel?.setControl(name, value),
+  seek: (t) => playback.seek(t),
+  play: () => { playback.playing = true; },
+  pause: () => { playback.playing = false; },
+  pickCandidate: (i) => candidates.pick(i),
+  exportJson: () => (shown?.result ? resultToJson(shown.result, controls, location.href) : null),
+  exportBvh: () => (shown?.result ? resultToBvh(shown.result) : null),
+};
+window.__burst = hook;
 
-const ground = new THREE.Mesh(new THREE.PlaneGeometry(40, 40), new THREE.MeshStandardMaterial({ color: 0x3a3f47 }));
-ground.rotation.x = -Math.PI / 2;
-ground.receiveShadow = true;
-scene.add(ground);
-scene.add(new THREE.GridHelper(40, 40, 0x7a8290, 0x505661));
+function showError(message: string): void {
+  hook.errors.push(message);
+  libraryPanel.showError(message);
+}
 
-window.addEventListener('resize', () => {
-  camera.aspect = host.clientWidth / host.clientHeight;
-  camera.updateProjectionMatrix();
-  renderer.setSize(host.clientWidth, host.clientHeight);
-});
+function setBanner(text: string, kind: 'warn' | 'info' = 'warn'): void {
+  banner.textContent = text;
+  banner.className = text ? kind : '';
+}
 
-renderer.setAnimationLoop(() => renderer.render(scene, camera));
+// --- scene: drawn by the render worker; the page keeps the camera and the clock ------------------
+const renderClient = new RenderClient($('viewport'));
+let rig: CameraRig | null = null;
+renderClient.onCanvas = (c) => rig?.attach(c);
+renderClient.onRestart = (why) => {
+  const text = `the render worker stopped (${why}); a new one was started`;
+  hook.workerEvents.push(text);
+  setBanner(text);
+};
+renderClient.onMessage = (m) => {
+  if (m.type === 'error') showError(m.message);
+  else if (m.type === 'stats') hook.render = { frames: m.frames, pixelRatio: m.pixelRatio, frameMs: m.frameMs, mode: renderClient.mode };
+};
+const focus = new THREE.Vector3();
+let rowFilled = 0;
+
+function framesOf(s: Shown): FramesMessage {
+  return { fps: s.fps, frameCount: s.frameCount, duration: s.duration, recipient: s.recipient, attacker: s.attacker, segment: s.segment, focus: s.focus };
+}
+
+// --- panels ----------------------------------------------------------------------------------
+const timeline = new Timeline(playback);
+const plot = new Figure1Plot();
+const candidates = new CandidatesPanel();
+const libraryPanel = new LibraryPanel(JOINT_MAPS);
+$('dock').append(timeline.element);
+const lower = document.createElement('div');
+lower.id = 'dock-lower';
+lower.append(plot.canvas, candidates.element);
+$('dock').append(lower);
+$('side').append(libraryPanel.element);
+let panel: ControlPanel | null = null;
+
+candidates.onPick = (c) => {
+  const clip = c ? clipByName.get(c.clip) : undefined;
+  if (!c || !clip || !shown) {
+    renderClient.post({ type: 'ghost', ghost: null });
+    return;
+  }
+  renderClient.post({
+    type: 'ghost',
+    ghost: {
+      bodies: clip.bodies, frameCount: clip.frameCount, fps: clip.fps, clipTime: c.clipTime,
+      sceneTime: Math.max(0, shown.impactTime) + c.handoverTime,
+      yaw: c.alignment.yaw, x: c.alignment.x, z: c.alignment.z,
+    },
+  });
+};
+
+function updateUrl(): void {
+  hook.query = controlsToQuery(controls);
+  history.replaceState(null, '', `?${hook.query}`);
+}
+
+function show(next: Shown): void {
+  shown = next;
+  playback.setDuration(next.duration, next.fps);
+  timeline.setMarks({ duration: next.duration, fps: next.fps, segment: next.segment, impactTime: next.impactTime, transition: next.transition });
+  plot.setData(next.plot);
+  focus.set(next.focus.x, 0.9, next.focus.z);
+  renderClient.post({ type: 'shown', frames: framesOf(next) });
+  renderClient.post({ type: 'row-place', x: next.focus.x, z: next.focus.z });
+  if (!framedOnce && rig) {
+    rig.frame(focus, next.focus.radius);
+    framedOnce = true;
+  }
+}
+
+function showPreview(): void {
+  const a = clipByName.get(controls.attackerClip), r = clipByName.get(controls.recipientClip);
+  if (!a || !r) return;
+  show(shownFromPreview(a, r, controls));
+  candidates.setCandidates([], hook.responder === 'ready' ? 'computing\u2026' : 'no responder: clips play as captured');
+}
+
+function summarise(key: string, r: ResponseResult, ms: number): void {
+  hook.lastResult = {
+    key,
+    contact: r.contact,
+    impactTime: r.impactTime,
+    frameCount: r.frameCount,
+    fps: r.fps,
+    match: r.match ? { clip: r.match.clip, clipTime: r.match.clipTime, handoverTime: r.match.handoverTime, distance: r.match.distance } : null,
+    alternatives: r.match ? r.match.alternatives.length : 0,
+    transition: r.transition,
+    recipientHash: hashBytes(r.recipient.poses),
+    pageMs: ms,
+    totalMs: r.timings.totalMs,
+  };
+}
+
+function onResult(key: string, r: ResponseResult, ms: number): void {
+  show(shownFromResult(HUMANOID, r));
+  const list = r.match ? [r.match, ...r.match.alternatives] : [];
+  candidates.setCandidates(list, r.contact ? 'no match' : 'no contact: the clips play through');
+  renderClient.post({ type: 'ghost', ghost: null });
+  summarise(key, r, ms);
+  hook.recomputeCount++;
+  const t = r.timings;
+  statusLine.textContent =
+    `response in ${ms.toFixed(0)} ms (sim 1 ${t.sim1Ms.toFixed(0)}, search ${t.searchMs.toFixed(0)}, ` +
+    `sim 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms)` +
+    (r.match ? `: lands on ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : r.contact ? '' : ': no contact');
+  clearRow();
+  if (rowVisible) queueRow();
+}
+
+let rowVisible = true;
+function clearRow(): void {
+  rowFilled = 0;
+  hook.facingRow.filled = 0;
+  renderClient.post({ type: 'row-clear' });
+}
+
+function queueRow(): void {
+  if (!session) return;
+  session.queueBackground(
+    ROW_FACINGS_DEG.map((f) => ({ tag: String(f), scenario: scenarioOf({ ...controls, facingDeg: f }) })),
+  );
+}
+
+function recompute(debounceMs = 120): void {
+  clearRow();
+  if (!session) {
+    showPreview();
+    return;
+  }
+  statusLine.textContent = 'computing the response in the workers\u2026';
+  session.request(scenarioOf(controls), scenarioKey(controls), debounceMs);
+}
+
+function onControl(name: keyof Controls, responseChanged: boolean): void {
+  playback.speed = controls.speed;
+  playback.loop = controls.loop;
+  updateUrl();
+  if (responseChanged && RESPONSE_KEYS.includes(name)) recompute();
+}
+
+function setLibrary(next: LibraryEntry[]): void {
+  const merged = mergeLibraries([{ clips: next.map((e) => e.clip) }]);
+  entries = next;
+  library = merged;
+  clipByName.clear();
+  for (const c of merged.clips) clipByName.set(c.name, c);
+  hook.library = merged.clips.map((c) => c.name);
+  libraryPanel.setEntries(entries);
+  panel?.setClipNames(hook.library);
+}
+
+libraryPanel.onFiles = (files, jointMap) => {
+  void importBvhFiles(files, jointMap, new Set(clipByName.keys())).then(({ clips, errors }) => {
+    for (const e of errors) showError(e);
+    if (clips.length === 0) return;
+    setLibrary([...entries, ...clips.map((c) => ({ clip: c.clip, origin: c.file }))]);
+    if (session) session.setLibrary(library, scenarioOf(controls), scenarioKey(controls));
+  });
+};
+
+// --- start -----------------------------------------------------------------------------------
+function pickDefault(name: string, fallbacks: RegExp): string {
+  if (clipByName.has(name)) return name;
+  const names = [...clipByName.keys()];
+  return names.find((n) => fallbacks.test(n)) ?? names[0] ?? name;
+}
+
+async function start(): Promise<void> {
+  for (const p of fromUrl.problems) showError(p);
+  updateUrl();
+  await renderClient.start();
+  rig = new CameraRig(renderClient.canvas);
+  const size = renderClient.resize();
+  rig.setAspect(size.width / size.height);
+  new ResizeObserver(() => {
+    const s = renderClient.resize();
+    rig?.setAspect(s.width / s.height);
+  }).observe($('viewport'));
+  statusLine.textContent = 'loading the motion library\u2026';
+  let shipped: MotionLibrary;
+  try {
+    shipped = await fetchLibrary(`./${SHIPPED_LIBRARY_PUBLIC_PATH}`);
+  } catch (err) {
+    showError(err instanceof Error ? err.message : String(err));
+    shipped = { clips: [] };
+  }
+  setLibrary(shipped.clips.map((clip) => ({ clip, origin: 'shipped' })));
+  for (const key of ['attackerClip', 'recipientClip'] as const) {
+    const want = controls[key];
+    const got = pickDefault(want, key === 'attackerClip' ? /kick|punch|strike/i : /walk|idle|stand|run/i);
+    if (got !== want && clipByName.size > 0) {
+      if (want !== DEFAULT_CONTROLS[key]) showError(`Burst.URL: ${key === 'attackerClip' ? 'attacker' : 'recipient'}=${want}: no such clip in the library; using ${got}`);
+      controls[key] = got;
+    }
+  }
+  panel = new ControlPanel(controls, hook.library, {
+    changed: onControl,
+    playPause: () => playback.toggle(),
+    step: (n) => playback.step(n),
+    frameFight: () => shown && rig?.frame(focus, shown.focus.radius),
+    frameRow: () => {
+      const e = rowExtent(focus.x, focus.z);
+      rig?.frame(new THREE.Vector3(e.x, 0.9, e.z), e.radius);
+    },
+    showRow: (v) => {
+      rowVisible = v;
+      renderClient.post({ type: 'row-visible', visible: v });
+      if (v && rowFilled === 0 && shown?.result) queueRow();
+    },
+    exportJson: () => {
+      const text = hook.exportJson();
+      if (text) download(`${fileStem(controls)}.json`, text, 'application/json');
+      else showError('Burst.App: export: no response to export yet');
+    },
+    exportBvh: () => {
+      try {
+        const text = hook.exportBvh();
+        if (text) download(`${fileStem(controls)}.bvh`, text, 'text/plain');
+        else showError('Burst.App: export: no response to export yet');
+      } catch (err) {
+        showError(err instanceof Error ? err.message : String(err));
+      }
+    },
+  });
+  updateUrl();
+  showPreview();
+
+  try {
+    const responder = await startResponder(library, HUMANOID, (t) => {
+      const text = `the ${t.worker} worker stopped (${t.message}); a new one was started`;
+      hook.workerEvents.push(text);
+      setBanner(text);
+      setTimeout(() => banner.textContent === text && setBanner(''), 8000);
+    });
+    if (!responder) {
+      hook.responder = 'missing';
+      setBanner('this build has no responder: the clips play as captured, without physics');
+      statusLine.textContent = 'kinematic preview';
+    } else {
+      hook.responder = 'ready';
+      session = new ResponseSession(responder, {
+        result: onResult,
+        background: (tag, r) => {
+          renderClient.post({ type: 'row-result', facingDeg: Number(tag), frames: framesOf(shownFromResult(HUMANOID, r)) });
+          hook.facingRow.filled = ++rowFilled;
+        },
+        error: (message, kind) => {
+          showError(kind === 'background' ? `Figure 2 row: ${message}` : message);
+          if (kind === 'main') statusLine.textContent = 'the response failed (see the message on the left)';
+        },
+        busy: (b) => { hook.busy = b; },
+      });
+      hook.counts = session.counts;
+      recompute(0);
+    }
+  } catch (err) {
+    hook.responder = 'failed';
+    showError(err instanceof Error ? err.message : String(err));
+  }
+  hook.ready = true;
+}
+
+// --- the clock: each frame the page advances playback, redraws the 2D panels and tells the
+// renderer the time and (if it moved) the camera -------------------------------------------------
+let last = performance.now();
+function tick(now: number): void {
+  const dt = Math.min(0.1, Math.max(0, (now - last) / 1000));
+  last = now;
+  playback.advance(dt);
+  const t = playback.time;
+  renderClient.post({ type: 'frame', time: t, camera: rig ? rig.update() : null });
+  hook.playback.time = t;
+  hook.playback.duration = playback.duration;
+  hook.playback.playing = playback.playing;
+  timeline.draw();
+  plot.draw(t);
+  requestAnimationFrame(tick);
+}
+requestAnimationFrame(tick);
+
+void start();

@@ -1,0 +1,96 @@
+/**
+ * The lil-gui panel: the response controls with their units (any change recomputes), playback,
+ * views and export. Each controller writes into one Controls object; setControl drives a control
+ * exactly as the user would (the test hook uses it).
+ */
+import GUI, { type Controller } from 'lil-gui';
+import { NUMERIC, RESPONSE_KEYS, type Controls } from './controls-state.ts';
+
+export interface GuiActions {
+  /** A response control changed (recompute) or a playback one did (only the URL changes). */
+  changed(name: keyof Controls, responseChanged: boolean): void;
+  playPause(): void;
+  step(frames: number): void;
+  frameFight(): void;
+  frameRow(): void;
+  showRow(show: boolean): void;
+  exportJson(): void;
+  exportBvh(): void;
+}
+
+export class ControlPanel {
+  readonly gui: GUI;
+  private readonly controllers = new Map<keyof Controls, Controller>();
+  private readonly view = { showRow: true };
+
+  constructor(private readonly controls: Controls, clipNames: string[], private readonly actions: GuiActions) {
+    const gui = new GUI({ title: 'Burst', width: 300 });
+    gui.domElement.id = 'gui';
+    this.gui = gui;
+    const response = gui.addFolder('response (recomputes)');
+    this.addNumber(response, 'facingDeg');
+    this.addNumber(response, 'delay');
+    this.addNumber(response, 'friction');
+    this.addClip(response, 'attackerClip', 'strike clip', clipNames);
+    this.addClip(response, 'recipientClip', 'recipient clip', clipNames);
+    this.addNumber(response, 'distance');
+    this.addNumber(response, 'strength');
+
+    const playback = gui.addFolder('playback');
+    playback.add({ play: () => actions.playPause() }, 'play').name('play / pause (space)');
+    playback.add({ back: () => actions.step(-1) }, 'back').name('step back one frame (\u2190)');
+    playback.add({ fwd: () => actions.step(1) }, 'fwd').name('step one frame (\u2192)');
+    this.addNumber(playback, 'speed');
+    this.controllers.set('loop', playback.add(controls, 'loop').name('loop').onChange(() => actions.changed('loop', false)));
+
+    const views = gui.addFolder('views');
+    views.add(this.view, 'showRow').name('Figure 2 row (every 45\u00B0)').onChange((v: boolean) => actions.showRow(v));
+    views.add({ f: () => actions.frameFight() }, 'f').name('frame the fight');
+    views.add({ f: () => actions.frameRow() }, 'f').name('frame the Figure 2 row');
+
+    const exp = gui.addFolder('export current result');
+    exp.add({ f: () => actions.exportBvh() }, 'f').name('download BVH');
+    exp.add({ f: () => actions.exportJson() }, 'f').name('download JSON');
+  }
+
+  private addNumber(folder: GUI, name: keyof typeof NUMERIC): void {
+    const spec = NUMERIC[name];
+    const c = folder
+      .add(this.controls, name, spec.min, spec.max, spec.step)
+      .name(`${spec.label} (${spec.unit})`)
+      .onChange(() => this.actions.changed(name, RESPONSE_KEYS.includes(name)));
+    c.domElement.dataset.control = name;
+    this.controllers.set(name, c);
+  }
+
+  private addClip(folder: GUI, name: 'attackerClip' | 'recipientClip', label: string, names: string[]): void {
+    const c = folder
+      .add(this.controls, name, names)
+      .name(label)
+      .onChange(() => this.actions.changed(name, true));
+    c.domElement.dataset.control = name;
+    this.controllers.set(name, c);
+  }
+
+  /** Replaces the clip choices (after the library changed), keeping each selection if it still exists. */
+  setClipNames(names: string[]): void {
+    for (const [name, label] of [['attackerClip', 'strike clip'], ['recipientClip', 'recipient clip']] as const) {
+      const old = this.controllers.get(name)!;
+      const c = old.options(names).name(label).onChange(() => this.actions.changed(name, true));
+      c.domElement.dataset.control = name;
+      this.controllers.set(name, c);
+    }
+  }
+
+  /** Sets a control through its controller, exactly as a user would; throws on an unknown name. */
+  setControl(name: keyof Controls, value: unknown): void {
+    const c = this.controllers.get(name);
+    if (!c) throw new Error(`Burst.App: setControl: no control named "${String(name)}"`);
+    c.setValue(value);
+  }
+
+  /** Redraws every controller from the Controls object (after it was changed elsewhere). */
+  refresh(): void {
+    for (const c of this.controllers.values()) c.updateDisplay();
+  }
+}

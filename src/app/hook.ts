@@ -1,0 +1,73 @@
+/**
+ * The page's test hook, `window.__burst`: what the browser tests read back (results, counts,
+ * errors) and the few actions they drive (set a control as a user would, seek, pick a candidate).
+ * Read-only figures are refreshed by the page; nothing here changes what the page computes.
+ */
+import type { Controls } from './controls-state.ts';
+
+export interface ResultSummary {
+  /** The scenario key (controls-state.ts scenarioKey) this result answers. */
+  key: string;
+  contact: boolean;
+  impactTime: number;
+  frameCount: number;
+  fps: number;
+  match: { clip: string; clipTime: number; handoverTime: number; distance: number } | null;
+  alternatives: number;
+  transition: { start: number; end: number } | null;
+  /** FNV-1a hash of the recipient's poses (bytes): equal hashes, equal motion. */
+  recipientHash: string;
+  /** Request-to-result wall time on the page, milliseconds, and the responder's own total. */
+  pageMs: number;
+  totalMs: number;
+}
+
+export interface BurstHook {
+  /** True once the library is loaded and the first picture (preview or response) is up. */
+  ready: boolean;
+  /** 'missing': this build has no responder; 'starting'; 'ready'; 'failed' (see errors). */
+  responder: 'missing' | 'starting' | 'ready' | 'failed';
+  /** Results shown so far (each one a completed recompute). */
+  recomputeCount: number;
+  /** A response is pending or computing. */
+  busy: boolean;
+  counts: { requested: number; shown: number; stale: number; failed: number; background: number };
+  lastResult: ResultSummary | null;
+  controls: Controls;
+  /** Clip names in the library, shipped and dropped. */
+  library: string[];
+  /** Every error the page has shown, in order. */
+  errors: string[];
+  /** Worker deaths and restarts the page reported. */
+  workerEvents: string[];
+  facingRow: { filled: number; size: number };
+  /** The renderer's figures: frames drawn, pixel ratio, mean draw time (ms), and where it draws. */
+  render: { frames: number; pixelRatio: number; frameMs: number; mode: 'worker' | 'page' } | null;
+  playback: { time: number; duration: number; playing: boolean };
+  /** The page's URL query for the current controls. */
+  query: string;
+  setControl(name: keyof Controls, value: unknown): void;
+  seek(time: number): void;
+  play(): void;
+  pause(): void;
+  pickCandidate(index: number): void;
+  exportJson(): string | null;
+  exportBvh(): string | null;
+}
+
+declare global {
+  interface Window {
+    __burst?: BurstHook;
+  }
+}
+
+/** FNV-1a over the bytes of a typed array, as 8 hex digits. */
+export function hashBytes(a: ArrayBufferView): string {
+  const b = new Uint8Array(a.buffer, a.byteOffset, a.byteLength);
+  let h = 0x811c9dc5;
+  for (let i = 0; i < b.length; i++) {
+    h ^= b[i]!;
+    h = Math.imul(h, 0x01000193);
+  }
+  return (h >>> 0).toString(16).padStart(8, '0');
+}
