@@ -262,7 +262,9 @@ void character_read_bodies(Character *c, double *out) {
 	}
 }
 
-static void add_body_force(Character *c, int b, const btVector3 &f, const btVector3 &t) {
+void character_add_wrench(Character *c, int b, const btVector3 &f, const btVector3 &t) {
+	c->sumForce += f;
+	c->sumTorque += c->pos[b].cross(f) + t;
 	if (b == 0) {
 		c->mb->addBaseForce(f);
 		c->mb->addBaseTorque(t);
@@ -305,7 +307,7 @@ void character_add_forces(Character *c, bool firstSubstep, int substepIndex) {
 			f += c->impForce[b];
 			t += c->impTorque[b];
 		}
-		add_body_force(c, b, f, t);
+		character_add_wrench(c, b, f, t);
 	}
 	btMultiBody *mb = c->mb;
 	const int joints = c->bodyCount - 1;

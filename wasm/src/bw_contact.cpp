@@ -33,14 +33,7 @@ static void record(World *w, int substep, int kind, int charA, int bodyA, int ch
 }
 
 static void add_force_at(Character *c, int b, const btVector3 &point, const btVector3 &f) {
-	btVector3 t = (point - c->pos[b]).cross(f);
-	if (b == 0) {
-		c->mb->addBaseForce(f);
-		c->mb->addBaseTorque(t);
-	} else {
-		c->mb->addLinkForce(b - 1, f);
-		c->mb->addLinkTorque(b - 1, t);
-	}
+	character_add_wrench(c, b, f, (point - c->pos[b]).cross(f));
 }
 
 void character_ground_contacts(Character *c, int substepIndex) {
@@ -107,9 +100,7 @@ void character_ground_contacts(Character *c, int substepIndex) {
 			double cap = mu * normalTotal * P[BW_W_FOOT_SPIN_RADIUS];
 			if (tau > cap) tau = cap;
 			if (tau < -cap) tau = -cap;
-			btVector3 t(0, tau, 0);
-			if (b == 0) c->mb->addBaseTorque(t);
-			else c->mb->addLinkTorque(b - 1, t);
+			character_add_wrench(c, b, btVector3(0, 0, 0), btVector3(0, tau, 0));
 		}
 		record(w, substepIndex, 0, c->handle, b, 0, -1, centre / normalTotal, btVector3(0, 1, 0),
 		       normalTotal * dt, total * dt);

@@ -88,15 +88,22 @@ static bool check_character(World *w, Character *c, int substep) {
 int world_step(World *w, int substeps) {
 	w->contacts.clear();
 	const double dt = w->params[BW_W_DT];
+	// The kinematics arrays are valid at the top of every substep (set_state, restore, build and
+	// the end of each substep keep them so).
+	btVector3 P0[kMaxCharacters], H0[kMaxCharacters];
 	for (int s = 0; s < substeps; s++) {
 		for (int i = 0; i < w->charCount; i++) {
 			Character *c = w->chars[i];
 			if (c->rootFixed) {
 				c->mb->setBaseVel(btVector3(0, 0, 0));
 				c->mb->setBaseOmega(btVector3(0, 0, 0));
+				character_kinematics(c);
+			} else {
+				character_momentum(c, P0[i], H0[i]);
 			}
-			character_kinematics(c);
 			c->mb->clearForcesAndTorques();
+			c->sumForce.setZero();
+			c->sumTorque.setZero();
 		}
 		for (int i = 0; i < w->charCount; i++) character_add_forces(w->chars[i], s == 0, s);
 		for (int i = 0; i < w->charCount; i++)
@@ -107,6 +114,8 @@ int world_step(World *w, int substeps) {
 			                                                            false, false, false);
 			character_finish_torques(c);
 			c->mb->stepPositionsMultiDof(dt);
+			character_kinematics(c);
+			if (!c->rootFixed) character_project_momentum(c, P0[i] + c->sumForce * dt, H0[i] + c->sumTorque * dt);
 		}
 		w->time += dt;
 		w->substep += 1;
@@ -125,7 +134,6 @@ int world_step(World *w, int substeps) {
 			c->impForce[b].setZero();
 			c->impTorque[b].setZero();
 		}
-		character_kinematics(c);
 	}
 	return substeps;
 }

@@ -94,6 +94,10 @@ struct Character {
 	// External loads for the next step call: force and torque about the COM, world frame.
 	btVector3 extForce[kMaxBodies], extTorque[kMaxBodies];
 	btVector3 impForce[kMaxBodies], impTorque[kMaxBodies];  // impulse / dt, first substep only
+
+	// Momentum balance of the current substep (bw_momentum.cpp): the external force and the
+	// external torque about the world origin, summed over everything applied.
+	btVector3 sumForce, sumTorque;
 };
 
 struct World {
@@ -122,6 +126,13 @@ void character_apply_point_load(Character *c, int body, const btVector3 &point, 
 // Adds gravity, external loads and PD torques; then ground contacts (bw_contact.cpp).
 void character_add_forces(Character *c, bool firstSubstep, int substepIndex);
 void character_ground_contacts(Character *c, int substepIndex);
+// Every external force goes through here: f at the COM of body b plus a torque t, world frame.
+void character_add_wrench(Character *c, int b, const btVector3 &f, const btVector3 &t);
+// Linear momentum and angular momentum about the world origin, from the kinematics arrays.
+void character_momentum(const Character *c, btVector3 &linear, btVector3 &angular);
+// Adds one rigid twist to the whole character so that its momentum becomes (linear, angular);
+// updates the kinematics arrays to match.
+void character_project_momentum(Character *c, const btVector3 &linear, const btVector3 &angular);
 // After the multibody's velocities were advanced: the torques the servo actually applied.
 void character_finish_torques(Character *c);
 void characters_collide(Character *a, Character *b, int substepIndex);
