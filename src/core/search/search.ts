@@ -78,6 +78,13 @@ interface Prepared {
   defaultBodyWeights: boolean;
 }
 
+/**
+ * Absolute slack (weighted metres) taken off every lower bound: acos near 1 turns float64
+ * rounding into ~4e-8 rad per term, so computed D's can breach the triangle inequality by ~1e-6
+ * at most. Far below any meaningful difference between matches.
+ */
+const BOUND_SLACK = 1e-5;
+
 /** Seeding: every SEED_STRIDE-th cluster is bounded, and the SEED_COUNT lowest pairs evaluated. */
 const SEED_STRIDE = 8;
 const SEED_COUNT = 16;
@@ -278,8 +285,8 @@ export class MotionSearcher {
     const seeds = this.seeds;
     seeds.reset(SEED_COUNT);
     for (let u = 0; u < K; u += SEED_STRIDE) {
-      const r0 = RW[u]! * rscale + 1e-12;
-      const r1 = RW[K + u]! * rscale + 1e-12;
+      const r0 = RW[u]! * rscale + BOUND_SLACK;
+      const r1 = RW[K + u]! * rscale + BOUND_SLACK;
       for (let qi = 0; qi < nq; qi++) {
         const s = qSup[qi]!;
         const lb = pivotBound(QP, qi * np, PU, (s * K + u) * np, np, order, rmax, rmin, Infinity) - (s === 0 ? r0 : r1);
@@ -329,8 +336,8 @@ export class MotionSearcher {
     const mark = this.mark;
     let expanded = 0;
     for (let u = 0; u < K; u++) {
-      const r0 = RW[u]! * rscale + 1e-12;
-      const r1 = RW[K + u]! * rscale + 1e-12;
+      const r0 = RW[u]! * rscale + BOUND_SLACK;
+      const r1 = RW[K + u]! * rscale + BOUND_SLACK;
       let cut = this.cutoff();
       if (blockBound(IV, nb, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut) continue;
       const rep = db.clusterStart[u]!;

@@ -7,7 +7,8 @@
  * Comparing two windows localised this way is the same as aligning the second onto the first by
  * the yaw and the (x, z) translation of their first frames' roots.
  *
- * A localised window is L * BODY_FRAME_STRIDE float64s, frame-major (the body-transform layout).
+ * A localised window is L * BODY_FRAME_STRIDE float64s, frame-major (the body-transform layout),
+ * its quaternions renormalised.
  * Nothing here allocates.
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE } from '../character/layout.ts';
@@ -70,10 +71,17 @@ export function localizeWindow(
     const qy = frames[src + k + 4]!;
     const qz = frames[src + k + 5]!;
     const qw = frames[src + k + 6]!;
-    out[oo + k + 3] = ch * qx - sh * qz;
-    out[oo + k + 4] = ch * qy - sh * qw;
-    out[oo + k + 5] = ch * qz + sh * qx;
-    out[oo + k + 6] = ch * qw + sh * qy;
+    const x = ch * qx - sh * qz;
+    const y = ch * qy - sh * qw;
+    const z = ch * qz + sh * qx;
+    const w = ch * qw + sh * qy;
+    // Renormalised in float64: float32 storage leaves |q| off 1 by ~1e-7, which acos near 1 would
+    // turn into ~1e-3 rad of false angle and small breaches of the triangle inequality.
+    const n = 1 / Math.sqrt(x * x + y * y + z * z + w * w);
+    out[oo + k + 3] = x * n;
+    out[oo + k + 4] = y * n;
+    out[oo + k + 5] = z * n;
+    out[oo + k + 6] = w * n;
   }
 }
 

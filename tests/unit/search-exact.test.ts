@@ -1,0 +1,87 @@
+/**
+ * The fast search against the slow obvious one: the brute force evaluates D in full for every
+ * window of the library (every frame with a whole window left) and every hand-over start. The fast
+ * search must return the same best match, on the shipped library and on random queries.
+ */
+import { describe, expect, it } from 'vitest';
+import { HUMANOID } from '../../src/core/character/humanoid.ts';
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE } from '../../src/core/character/layout.ts';
+import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
+import { buildSearchDatabase } from '../../src/core/search/database.ts';
+import type { SearchDatabase } from '../../src/core/search/database.ts';
+import { paperSizeLibrary, seededRandom } from '../../src/core/search/paper-library.ts';
+import type { SearchOptions, SearchQuery } from '../../src/core/search/query.ts';
+import { MotionSearcher } from '../../src/core/search/search.ts';
+import type { SearchResult } from '../../src/core/search/search.ts';
+import { moveFrames, syntheticClip, syntheticLibrary } from './search.fixture.ts';
+
+function expectSameBest(fast: SearchResult, slow: SearchResult, skipsWork = false): void {
+  expect(fast.best.clipName).toBe(slow.best.clipName);
+  expect(fast.best.clipTime).toBe(slow.best.clipTime);
+  expect(fast.best.handoverTime).toBe(slow.best.handoverTime);
+  expect(fast.best.distance).toBeCloseTo(slow.best.distance, 9);
+  // The brute force really evaluated every (window, hand-over start) pair.
+  expect(slow.stats.evaluations).toBe(slow.stats.pairs);
+  // And, on real motion, the fast one really skipped most of them.
+  if (skipsWork) expect(fast.stats.evaluations).toBeLessThan(slow.stats.evaluations / 4);
+}
+
+/** A trajectory cut from the database at a random place, turned, moved and made noisy. */
+function noisyCut(db: SearchDatabase, r: () => number, frames: number, noise: number): Float32Array {
+  for (;;) {
+    const c = Math.floor(r() * db.clipNames.length);
+    const len = db.clipStart[c + 1]! - db.clipStart[c]!;
+    if (len < frames) continue;
+    const f = db.clipStart[c]! + Math.floor(r() * (len - frames + 1));
+    const out = db.frames.slice(f * BODY_FRAME_STRIDE, (f + frames) * BODY_FRAME_STRIDE);
+    moveFrames(out, (r() - 0.5) * 6, (r() - 0.5) * 8, (r() - 0.5) * 8);
+    for (let k = 0; k < out.length; k += BODY_STRIDE) for (let j = 0; j < 3; j++) out[k + j]! += (r() - 0.5) * 2 * noise;
+    return out;
+  }
+}
+
+describe('fast search = brute force, synthetic library', () => {
+  const lib = syntheticLibrary(8, 11, 3);
+  for (const tol of [0, 1, 4]) {
+    it(`random queries, unique tolerance ${tol}`, () => {
+      const db = buildSearchDatabase(lib, HUMANOID, { uniqueTolerance: tol, pivotCount: 6 });
+      const s = new MotionSearcher(db);
+      const r = seededRandom(100 + tol);
+      const cases: { q: SearchQuery; o: Partial<SearchOptions> }[] = [];
+      for (let k = 0; k < 3; k++) {
+        cases.push({ q: { bodies: syntheticClip('q', { seconds: 1.4, fps: 30, seed: 500 + k + 10 * tol }).bodies, rate: 30 }, o: {} });
+        cases.push({ q: { bodies: noisyCut(db, r, 40, 0.03), rate: 30, contactEndTime: r() * 0.4 }, o: { alternatives: k } });
+      }
+      // Changed weights: per-body, support and window weights.
+      const position = Array.from({ length: BODY_COUNT }, () => r() * 3);
+      const orientation = Array.from({ length: BODY_COUNT }, () => r());
+      const window = Array.from({ length: db.windowFrames }, (_, i) => (i === 3 ? 0 : 0.2 + r()));
+      cases.push({ q: { bodies: noisyCut(db, r, 40, 0.05), rate: 30 }, o: { weights: { position, orientation, supportPosition: 6 } } });
+      cases.push({ q: { bodies: noisyCut(db, r, 40, 0.05), rate: 30 }, o: { weights: { window } } });
+      cases.push({ q: { bodies: noisyCut(db, r, 40, 0.0), rate: 30 }, o: { alternatives: 0 } });
+      for (const { q, o } of cases) expectSameBest(s.search(q, o), s.bruteForce(q, o));
+    });
+  }
+});
+
+describe('fast search = brute force, shipped library', async () => {
+  const shipped = await loadShippedLibrary();
+  const db = buildSearchDatabase(shipped, HUMANOID);
+  const s = new MotionSearcher(db);
+
+  it('windows cut from the shipped clips, moved and noisy', () => {
+    const r = seededRandom(7);
+    for (let k = 0; k < 5; k++) {
+      const q: SearchQuery = { bodies: noisyCut(db, r, 40, 0.01 + 0.03 * r()), rate: 30, contactEndTime: 0.15 * k };
+      expectSameBest(s.search(q), s.bruteForce(q), true);
+    }
+  });
+
+  it('new performances made from the shipped clips (not in the library)', () => {
+    const fresh = paperSizeLibrary(shipped, { count: 4, minSeconds: 1.4, maxSeconds: 2, seed: 4242 });
+    for (const clip of fresh.clips) {
+      const q: SearchQuery = { bodies: clip.bodies, rate: clip.fps };
+      expectSameBest(s.search(q), s.bruteForce(q));
+    }
+  });
+});
