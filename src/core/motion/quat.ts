@@ -118,8 +118,76 @@ export function quatToRotationVector(q: Num, qo: number, out: Num, oo: number): 
   out[oo + 2] = z * k;
 }
 
-/** The rotation angle (radians, 0..pi) between unit quaternions a and b. */
+/**
+ * The rotation angle (radians, 0..pi) between unit quaternions a and b, accurate for tiny angles too
+ * (from the relative rotation's vector part, not the acos of a dot product).
+ */
 export function quatAngleBetween(a: Num, ao: number, b: Num, bo: number): number {
-  const d = Math.abs(a[ao]! * b[bo]! + a[ao + 1]! * b[bo + 1]! + a[ao + 2]! * b[bo + 2]! + a[ao + 3]! * b[bo + 3]!);
-  return 2 * Math.acos(Math.min(1, d));
+  const ax = a[ao]!, ay = a[ao + 1]!, az = a[ao + 2]!, aw = a[ao + 3]!;
+  const bx = b[bo]!, by = b[bo + 1]!, bz = b[bo + 2]!, bw = b[bo + 3]!;
+  // conj(a) * b
+  const x = aw * bx - ax * bw - ay * bz + az * by;
+  const y = aw * by + ax * bz - ay * bw - az * bx;
+  const z = aw * bz - ax * by + ay * bx - az * bw;
+  const w = aw * bw + ax * bx + ay * by + az * bz;
+  return 2 * Math.atan2(Math.hypot(x, y, z), Math.abs(w));
+}
+
+/**
+ * out = the shortest-arc rotation taking unit vector a (at ao) to unit vector b (at bo). For
+ * opposite vectors it turns by pi about an axis perpendicular to a.
+ */
+export function quatFromUnitVectors(a: Num, ao: number, b: Num, bo: number, out: Num, oo: number): void {
+  const ax = a[ao]!, ay = a[ao + 1]!, az = a[ao + 2]!;
+  const bx = b[bo]!, by = b[bo + 1]!, bz = b[bo + 2]!;
+  const d = ax * bx + ay * by + az * bz;
+  if (d < -1 + 1e-12) {
+    // Any perpendicular axis: cross with the world axis least aligned with a.
+    let px: number, py: number, pz: number;
+    if (Math.abs(ax) < 0.9) { px = 0; py = -az; pz = ay; } else { px = az; py = 0; pz = -ax; }
+    const n = Math.hypot(px, py, pz);
+    out[oo] = px / n; out[oo + 1] = py / n; out[oo + 2] = pz / n; out[oo + 3] = 0;
+    return;
+  }
+  out[oo] = ay * bz - az * by;
+  out[oo + 1] = az * bx - ax * bz;
+  out[oo + 2] = ax * by - ay * bx;
+  out[oo + 3] = 1 + d;
+  quatNormalize(out, oo);
+}
+
+/**
+ * out = the quaternion of the rotation matrix whose columns are the unit vectors x, y, z (each 3
+ * floats at xo, yo, zo): the rotation taking the world axes to them. The columns must be orthonormal
+ * and right-handed.
+ */
+export function quatFromBasis(x: Num, xo: number, y: Num, yo: number, z: Num, zo: number, out: Num, oo: number): void {
+  const m00 = x[xo]!, m10 = x[xo + 1]!, m20 = x[xo + 2]!;
+  const m01 = y[yo]!, m11 = y[yo + 1]!, m21 = y[yo + 2]!;
+  const m02 = z[zo]!, m12 = z[zo + 1]!, m22 = z[zo + 2]!;
+  const tr = m00 + m11 + m22;
+  let qx: number, qy: number, qz: number, qw: number;
+  if (tr > 0) {
+    const s = 0.5 / Math.sqrt(tr + 1);
+    qw = 0.25 / s; qx = (m21 - m12) * s; qy = (m02 - m20) * s; qz = (m10 - m01) * s;
+  } else if (m00 > m11 && m00 > m22) {
+    const s = 2 * Math.sqrt(1 + m00 - m11 - m22);
+    qw = (m21 - m12) / s; qx = 0.25 * s; qy = (m01 + m10) / s; qz = (m02 + m20) / s;
+  } else if (m11 > m22) {
+    const s = 2 * Math.sqrt(1 + m11 - m00 - m22);
+    qw = (m02 - m20) / s; qx = (m01 + m10) / s; qy = 0.25 * s; qz = (m12 + m21) / s;
+  } else {
+    const s = 2 * Math.sqrt(1 + m22 - m00 - m11);
+    qw = (m10 - m01) / s; qx = (m02 + m20) / s; qy = (m12 + m21) / s; qz = 0.25 * s;
+  }
+  out[oo] = qx; out[oo + 1] = qy; out[oo + 2] = qz; out[oo + 3] = qw;
+  quatNormalize(out, oo);
+}
+
+/** out = conj(q): the inverse rotation of a unit quaternion. */
+export function quatConjugate(q: Num, qo: number, out: Num, oo: number): void {
+  out[oo] = -q[qo]!;
+  out[oo + 1] = -q[qo + 1]!;
+  out[oo + 2] = -q[qo + 2]!;
+  out[oo + 3] = q[qo + 3]!;
 }
