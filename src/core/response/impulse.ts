@@ -65,6 +65,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
       strength: NaN,
       attackerStart: NaN,
       recipientStart: s.recipientTime,
+      recipientHold: false,
       attackerRootAtImpact: [NaN, NaN, NaN],
       recipientRootAtImpact: [s.pose[0]!, s.pose[1]!, s.pose[2]!],
     },

@@ -2,6 +2,7 @@
  * The in-process services: the physics module and the search in the calling thread (Node tests,
  * the CLI, or inside the page's workers themselves).
  */
+import { HUMANOID } from '../character/humanoid.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { MotionLibrary } from '../motion/clip.ts';
 import { loadPhysics, type Physics, type PhysicsSource } from '../physics/index.ts';
@@ -11,6 +12,7 @@ import type { SearchOptions, SearchQuery } from '../search/query.ts';
 import { MotionSearcher, type SearchResult } from '../search/search.ts';
 import { runPass, SIM_DT, type PassRecord, type PassSpec } from './passes.ts';
 import type { PhysicsService, SearchService } from './pipeline.ts';
+import { Responder, type ResponderConfig, type ResponderServices } from './responder.ts';
 
 /** Runs passes on one world of one physics module. free() MUST be called. */
 export class LocalPhysics implements PhysicsService {
@@ -71,4 +73,31 @@ export class LocalSearch implements SearchService {
       return Promise.reject(e);
     }
   }
+}
+
+/**
+ * A responder whose physics and search run in the calling thread (Node: tests, the CLI, tools).
+ * free() MUST be called.
+ */
+export function createLocalResponder(config: ResponderConfig & { physicsSource?: PhysicsSource; database?: Partial<DatabaseOptions> }): Responder {
+  const character = config.character ?? HUMANOID;
+  const services = (async (): Promise<ResponderServices> => {
+    const physics = await LocalPhysics.load(character, config.physicsSource);
+    const db = config.database ?? {};
+    let search = new LocalSearch(config.library, character, db);
+    const service = {
+      query: (q: SearchQuery, o?: Partial<SearchOptions>) => search.query(q, o),
+      setLibrary: async (lib: MotionLibrary) => {
+        search = new LocalSearch(lib, character, db);
+      },
+    };
+    return {
+      physics,
+      search: service,
+      searchWindowFrames: search.database.windowFrames,
+      searchRate: search.database.rate,
+      free: () => physics.free(),
+    };
+  })();
+  return new Responder({ ...config, character }, services);
 }

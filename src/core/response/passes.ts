@@ -43,6 +43,8 @@ export interface PassCharacter {
   rootServo?: RootServo;
   /** After this many control ticks the character leaves the world (the attacker, once its part is done). */
   activeTicks?: number;
+  /** A factor on each joint's gains (JOINT_COUNT floats); default all 1. */
+  gainScales?: Float32Array;
 }
 
 export interface PassSpec {
@@ -169,6 +171,8 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
   // A rough whole-body moment for the root servo: m * (0.25 m)^2.
   inertia = mass * 0.0625;
   try {
+    if (spec.recipient.gainScales) rc.setGainScales(spec.recipient.gainScales);
+    if (ac && spec.attacker?.gainScales) ac.setGainScales(spec.attacker.gainScales);
     rc.setState(spec.recipient.pose, spec.recipient.vel);
     if (ac && spec.attacker) ac.setState(spec.attacker.pose, spec.attacker.vel);
     if (spec.impulse) rc.applyImpulse(spec.impulse.body, spec.impulse.point, spec.impulse.impulse);

@@ -4,7 +4,7 @@
  * return to its clip. The physics and the search are services, so the same pipeline runs with
  * workers in the page and in-process in Node.
  */
-import { BODY_FRAME_STRIDE, BODY_STRIDE, POSE_ROOT_ROT, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
+import { BODY_FRAME_STRIDE, BODY_STRIDE, JOINT_COUNT, POSE_ROOT_ROT, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Clip, MotionLibrary } from '../motion/clip.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
@@ -33,6 +33,11 @@ export interface ResponseOptions {
   kv: number;
   /** Simulation 1's weak hold of the impact pose, as a factor on kp and kv. */
   holdScale: number;
+  /**
+   * A factor on the hip, knee and ankle gains: the legs carry the body's weight, but the
+   * inertia-scaled servo scales their torque by the small inertia of what lies below them.
+   */
+  legGainScale: number;
   /** The attacker's tracking gains and its root servo (natural frequency rad/s, damping ratio). */
   attackerKp: number;
   attackerKv: number;
@@ -55,6 +60,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   kp: 600,
   kv: 50,
   holdScale: 0.15,
+  legGainScale: 1,
   attackerKp: 1500,
   attackerKv: 80,
   attackerRootOmega: 25,
@@ -107,6 +113,7 @@ export function resolveScenario(lib: MotionLibrary, s: Scenario): Required<Omit<
     strength: s.strength ?? 1,
     attackerStart: s.attackerStart ?? 0,
     recipientStart: s.recipientStart ?? 0,
+    recipientHold: s.recipientHold ?? false,
   };
   resolveClip(lib, r.attackerClip, 'attackerClip');
   resolveClip(lib, r.recipientClip, 'recipientClip');
@@ -126,8 +133,19 @@ function toCandidate(m: SearchMatch): MatchCandidate {
   return { clip: m.clipName, clipTime: m.clipTime, handoverTime: m.handoverTime, alignment: m.alignment, distance: m.distance, breakdown: m.breakdown };
 }
 
-function passCharacter(pose: Float32Array, vel: Float32Array, kp: number, kv: number, targets: Float32Array, passiveTicks: number): PassCharacter {
-  return { pose, vel, kp, kv, targets, passiveTicks };
+/** Joints of the legs: hips, knees, ankles (layout.ts JOINT_NAMES). */
+export const LEG_JOINTS: readonly number[] = [9, 10, 11, 12, 13, 14];
+
+function legScales(scale: number): Float32Array {
+  const g = new Float32Array(JOINT_COUNT).fill(1);
+  for (const j of LEG_JOINTS) g[j] = scale;
+  return g;
+}
+
+function passCharacter(
+  pose: Float32Array, vel: Float32Array, kp: number, kv: number, targets: Float32Array, passiveTicks: number, gainScales: Float32Array,
+): PassCharacter {
+  return { pose, vel, kp, kv, targets, passiveTicks, gainScales };
 }
 
 function stateOf(tr: Track, t: number): { pose: Float32Array; vel: Float32Array } {
@@ -158,6 +176,8 @@ export type Burst = Awaited<ReturnType<typeof runBurst>>;
 
 export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: BurstStart) {
   const fps = RECORD_RATE;
+  const legs = legScales(o.legGainScale);
+  const attackerLegs = legScales(1);
 
   // Simulation 1: long enough for the latest hand-over plus a whole search window.
   const latest = o.search.latest ?? 1.0;
@@ -169,7 +189,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const attackerSpec = (): PassCharacter | null =>
     a && attackerPoses
       ? {
-          ...passCharacter(a.state.pose, a.state.vel, o.attackerKp, o.attackerKv, jointTargetsOf(attackerPoses, ticks1), 0),
+          ...passCharacter(a.state.pose, a.state.vel, o.attackerKp, o.attackerKv, jointTargetsOf(attackerPoses, ticks1), 0, attackerLegs),
           rootServo: { poses: attackerPoses, omega: o.attackerRootOmega, zeta: o.attackerRootZeta },
           activeTicks: Math.round(o.attackerSimTime * CONTROL_RATE),
         }
@@ -180,11 +200,12 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const rec1 = await ctx.physics.run({
     frames: frames1,
     friction: o.sim1Friction,
-    recipient: passCharacter(rState.pose, rState.vel, o.kp * o.holdScale, o.kv * o.holdScale, hold, 0),
+    recipient: passCharacter(rState.pose, rState.vel, o.kp * o.holdScale, o.kv * o.holdScale, hold, 0, legs),
     attacker: attackerSpec(),
     impulse: args.impulse,
   });
   const tB = now();
+  if (rec1.diverged && (globalThis as { process?: { env?: Record<string, string> } }).process?.env?.BURST_DEBUG) console.error("sim1:", rec1.diverged);
 
   // Search: simulation 1 from the impact, the hand-over pushed past the end of contact.
   const found = await ctx.search.query({ bodies: rec1.recipientBodies, rate: fps, contactEndTime: rec1.contactEnd }, o.search);
@@ -204,7 +225,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const rec2 = await ctx.physics.run({
     frames: K + 1,
     friction: args.friction,
-    recipient: passCharacter(rState.pose, rState.vel, o.kp, o.kv, desired, Math.round(args.delay * CONTROL_RATE)),
+    recipient: passCharacter(rState.pose, rState.vel, o.kp, o.kv, desired, Math.round(args.delay * CONTROL_RATE), legs),
     attacker: attackerSpec(),
     impulse: args.impulse,
   });
@@ -244,6 +265,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     strength: s.strength,
     attackerStart: s.attackerStart,
     recipientStart: s.recipientStart,
+    recipientHold: s.recipientHold,
   });
   const { scene, contact } = placed;
   const fps = RECORD_RATE;

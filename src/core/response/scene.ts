@@ -33,7 +33,7 @@ export interface Track {
 
 /** Scene duration the track covers before its clip ends, seconds. */
 export function trackDuration(tr: Track): number {
-  return Math.max(0, clipDuration(tr.clip) - tr.start) / tr.speed;
+  return tr.speed === 0 ? Infinity : Math.max(0, clipDuration(tr.clip) - tr.start) / tr.speed;
 }
 
 /** The track's pose at scene time t (POSE_STRIDE floats at out[oo]). */
@@ -130,7 +130,7 @@ export function placeScene(
   def: CharacterDefinition,
   attackerClip: Clip,
   recipientClip: Clip,
-  opts: { facing: number; distance?: number; strength: number; attackerStart: number; recipientStart: number },
+  opts: { facing: number; distance?: number; strength: number; attackerStart: number; recipientStart: number; recipientHold?: boolean },
 ): PlacedScene {
   samplePose(attackerClip, opts.attackerStart, _pose);
   const a0: Placement = placementFor(_pose[0]!, _pose[2]!, headingOf(_pose, POSE_ROOT_ROT), 0, 0, 0);
@@ -154,10 +154,10 @@ export function placeScene(
   const towardAttacker = Math.atan2(-dx, -dz);
   const recipientHeading = towardAttacker - opts.facing;
   const recipientAt = (dist: number): Track => {
-    const rt = opts.recipientStart + strikeTime;
-    samplePose(recipientClip, rt, _pose);
+    const speed = opts.recipientHold ? 0 : 1;
+    samplePose(recipientClip, opts.recipientStart + speed * strikeTime, _pose);
     const pl = placementFor(_pose[0]!, _pose[2]!, headingOf(_pose, POSE_ROOT_ROT), ax + dx * dist, az + dz * dist, recipientHeading);
-    return { clip: recipientClip, start: opts.recipientStart, speed: 1, placement: pl };
+    return { clip: recipientClip, start: opts.recipientStart, speed, placement: pl };
   };
 
   let distance = opts.distance;
@@ -228,7 +228,7 @@ export function placeSceneApart(
   def: CharacterDefinition,
   attackerClip: Clip,
   recipientClip: Clip,
-  opts: { facing: number; distance?: number; strength: number; attackerStart: number; recipientStart: number },
+  opts: { facing: number; distance?: number; strength: number; attackerStart: number; recipientStart: number; recipientHold?: boolean },
 ): { scene: PlacedScene; contact: KinematicContact | null; attackerStart: number; recipientStart: number } {
   let { attackerStart, recipientStart } = opts;
   const dt = 1 / CONTACT_CHECK_RATE;
@@ -237,6 +237,6 @@ export function placeSceneApart(
     const contact = firstContact(def, scene);
     if (contact === null || contact.time > 0 || scene.strikeTime <= dt) return { scene, contact, attackerStart, recipientStart };
     attackerStart += dt * opts.strength;
-    recipientStart += dt;
+    if (!opts.recipientHold) recipientStart += dt;
   }
 }

@@ -25,6 +25,8 @@ export interface Scenario {
   attackerStart?: number;
   /** Time in the recipient clip where the scene starts, seconds. Default 0. */
   recipientStart?: number;
+  /** true: the recipient holds its pose at recipientStart (a standing stretch) instead of playing on. Default false. */
+  recipientHold?: boolean;
 }
 
 /** A game's own hit: the recipient's current state and an impulse on one of its bodies, with no attacker. */

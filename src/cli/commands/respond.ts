@@ -1,0 +1,88 @@
+import { writeFileSync } from 'node:fs';
+import { HUMANOID } from '../../core/character/humanoid.ts';
+import type { MotionLibrary } from '../../core/motion/clip.ts';
+import { loadShippedLibrary, readLibraryDir } from '../../core/motion/node-library.ts';
+import { createLocalResponder } from '../../core/response/local.ts';
+import { summarizeResult } from '../../core/response/summary.ts';
+import { writeResultBvh } from '../../core/response/export.ts';
+import type { Command } from '../command.ts';
+import { CliError, numberFlag, parseArgs } from '../command.ts';
+
+const usage = `usage: burst respond --attacker CLIP --recipient CLIP [--facing DEG] [--delay S]
+                     [--friction MU] [--distance M] [--strength X] [--library DIR]
+                     [--json] [--out FILE.json|FILE.bvh]
+
+Computes the dynamic response to a strike: the attacker plays CLIP, the recipient plays its
+clip facing the attacker at DEG degrees (0 faces it, 180 back turned, 90 its left side); at the
+first contact both are simulated, the search finds the clip to return to, the active response
+starts after the reaction delay (seconds, 0 to 0.5; default 0.15), on ground friction MU
+(default 0.5), and the final blend lands on the found clip.
+
+  --distance M   root-to-root distance at the strike (default: where it lands on the trunk)
+  --strength X   the attacker's playback speed (default 1; faster hits harder)
+  --library DIR  a library folder (default: the shipped library)
+  --json         print the result summary as JSON (scenario, match, transition, timings, quality)
+  --out FILE     also write the result: .json (summary with both characters' frames) or .bvh (both characters)`;
+
+const command: Command = {
+  name: 'respond',
+  summary: 'compute the dynamic response to a strike',
+  usage,
+  async run(args) {
+    const { flags, positional } = parseArgs(args, {
+      attacker: 'string', recipient: 'string', facing: 'string', delay: 'string', friction: 'string',
+      distance: 'string', strength: 'string', library: 'string', json: 'boolean', out: 'string',
+    });
+    if (positional.length) throw new CliError(`unexpected argument "${positional[0]}"`);
+    if (typeof flags.attacker !== 'string') throw new CliError('--attacker CLIP is required');
+    if (typeof flags.recipient !== 'string') throw new CliError('--recipient CLIP is required');
+    const out = typeof flags.out === 'string' ? flags.out : undefined;
+    if (out !== undefined && !/\.(json|bvh)$/i.test(out)) throw new CliError(`--out: expected a .json or .bvh file, got "${out}"`);
+    const library: MotionLibrary = typeof flags.library === 'string' ? readLibraryDir(flags.library) : await loadShippedLibrary();
+    const responder = createLocalResponder({ library, character: HUMANOID });
+    try {
+      const result = await responder.respond({
+        attackerClip: flags.attacker,
+        recipientClip: flags.recipient,
+        facingDeg: numberFlag(flags, 'facing', 0),
+        delay: numberFlag(flags, 'delay', 0.15),
+        friction: numberFlag(flags, 'friction', 0.5),
+        distance: flags.distance === undefined ? undefined : numberFlag(flags, 'distance', 0),
+        strength: numberFlag(flags, 'strength', 1),
+      });
+      const summary = summarizeResult(result);
+      if (out?.toLowerCase().endsWith('.json')) {
+        writeFileSync(out, JSON.stringify({ ...summary, frames: framesOf(result) }, null, 1));
+      } else if (out) {
+        writeFileSync(out, writeResultBvh(result, HUMANOID));
+      }
+      if (flags.json) {
+        console.log(JSON.stringify(summary, null, 2));
+      } else if (!result.contact) {
+        console.log(`no contact: the strike does not reach the recipient at ${summary.scenario.distance.toFixed(2)} m; the clips play through`);
+      } else {
+        const m = result.match!;
+        const q = result.quality!;
+        console.log(`impact at ${result.impactTime.toFixed(3)} s; returns to "${m.clip}" at ${m.clipTime.toFixed(2)} s after a ${m.handoverTime.toFixed(2)} s transition (distance ${m.distance.toFixed(3)})`);
+        console.log(`centre of mass moved [${q.comShift.map((v) => v.toFixed(3)).join(', ')}] m; fell: ${q.fell}; seams ${q.spliceIn.poseDeg.toFixed(2)} / ${q.spliceOut.poseDeg.toFixed(4)} deg; foot skate ${q.footSkateCm.toFixed(1)} cm`);
+        console.log(`timings: ${Object.entries(result.timings).map(([k, v]) => `${k} ${v.toFixed(1)}`).join(', ')}`);
+      }
+      return 0;
+    } finally {
+      responder.free();
+    }
+  },
+};
+
+function framesOf(r: Awaited<ReturnType<ReturnType<typeof createLocalResponder>['respond']>>) {
+  return {
+    fps: r.fps,
+    count: r.frameCount,
+    layout: 'POSE_STRIDE = 67 numbers a frame: root position (3), root rotation (x y z w), 15 joint rotations (x y z w)',
+    recipient: Array.from(r.recipient.poses, (v) => +v.toFixed(6)),
+    recipientSegment: Array.from(r.recipient.segment),
+    attacker: Array.from(r.attacker.poses, (v) => +v.toFixed(6)),
+  };
+}
+
+export default command;

@@ -1,0 +1,127 @@
+/**
+ * The dynamic response end to end (paper sections 4 and 5) on the real physics module and the
+ * shipped library: a standing recipient (humanoid3d_walk held at its double-support first frame)
+ * struck by the library's kick.
+ */
+import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { HUMANOID } from '../../src/core/character/humanoid.ts';
+import type { MotionLibrary } from '../../src/core/motion/clip.ts';
+import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
+import { LocalPhysics, LocalSearch } from '../../src/core/response/local.ts';
+import { CONTROL_RATE } from '../../src/core/response/passes.ts';
+import { computeResponse, type ResponseContext } from '../../src/core/response/pipeline.ts';
+import type { ResponseResult, Scenario } from '../../src/core/response/types.ts';
+import { physics } from './load.ts';
+
+let library: MotionLibrary;
+let local: LocalPhysics;
+let ctx: ResponseContext;
+
+const STAND = { recipientClip: 'humanoid3d_walk', recipientHold: true } as const;
+const kick = (facingDeg: number, extra: Partial<Scenario> = {}): Scenario => ({ attackerClip: 'humanoid3d_kick', ...STAND, facingDeg, ...extra });
+
+beforeAll(async () => {
+  library = await loadShippedLibrary();
+  local = new LocalPhysics(await physics(), HUMANOID);
+  const search = new LocalSearch(library, HUMANOID);
+  ctx = { character: HUMANOID, library, physics: local, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
+});
+
+afterAll(() => local?.free());
+
+/** The recipient's centre-of-mass shift along the horizontal attacker-to-recipient direction, metres. */
+function shiftAway(r: ResponseResult): number {
+  const a = r.scenario.attackerRootAtImpact, b = r.scenario.recipientRootAtImpact;
+  const dx = b[0] - a[0], dz = b[2] - a[2];
+  const n = Math.hypot(dx, dz);
+  return (r.quality!.comShift[0] * dx + r.quality!.comShift[2] * dz) / n;
+}
+
+describe('a kick at every facing (the paper\'s Figure 2)', () => {
+  const results: ResponseResult[] = [];
+  beforeAll(async () => {
+    for (let f = 0; f < 360; f += 45) results.push(await computeResponse(ctx, kick(f)));
+  });
+
+  test('moves the recipient away from the attacker, at every facing', () => {
+    for (const r of results) {
+      expect(r.contact).toBe(true);
+      expect(shiftAway(r), `facing ${r.scenario.facingDeg}`).toBeGreaterThan(0.02);
+    }
+  });
+
+  test('gives reactions that differ with the facing', () => {
+    const shifts = results.map((r) => r.quality!.comShift);
+    for (let i = 0; i < shifts.length; i++) {
+      for (let j = i + 1; j < shifts.length; j++) {
+        const d = Math.hypot(shifts[i]![0] - shifts[j]![0], shifts[i]![1] - shifts[j]![1], shifts[i]![2] - shifts[j]![2]);
+        expect(d, `facings ${i * 45} and ${j * 45}`).toBeGreaterThan(1e-3);
+      }
+    }
+  });
+
+  test('lands exactly on the found clip, with no NaN and nothing more than 2 cm below the ground', () => {
+    for (const r of results) {
+      expect(r.quality!.spliceOut.poseDeg).toBeLessThan(0.01);
+      expect(r.recipient.poses.every(Number.isFinite)).toBe(true);
+      expect(r.attacker.poses.every(Number.isFinite)).toBe(true);
+      expect(r.quality!.maxPenetrationCm).toBeLessThan(2);
+      // The frames are labelled before, transition, after, in that order.
+      const seg = Array.from(r.recipient.segment);
+      expect(seg).toEqual([...seg].sort());
+      expect(seg.filter((s) => s === 1).length).toBe(Math.round(r.match!.handoverTime * r.fps) + 1);
+    }
+  });
+});
+
+test('a harder strike moves the recipient farther', async () => {
+  const soft = await computeResponse(ctx, kick(0, { strength: 0.8 }));
+  const hard = await computeResponse(ctx, kick(0, { strength: 1.5 }));
+  expect(shiftAway(hard)).toBeGreaterThan(shiftAway(soft) + 0.02);
+});
+
+describe('the reaction delay', () => {
+  test('with delay 0 the active torques start at the impact; with 0.3 s they start 0.3 s later', async () => {
+    // A long transition, so that the delayed controller has time to act: read simulation 2's controller output.
+    const firstActive = (r: ResponseResult) => {
+      const t = r.trajectories!.sim2TorqueNorm;
+      const i = t.findIndex((v) => v > 0);
+      return i < 0 ? Infinity : i / r.fps;
+    };
+    const opts = { search: { earliest: 0.5, latest: 1.0 } };
+    const c = { ...ctx, options: opts };
+    const now = await computeResponse(c, kick(0, { delay: 0 }));
+    const later = await computeResponse(c, kick(0, { delay: 0.3 }));
+    expect(firstActive(now)).toBeLessThanOrEqual(1 / now.fps);
+    expect(firstActive(later)).toBeGreaterThanOrEqual(0.3 - 1 / CONTROL_RATE);
+    expect(firstActive(later)).toBeLessThanOrEqual(0.3 + 1 / later.fps + 1e-9);
+    expect(later.trajectories!.sim2TorqueNorm.slice(0, Math.floor(0.29 * later.fps)).every((v) => v === 0)).toBe(true);
+  });
+});
+
+describe('bad scenarios', () => {
+  test('an unknown clip names it', async () => {
+    await expect(computeResponse(ctx, kick(0, { attackerClip: 'humanoid3d_headbutt' }))).rejects.toThrow(/attackerClip: unknown clip "humanoid3d_headbutt"/);
+  });
+  test('a facing that is not a number names the field', async () => {
+    await expect(computeResponse(ctx, kick(NaN))).rejects.toThrow(/facingDeg: expected a number .* got NaN/);
+  });
+  test('a delay outside 0 to 0.5 s is refused', async () => {
+    await expect(computeResponse(ctx, kick(0, { delay: 0.8 }))).rejects.toThrow(/delay: expected a number from 0 to 0.5 s, got 0.8/);
+  });
+  test('a distance at which nothing touches plays the clips through', async () => {
+    const r = await computeResponse(ctx, kick(0, { distance: 6 }));
+    expect(r.contact).toBe(false);
+    expect(r.match).toBeNull();
+    expect(Array.from(r.recipient.segment).every((s) => s === 0)).toBe(true);
+    expect(r.frameCount).toBeGreaterThan(10);
+  });
+});
+
+test('the same scenario twice gives bit-identical frames', async () => {
+  const a = await computeResponse(ctx, kick(90));
+  const b = await computeResponse(ctx, kick(90));
+  expect(Buffer.from(a.recipient.poses.buffer).equals(Buffer.from(b.recipient.poses.buffer))).toBe(true);
+  expect(Buffer.from(a.attacker.poses.buffer).equals(Buffer.from(b.attacker.poses.buffer))).toBe(true);
+  expect(a.match).toEqual(b.match);
+});
