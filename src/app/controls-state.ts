@@ -21,6 +21,8 @@ export interface Controls {
   /** Playback speed (1 = real time, below 1 = slow motion); display only. */
   speed: number;
   loop: boolean;
+  /** Show the Figure 2 row (and compute it in the background); display only. */
+  showRow: boolean;
 }
 
 /** Numeric controls: URL key, range, step and unit (the unit is shown beside each slider). */
@@ -44,6 +46,7 @@ export const DEFAULT_CONTROLS: Controls = {
   strength: 1,
   speed: 1,
   loop: true,
+  showRow: true,
 };
 
 /** The controls that change the response (the others only change playback). */
@@ -77,6 +80,7 @@ export function controlsToQuery(c: Controls): string {
   q.set('attacker', c.attackerClip);
   q.set('recipient', c.recipientClip);
   q.set('loop', c.loop ? '1' : '0');
+  q.set('row', c.showRow ? '1' : '0');
   return q.toString();
 }
 
@@ -107,5 +111,7 @@ export function controlsFromQuery(search: string, base: Controls): { controls: C
   if (recipient) c.recipientClip = recipient;
   const loop = q.get('loop');
   if (loop !== null) c.loop = loop !== '0' && loop !== 'false';
+  const row = q.get('row');
+  if (row !== null) c.showRow = row !== '0' && row !== 'false';
   return { controls: c, problems };
 }

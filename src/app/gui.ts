@@ -13,15 +13,13 @@ export interface GuiActions {
   step(frames: number): void;
   frameFight(): void;
   frameRow(): void;
-  showRow(show: boolean): void;
   exportJson(): void;
-  exportBvh(): void;
+  exportBvh(who: 'recipient' | 'attacker'): void;
 }
 
 export class ControlPanel {
   readonly gui: GUI;
   private readonly controllers = new Map<keyof Controls, Controller>();
-  private readonly view = { showRow: true };
 
   constructor(private readonly controls: Controls, clipNames: string[], private readonly actions: GuiActions) {
     const gui = new GUI({ title: 'Burst', width: 300 });
@@ -41,15 +39,20 @@ export class ControlPanel {
     playback.add({ back: () => actions.step(-1) }, 'back').name('step back one frame (\u2190)');
     playback.add({ fwd: () => actions.step(1) }, 'fwd').name('step one frame (\u2192)');
     this.addNumber(playback, 'speed');
-    this.controllers.set('loop', playback.add(controls, 'loop').name('loop').onChange(() => actions.changed('loop', false)));
+    const loop = playback.add(controls, 'loop').name('loop').onChange(() => actions.changed('loop', false));
+    loop.domElement.dataset.control = 'loop';
+    this.controllers.set('loop', loop);
 
     const views = gui.addFolder('views');
-    views.add(this.view, 'showRow').name('Figure 2 row (every 45\u00B0)').onChange((v: boolean) => actions.showRow(v));
+    const row = views.add(controls, 'showRow').name('Figure 2 row (every 45\u00B0)').onChange(() => actions.changed('showRow', false));
+    row.domElement.dataset.control = 'showRow';
+    this.controllers.set('showRow', row);
     views.add({ f: () => actions.frameFight() }, 'f').name('frame the fight');
     views.add({ f: () => actions.frameRow() }, 'f').name('frame the Figure 2 row');
 
     const exp = gui.addFolder('export current result');
-    exp.add({ f: () => actions.exportBvh() }, 'f').name('download BVH');
+    exp.add({ f: () => actions.exportBvh('recipient') }, 'f').name('download BVH (recipient)');
+    exp.add({ f: () => actions.exportBvh('attacker') }, 'f').name('download BVH (attacker)');
     exp.add({ f: () => actions.exportJson() }, 'f').name('download JSON');
   }
 

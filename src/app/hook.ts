@@ -44,6 +44,8 @@ export interface BurstHook {
   /** The renderer's figures: frames drawn, pixel ratio, mean draw time (ms), and where it draws. */
   render: { frames: number; pixelRatio: number; frameMs: number; mode: 'worker' | 'page' } | null;
   playback: { time: number; duration: number; playing: boolean };
+  /** BVH imports in progress. */
+  importing: number;
   /** The page's URL query for the current controls. */
   query: string;
   setControl(name: keyof Controls, value: unknown): void;
@@ -52,7 +54,8 @@ export interface BurstHook {
   pause(): void;
   pickCandidate(index: number): void;
   exportJson(): string | null;
-  exportBvh(): string | null;
+  /** The current result's recipient (default) or attacker as BVH text; null before a result. */
+  exportBvh(who?: 'recipient' | 'attacker'): string | null;
 }
 
 declare global {

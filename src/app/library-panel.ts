@@ -36,7 +36,7 @@ export class LibraryPanel {
     this.setJointMaps(jointMaps);
     label.appendChild(this.mapSelect);
     this.input.type = 'file';
-    this.input.accept = '.bvh';
+    this.input.accept = '.bvh,.json';
     this.input.multiple = true;
     this.input.id = 'bvh-input';
     this.input.hidden = true;
@@ -52,7 +52,7 @@ export class LibraryPanel {
     row.append(label, pick, this.input);
     const hint = document.createElement('div');
     hint.className = 'muted';
-    hint.textContent = 'drop .bvh files anywhere on the page';
+    hint.textContent = 'drop .bvh files anywhere on the page (and a .json joint map, if your rig needs one)';
     this.errors.id = 'library-errors';
     this.errors.setAttribute('role', 'alert');
     this.list.id = 'library-list';
@@ -82,8 +82,9 @@ export class LibraryPanel {
     });
   }
 
-  setJointMaps(names: string[]): void {
-    const current = this.mapSelect.value;
+  /** Sets the joint map choices, selecting `select` (or keeping the current choice). */
+  setJointMaps(names: string[], select?: string): void {
+    const current = select ?? this.mapSelect.value;
     this.mapSelect.innerHTML = '';
     for (const n of names) {
       const o = document.createElement('option');

@@ -60,6 +60,7 @@ const hook: BurstHook = {
   workerEvents: [],
   facingRow: { filled: 0, size: ROW_FACINGS_DEG.length },
   render: null,
+  importing: 0,
   playback: { time: 0, duration: 0, playing: true },
   query: '',
   setControl: (name, value) => panel?.setControl(name, value),
@@ -68,8 +69,9 @@ const hook: BurstHook = {
   pause: () => { playback.playing = false; },
   pickCandidate: (i) => candidates.pick(i),
   exportJson: () => (shown?.result ? resultToJson(shown.result, controls, location.href) : null),
-  exportBvh: () => (shown?.result ? resultToBvh(shown.result) : null),
+  exportBvh: (who = 'recipient') => (shown?.result ? resultToBvh(shown.result, who) : null),
 };
+Object.defineProperty(hook, 'busy', { get: () => session?.busy ?? false, enumerable: true });
 window.__burst = hook;
 
 function showError(message: string): void {
@@ -186,10 +188,9 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
     `sim 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms)` +
     (r.match ? `: lands on ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : r.contact ? '' : ': no contact');
   clearRow();
-  if (rowVisible) queueRow();
+  if (controls.showRow) queueRow();
 }
 
-let rowVisible = true;
 function clearRow(): void {
   rowFilled = 0;
   hook.facingRow.filled = 0;
@@ -216,6 +217,11 @@ function recompute(debounceMs = 120): void {
 function onControl(name: keyof Controls, responseChanged: boolean): void {
   playback.speed = controls.speed;
   playback.loop = controls.loop;
+  if (name === 'showRow') {
+    renderClient.post({ type: 'row-visible', visible: controls.showRow });
+    if (controls.showRow && rowFilled === 0 && shown?.result) queueRow();
+    if (!controls.showRow) session?.clearBackground();
+  }
   updateUrl();
   if (responseChanged && RESPONSE_KEYS.includes(name)) recompute();
 }
@@ -231,13 +237,22 @@ function setLibrary(next: LibraryEntry[]): void {
   panel?.setClipNames(hook.library);
 }
 
+const jointMaps = [...JOINT_MAPS];
 libraryPanel.onFiles = (files, jointMap) => {
-  void importBvhFiles(files, jointMap, new Set(clipByName.keys())).then(({ clips, errors }) => {
-    for (const e of errors) showError(e);
-    if (clips.length === 0) return;
-    setLibrary([...entries, ...clips.map((c) => ({ clip: c.clip, origin: c.file }))]);
-    if (session) session.setLibrary(library, scenarioOf(controls), scenarioKey(controls));
-  });
+  hook.importing++;
+  void importBvhFiles(files, jointMap, new Set(clipByName.keys()))
+    .then(({ clips, errors, maps }) => {
+      for (const e of errors) showError(e);
+      if (maps.length) {
+        jointMaps.push(...maps.filter((m) => !jointMaps.includes(m)));
+        libraryPanel.setJointMaps(jointMaps, maps[maps.length - 1]);
+      }
+      if (clips.length === 0) return;
+      setLibrary([...entries, ...clips.map((c) => ({ clip: c.clip, origin: c.file }))]);
+      statusLine.textContent = `added ${clips.map((c) => c.clip.name).join(', ')} to the library`;
+      if (session) session.setLibrary(library, scenarioOf(controls), scenarioKey(controls));
+    })
+    .finally(() => hook.importing--);
 };
 
 // --- start -----------------------------------------------------------------------------------
@@ -284,20 +299,15 @@ async function start(): Promise<void> {
       const e = rowExtent(focus.x, focus.z);
       rig?.frame(new THREE.Vector3(e.x, 0.9, e.z), e.radius);
     },
-    showRow: (v) => {
-      rowVisible = v;
-      renderClient.post({ type: 'row-visible', visible: v });
-      if (v && rowFilled === 0 && shown?.result) queueRow();
-    },
     exportJson: () => {
       const text = hook.exportJson();
       if (text) download(`${fileStem(controls)}.json`, text, 'application/json');
       else showError('Burst.App: export: no response to export yet');
     },
-    exportBvh: () => {
+    exportBvh: (who) => {
       try {
-        const text = hook.exportBvh();
-        if (text) download(`${fileStem(controls)}.bvh`, text, 'text/plain');
+        const text = hook.exportBvh(who);
+        if (text) download(`${fileStem(controls)}-${who}.bvh`, text, 'text/plain');
         else showError('Burst.App: export: no response to export yet');
       } catch (err) {
         showError(err instanceof Error ? err.message : String(err));
@@ -305,6 +315,7 @@ async function start(): Promise<void> {
     },
   });
   updateUrl();
+  renderClient.post({ type: 'row-visible', visible: controls.showRow });
   showPreview();
 
   try {
@@ -330,7 +341,7 @@ async function start(): Promise<void> {
           showError(kind === 'background' ? `Figure 2 row: ${message}` : message);
           if (kind === 'main') statusLine.textContent = 'the response failed (see the message on the left)';
         },
-        busy: (b) => { hook.busy = b; },
+        busy: () => undefined,
       });
       hook.counts = session.counts;
       recompute(0);

@@ -48,6 +48,7 @@ export class ResponseSession {
   private running: Job | null = null;
   private timer: ReturnType<typeof setTimeout> | undefined;
   private requestedAt = 0;
+  private debouncing = false;
   /** Results shown, results dropped as stale, failures: for the page's test hook. */
   readonly counts = { requested: 0, shown: 0, stale: 0, failed: 0, background: 0 };
 
@@ -60,7 +61,9 @@ export class ResponseSession {
     this.backgroundQueue.length = 0;
     const job = { kind: 'main' as const, gen: this.gen, key, scenario, tries: 0 };
     clearTimeout(this.timer);
+    this.debouncing = true;
     const fire = (): void => {
+      this.debouncing = false;
       this.requestedAt = performance.now();
       this.pendingMain = job;
       this.pump();
@@ -81,8 +84,15 @@ export class ResponseSession {
     this.pump();
   }
 
+  /** Drops the background jobs not yet started. */
+  clearBackground(): void {
+    this.backgroundQueue.length = 0;
+  }
+
+  /** A main request (or a library change) is waiting, debouncing or computing; background work does not count. */
   get busy(): boolean {
-    return this.running !== null || this.pendingMain !== null || this.pendingLibrary !== null;
+    return this.debouncing || this.pendingMain !== null || this.pendingLibrary !== null ||
+      (this.running !== null && this.running.kind !== 'background');
   }
 
   get backgroundPending(): number {

@@ -1,0 +1,109 @@
+/**
+ * Helpers for the demo page's browser tests: wait for the page's test hook (window.__burst, see
+ * src/app/hook.ts), drive controls through the real lil-gui widgets, and read the 3D view's pixels.
+ */
+import type { Page } from 'playwright-core';
+import type { BurstHook, ResultSummary } from '../../src/app/hook.ts';
+
+type HookView = Omit<BurstHook, 'setControl' | 'seek' | 'play' | 'pause' | 'pickCandidate' | 'exportJson' | 'exportBvh'>;
+
+/** A JSON copy of the hook's figures. */
+export async function hookState(page: Page): Promise<HookView> {
+  return page.evaluate(() => {
+    const h = window.__burst;
+    if (!h) throw new Error('e2e: the page has no window.__burst test hook');
+    return JSON.parse(JSON.stringify(h)) as HookView;
+  });
+}
+
+/** Waits until the page is ready; `responder: true` also requires a working responder and a first result. */
+export async function waitReady(page: Page, opts: { responder?: boolean; timeout?: number } = {}): Promise<HookView> {
+  const timeout = opts.timeout ?? 90_000;
+  await page.waitForFunction(() => window.__burst?.ready === true, null, { timeout });
+  if (opts.responder) {
+    const s = await hookState(page);
+    // Fail loudly, not skip: the page must have a responder.
+    if (s.responder !== 'ready') {
+      throw new Error(`e2e: the page's responder is "${s.responder}", expected "ready"; errors: ${JSON.stringify(s.errors)}`);
+    }
+    await page.waitForFunction(() => (window.__burst?.recomputeCount ?? 0) >= 1 && !window.__burst?.busy, null, { timeout });
+  }
+  return hookState(page);
+}
+
+/** Waits for more than `count` results shown and no work pending in the main lane; returns the last summary. */
+export async function waitForResult(page: Page, count: number, timeout = 90_000): Promise<ResultSummary> {
+  await page.waitForFunction(
+    (n) => {
+      const h = window.__burst;
+      return !!h && h.recomputeCount > n && !h.busy;
+    },
+    count,
+    { timeout },
+  );
+  const s = await hookState(page);
+  if (!s.lastResult) throw new Error('e2e: a result was counted but lastResult is null');
+  return s.lastResult;
+}
+
+/**
+ * Sets a numeric control the way a user does: types into its lil-gui number field and presses
+ * Enter (the page finds the field by data-control).
+ */
+export async function typeControl(page: Page, name: string, value: number): Promise<void> {
+  const input = page.locator(`[data-control="${name}"] input`).first();
+  await input.click({ clickCount: 3 });
+  await input.fill(String(value));
+  await input.press('Enter');
+}
+
+/** Pauses playback at scene time t (seconds) and waits for the renderer to draw a few frames. */
+export async function holdAt(page: Page, t: number): Promise<void> {
+  await page.evaluate((time) => {
+    window.__burst!.pause();
+    window.__burst!.seek(time);
+  }, t);
+  const frames = (await hookState(page)).render?.frames ?? 0;
+  await page.waitForFunction((f) => (window.__burst?.render?.frames ?? 0) > f + 1, frames, { timeout: 20_000 }).catch(() => undefined);
+  await page.waitForTimeout(600);
+}
+
+/** The 3D view's pixels, downscaled to 160 px wide, as RGB bytes. */
+export async function viewPixels(page: Page): Promise<number[]> {
+  return page.evaluate(() => {
+    const src = document.querySelector('#viewport canvas') as HTMLCanvasElement | null;
+    if (!src) throw new Error('no canvas in #viewport');
+    const w = 160, h = Math.max(1, Math.round((src.clientHeight / Math.max(1, src.clientWidth)) * w));
+    const c = document.createElement('canvas');
+    c.width = w; c.height = h;
+    const ctx = c.getContext('2d')!;
+    ctx.drawImage(src, 0, 0, w, h);
+    const d = ctx.getImageData(0, 0, w, h).data;
+    const out: number[] = [];
+    for (let i = 0; i < d.length; i += 4) out.push(d[i]!, d[i + 1]!, d[i + 2]!);
+    return out;
+  });
+}
+
+/** Fraction of pixels whose colour differs by more than 24 (sum over channels) between two pictures. */
+export function pixelChange(a: number[], b: number[]): number {
+  if (a.length !== b.length) return 1;
+  let changed = 0;
+  for (let i = 0; i < a.length; i += 3) {
+    const d = Math.abs(a[i]! - b[i]!) + Math.abs(a[i + 1]! - b[i + 1]!) + Math.abs(a[i + 2]! - b[i + 2]!);
+    if (d > 24) changed++;
+  }
+  return changed / (a.length / 3);
+}
+
+/** Mulberry32: a small seeded generator for test fixtures. */
+export function seeded(seed: number): () => number {
+  let s = seed >>> 0;
+  return () => {
+    s = (s + 0x6d2b79f5) >>> 0;
+    let t = s;
+    t = Math.imul(t ^ (t >>> 15), t | 1);
+    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
+    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
+  };
+}

@@ -1,0 +1,92 @@
+/**
+ * The demo page with its responder: moving the facing slider recomputes (the result and the
+ * picture change), the main thread has no long task during three recomputes, and a screenshot of
+ * the page goes to docs/screenshot.png for the README. These need the responder: they fail, not
+ * skip, when the page has none.
+ */
+import { mkdirSync, readFileSync, statSync } from 'node:fs';
+import { afterAll, beforeAll, expect, inject, test } from 'vitest';
+import { canvasStats, openBrowser, type BrowserSession } from './browser.ts';
+import { holdAt, hookState, pixelChange, typeControl, viewPixels, waitForResult, waitReady } from './page-helpers.ts';
+
+let session: BrowserSession;
+
+beforeAll(async () => {
+  session = await openBrowser();
+});
+
+afterAll(async () => {
+  await session?.close();
+});
+
+test('moving the facing slider recomputes in the workers: the match or motion changes, and so does the picture', async () => {
+  const { page, errors } = session;
+  // the Figure 2 row off, so the picture changes only through the main result
+  await page.goto(`${inject('burstUrl')}?facing=0&row=0`, { waitUntil: 'load' });
+  const s0 = await waitReady(page, { responder: true });
+  const r0 = s0.lastResult!;
+  expect(r0.frameCount).toBeGreaterThan(10);
+  // a moment after the impact, where the facing shows
+  const t = r0.transition ? r0.transition.end : r0.frameCount / r0.fps / 2;
+  await holdAt(page, t);
+  const before = await viewPixels(page);
+
+  await typeControl(page, 'facingDeg', 135);
+  const r1 = await waitForResult(page, s0.recomputeCount);
+  expect(new URL(page.url()).searchParams.get('facing')).toBe('135');
+  expect(r1.key).not.toBe(r0.key);
+  const matchChanged = JSON.stringify(r1.match) !== JSON.stringify(r0.match);
+  expect(matchChanged || r1.recipientHash !== r0.recipientHash).toBe(true);
+  expect(r1.recipientHash).not.toBe(r0.recipientHash);
+
+  await holdAt(page, t);
+  const after = await viewPixels(page);
+  // the recipient turned by 135 degrees: a visible share of the view changed
+  expect(pixelChange(before, after)).toBeGreaterThan(0.003);
+  expect(errors).toEqual([]);
+});
+
+test('no task on the main thread takes over 50 ms during three recomputes in a row', async () => {
+  const { page, errors } = session;
+  await page.goto(`${inject('burstUrl')}?facing=0`, { waitUntil: 'load' });
+  let count = (await waitReady(page, { responder: true })).recomputeCount;
+  await page.evaluate(() => {
+    const w = window as unknown as { __longTasks: number[] };
+    w.__longTasks = [];
+    new PerformanceObserver((list) => {
+      for (const e of list.getEntries()) w.__longTasks.push(e.duration);
+    }).observe({ type: 'longtask' });
+  });
+  const keys = new Set<string>();
+  for (const facing of [40, 95, -150]) {
+    await typeControl(page, 'facingDeg', facing);
+    const r = await waitForResult(page, count);
+    count = (await hookState(page)).recomputeCount;
+    keys.add(r.key);
+  }
+  expect(keys.size).toBe(3);
+  const long = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
+  expect(long.filter((d) => d > 50)).toEqual([]);
+  // and the page kept animating: the renderer drew frames throughout
+  const s = await hookState(page);
+  expect(s.render?.frames ?? 0).toBeGreaterThan(10);
+  expect(errors).toEqual([]);
+});
+
+test('a screenshot of the page lands in docs/screenshot.png', async () => {
+  const { page, errors } = session;
+  await page.goto(`${inject('burstUrl')}?facing=60`, { waitUntil: 'load' });
+  const s = await waitReady(page, { responder: true });
+  const r = s.lastResult!;
+  // let the Figure 2 row fill in, then hold in the middle of the transition
+  await page.waitForFunction(() => (window.__burst?.facingRow.filled ?? 0) >= 8, null, { timeout: 150_000 }).catch(() => undefined);
+  await holdAt(page, r.transition ? (r.transition.start + r.transition.end) / 2 : 1);
+  const stats = await canvasStats(page);
+  expect(stats.colours).toBeGreaterThan(5);
+  mkdirSync('docs', { recursive: true });
+  await page.screenshot({ path: 'docs/screenshot.png' });
+  const png = readFileSync('docs/screenshot.png');
+  expect(png.subarray(1, 4).toString('latin1')).toBe('PNG');
+  expect(statSync('docs/screenshot.png').size).toBeGreaterThan(30_000);
+  expect(errors).toEqual([]);
+});
