@@ -281,7 +281,10 @@ function readMotion(r: Reader, out: Float32Array, frameCount: number, channelCou
       values++;
     }
     if (values === 0) continue; // blank line
-    if (values !== channelCount) r.fail(`expected ${channelCount} values, got ${values}`, line);
+    if (values !== channelCount) {
+      if (i >= n) r.fail(`truncated motion: frame ${f + 1} of ${frameCount} ends after ${values} of ${channelCount} values`, line);
+      r.fail(`expected ${channelCount} values, got ${values}`, line);
+    }
     o += channelCount;
     f++;
   }

@@ -7,7 +7,8 @@
  * - F, the source character's rest "body frame": left = left hip - right hip, up = from the hip
  *   centre toward the chest, forward = left x up (Burst's rest frame is left +X, up +Y, forward +Z).
  * - For body b, Q_b = S_b F, where S_b is the shortest rotation taking b's Burst rest bone direction
- *   (as F places it) onto its BVH rest bone direction (toward the joint of b's child body; for
+ *   (as F places it) onto its BVH rest bone direction (toward the next joint on the way to the joint of
+ *   b's child body; for
  *   hands and the head, toward their children or End Site; feet use only the horizontal part, as
  *   rest poses stand with flat feet). Q_b is Burst body b's rest frame as seen in the BVH rest pose.
  * - Then body b's world rotation at a frame is W G_j Q_b, with G_j the BVH joint's global rotation
@@ -101,6 +102,16 @@ function leafDirection(bvh: Bvh, j: number): [number, number, number] | null {
   return n > 1e-9 ? [x / n, y / n, z / n] : null;
 }
 
+/**
+ * The child of joint `from` on the way down to joint `to` (so the bone of `from` points at its own
+ * child, not at a joint further along, which may sit off the bone's line); `to` itself when it is
+ * not below `from`.
+ */
+function childToward(bvh: Bvh, from: number, to: number): number {
+  for (let j = to; j >= 0; j = bvh.joints[j]!.parent) if (bvh.joints[j]!.parent === from) return j;
+  return to;
+}
+
 function normalized(v: number[]): number[] {
   const n = Math.hypot(v[0]!, v[1]!, v[2]!);
   return [v[0]! / n, v[1]! / n, v[2]! / n];
@@ -143,7 +154,7 @@ export function bvhRestAlignment(bvh: Bvh, jb: Int32Array, def: CharacterDefinit
       }
     } else if (child >= 0) {
       e.set(normalized(def.bodies[child]!.jointOffset));
-      const cj = jb[child]!;
+      const cj = jb[child]! >= 0 ? childToward(bvh, j, jb[child]!) : -1;
       if (cj >= 0 && cj !== j && dist(rp, cj, j) > 1e-9) dir = normalized([0, 1, 2].map((k) => rp[3 * cj + k]! - rp[3 * j + k]!));
       else dir = leafDirection(bvh, j);
     } else {
