@@ -205,7 +205,6 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     impulse: args.impulse,
   });
   const tB = now();
-  if (rec1.diverged && (globalThis as { process?: { env?: Record<string, string> } }).process?.env?.BURST_DEBUG) console.error("sim1:", rec1.diverged);
 
   // Search: simulation 1 from the impact, the hand-over pushed past the end of contact.
   const found = await ctx.search.query({ bodies: rec1.recipientBodies, rate: fps, contactEndTime: rec1.contactEnd }, o.search);
@@ -248,7 +247,10 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const transition = new Float32Array((K + 1) * POSE_STRIDE);
   blendTransition(sim2, clipFrames, K + 1, transition);
 
-  return { K, T, m, mClip, placement, transition, clipFrames, rec1, rec2, found, frames1, times: { tA, tB, tC, tD } };
+  const warnings: string[] = [];
+  if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
+  if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
+  return { K, T, m, mClip, placement, transition, clipFrames, rec1, rec2, found, frames1, warnings, times: { tA, tB, tC, tD } };
 }
 
 /** Computes the response to a scenario. */
@@ -289,6 +291,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
       trajectories: null,
       timings: { sim1Ms: 0, searchMs: 0, sim2Ms: 0, blendMs: 0, totalMs: now() - t0 },
       quality: null,
+      warnings: [],
     };
   }
 
@@ -339,6 +342,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     trajectories: out.trajectories,
     timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0 },
     quality: out.quality,
+    warnings: b.warnings,
   };
 }
 

@@ -140,6 +140,8 @@ export interface ResponseResult {
   } | null;
   timings: Timings;
   quality: Quality | null;
+  /** Anything the caller should know, e.g. a simulation pass that diverged (it then holds its last good frame). */
+  warnings: string[];
 }
 
 /** Pelvis height below which a result counts as a fall, metres (standing is about 0.9 m). */

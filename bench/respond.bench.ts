@@ -1,0 +1,58 @@
+/**
+ * The response's end-to-end cost (issue: p50 <= 50 ms, p95 <= 100 ms): totalMs over the 8 facings
+ * for each of kick, punch and spinkick against a standing recipient, with the stage breakdown, in
+ * one Node process, the physics and search in-process (what the workers run in the page).
+ */
+import { HUMANOID } from '../src/core/character/humanoid.ts';
+import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
+import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
+import { computeResponse, type ResponseContext } from '../src/core/response/pipeline.ts';
+import type { Timings } from '../src/core/response/types.ts';
+
+function quantile(xs: number[], q: number): number {
+  const s = [...xs].sort((a, b) => a - b);
+  const i = (s.length - 1) * q;
+  const lo = Math.floor(i), hi = Math.ceil(i);
+  return s[lo]! + (s[hi]! - s[lo]!) * (i - lo);
+}
+
+const round = (v: number) => Math.round(v * 100) / 100;
+
+export default async function respondBench(): Promise<object> {
+  const library = await loadShippedLibrary();
+  const physics = await LocalPhysics.load(HUMANOID);
+  const tDb = performance.now();
+  const search = new LocalSearch(library, HUMANOID);
+  const databaseMs = performance.now() - tDb;
+  const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
+  const strikes = ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick'];
+  const out: Record<string, unknown> = { databaseMs: round(databaseMs), recipient: 'humanoid3d_walk held at 0 s', facings: [0, 45, 90, 135, 180, 225, 270, 315] };
+  const all: number[] = [];
+  try {
+    // Warm-up: the first response pays for JIT compilation.
+    await computeResponse(ctx, { attackerClip: strikes[0]!, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 0 });
+    for (const strike of strikes) {
+      const timings: Timings[] = [];
+      let diverged = 0;
+      for (let f = 0; f < 360; f += 45) {
+        const r = await computeResponse(ctx, { attackerClip: strike, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: f });
+        timings.push(r.timings);
+        if (r.warnings.length) diverged++;
+      }
+      const stage = (k: keyof Timings) => ({ p50: round(quantile(timings.map((t) => t[k]), 0.5)), p95: round(quantile(timings.map((t) => t[k]), 0.95)) });
+      all.push(...timings.map((t) => t.totalMs));
+      out[strike.replace('humanoid3d_', '')] = {
+        p50Ms: stage('totalMs').p50,
+        p95Ms: stage('totalMs').p95,
+        responsesWithADivergedPass: diverged,
+        stages: { sim1Ms: stage('sim1Ms'), searchMs: stage('searchMs'), sim2Ms: stage('sim2Ms'), blendMs: stage('blendMs') },
+      };
+    }
+  } finally {
+    physics.free();
+  }
+  out.p50Ms = round(quantile(all, 0.5));
+  out.p95Ms = round(quantile(all, 0.95));
+  out.targets = { p50Ms: 50, p95Ms: 100 };
+  return out;
+}
