@@ -1,0 +1,122 @@
+/**
+ * `burst import FILE... --out DIR`: converts BVH files (and DeepMimic .txt motion files) into one
+ * Burst motion library file in DIR. All files are read and converted first; if any fails, nothing
+ * is written and DIR's existing libraries are left as they were.
+ */
+import { existsSync, readFileSync, renameSync } from 'node:fs';
+import { basename, join } from 'node:path';
+import { mirrorClip, resampleClip } from '../../core/motion/clip-ops.ts';
+import type { Clip } from '../../core/motion/clip.ts';
+import { BVH_PRESETS, parseBvhMap, type BvhMap } from '../../core/motion/bvh-maps.ts';
+import { BVH_UNITS, bvhToClip, type BvhUnits } from '../../core/motion/bvh-retarget.ts';
+import { parseDeepMimic } from '../../core/motion/deepmimic.ts';
+import { LIBRARY_EXTENSION } from '../../core/motion/library-file.ts';
+import { listLibraryFiles, readLibraryFile, writeLibraryFile } from '../../core/motion/node-library.ts';
+import { CliError, numberFlag, parseArgs, type Command } from '../command.ts';
+
+const usage = `usage: burst import FILE.bvh... --out DIR [--map NAME|FILE.json] [--units auto|cm|m|mm|in]
+                    [--up y|z] [--fps N] [--name NAME] [--no-mirror] [--force]
+
+Converts motion-capture files into a Burst motion library file, DIR/NAME${LIBRARY_EXTENSION}.
+  FILE          .bvh files (any skeleton with a known or given joint map), or DeepMimic .txt files
+  --out DIR     the library directory (created if missing); other library files there are kept
+  --map         joint-name map: auto (default: the preset that fits), ${Object.keys(BVH_PRESETS).join(', ')},
+                or a JSON file mapping Burst body names (pelvis, abdomen, chest, head, leftUpperArm,
+                leftForearm, leftHand, leftThigh, leftShin, leftFoot, right...) to BVH joint names
+  --units       BVH file units; auto (default) guesses from the skeleton's height
+  --up          the BVH file's up axis (default y)
+  --fps N       resample every clip to N frames per second (default: keep each file's rate)
+  --name NAME   library file name (default: the first file's name, or "imported" for several)
+  --no-mirror   do not add a left-right mirrored copy of each clip (added by default)
+  --force       replace DIR/NAME${LIBRARY_EXTENSION} if it exists
+
+A library directory holds one or more ${LIBRARY_EXTENSION} files; \`burst library DIR\` lists them all.
+Clip names are the file names without extension; they must be unique across the directory.`;
+
+function readMap(value: string | boolean | undefined): string | BvhMap {
+  if (value === undefined) return 'auto';
+  if (typeof value !== 'string') throw new CliError('--map needs a value');
+  if (value === 'auto' || value in BVH_PRESETS) return value;
+  if (!value.endsWith('.json') && !existsSync(value)) {
+    throw new CliError(`--map: "${value}" is neither a preset (auto, ${Object.keys(BVH_PRESETS).join(', ')}) nor a JSON file`);
+  }
+  let text: string;
+  try {
+    text = readFileSync(value, 'utf8');
+  } catch (e) {
+    throw new CliError(`--map: cannot read ${value} (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+  }
+  return parseBvhMap(text, value);
+}
+
+function readUnits(value: string | boolean | undefined): 'auto' | BvhUnits {
+  if (value === undefined || value === 'auto') return 'auto';
+  if (typeof value === 'string' && value in BVH_UNITS) return value as BvhUnits;
+  throw new CliError(`--units: expected auto, ${Object.keys(BVH_UNITS).join(', ')}, got "${String(value)}"`);
+}
+
+const command: Command = {
+  name: 'import',
+  summary: 'convert BVH files into a Burst motion library',
+  usage,
+  async run(args) {
+    const { flags, positional } = parseArgs(args, {
+      out: 'string', map: 'string', units: 'string', up: 'string', fps: 'string', name: 'string', 'no-mirror': 'boolean', force: 'boolean',
+    });
+    if (positional.length === 0) throw new CliError('no input files');
+    if (typeof flags.out !== 'string') throw new CliError('--out DIR is required');
+    const map = readMap(flags.map);
+    const units = readUnits(flags.units);
+    const up = flags.up ?? 'y';
+    if (up !== 'y' && up !== 'z') throw new CliError(`--up: expected y or z, got "${String(up)}"`);
+    const fps = numberFlag(flags, 'fps', 0);
+    if (flags.fps !== undefined && !(fps > 0)) throw new CliError(`--fps: expected a positive number, got "${String(flags.fps)}"`);
+    const outDir = flags.out;
+    const name = typeof flags.name === 'string' ? flags.name : positional.length === 1 ? basename(positional[0]!).replace(/\.[^.]*$/, '') : 'imported';
+    if (!/^[\w.-]+$/.test(name)) throw new CliError(`--name: "${name}" must be letters, digits, "_", "-" or "."`);
+    const outFile = join(outDir, name + LIBRARY_EXTENSION);
+
+    const clips: Clip[] = [];
+    for (const file of positional) {
+      let text: string;
+      try {
+        text = readFileSync(file, 'utf8');
+      } catch (e) {
+        throw new Error(`${file}: cannot read (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+      }
+      const clipName = basename(file).replace(/\.[^.]*$/, '');
+      let clip = /\.(txt|json)$/i.test(file)
+        ? parseDeepMimic(text, clipName, file, `DeepMimic ${basename(file)}`)
+        : bvhToClip(text, file, { map, units, up, name: clipName, source: `BVH ${basename(file)}` });
+      if (fps > 0) clip = resampleClip(clip, fps);
+      clips.push(clip);
+      if (flags['no-mirror'] !== true) clips.push(mirrorClip(clip));
+    }
+    // Names must stay unique across the directory (other than the file being replaced).
+    const taken = new Map<string, string>();
+    if (existsSync(outDir)) {
+      for (const f of listLibraryFiles(outDir)) {
+        if (f === outFile) {
+          if (flags.force !== true) throw new Error(`${outFile} exists (pass --force to replace it, or --name for another file)`);
+          continue;
+        }
+        for (const c of readLibraryFile(f).clips) taken.set(c.name, f);
+      }
+    }
+    const seen = new Set<string>();
+    for (const c of clips) {
+      if (seen.has(c.name)) throw new Error(`two inputs give the clip name "${c.name}"`);
+      seen.add(c.name);
+      const other = taken.get(c.name);
+      if (other) throw new Error(`clip "${c.name}" is already in ${other} (rename the input file or import into another DIR)`);
+    }
+    const tmp = `${outFile}.tmp-${process.pid}`;
+    writeLibraryFile(tmp, { clips });
+    renameSync(tmp, outFile);
+    for (const c of clips) console.log(`${c.name}\t${c.frameCount} frames\t${c.fps} fps${c.mirrored ? '\tmirrored' : ''}`);
+    console.error(`burst import: wrote ${outFile} (${clips.length} clips)`);
+    return 0;
+  },
+};
+
+export default command;
