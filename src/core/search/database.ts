@@ -29,7 +29,7 @@ export interface DatabaseOptions {
   windowFrames: number;
   /** Floor added to the quadratic window weight before normalising (default 0.02). */
   windowFloor: number;
-  /** Unique-frame tolerance, in units of D (weighted metres; default 0.25). 0 keeps every start. */
+  /** Unique-frame tolerance, in units of D (weighted metres; default 0.5). 0 keeps every start. */
   uniqueTolerance: number;
   /** Pivot windows for the search's lower bounds (pivots.ts; default 12). */
   pivotCount: number;
@@ -39,7 +39,7 @@ export const DEFAULT_DATABASE_OPTIONS: DatabaseOptions = {
   rate: 30,
   windowFrames: DEFAULT_WINDOW_FRAMES,
   windowFloor: DEFAULT_WINDOW_FLOOR,
-  uniqueTolerance: 0.25,
+  uniqueTolerance: 0.5,
   pivotCount: 12,
 };
 
@@ -62,6 +62,11 @@ export interface SearchDatabase {
   frameCount: number;
   /** frameCount * ALIGN_STRIDE: cos h, sin h, sin(h/2), cos(h/2), root x, root z (window.ts). */
   align: Float64Array;
+  /**
+   * frameCount * BODY_FRAME_STRIDE float64s: each frame localised to its own root (window.ts),
+   * i.e. the first frame of the window starting there. Most evaluations of D end within it.
+   */
+  firstFrames: Float64Array;
   /** Per frame, 0 or 1: which of SUPPORT_BODIES is horizontally nearest the centre of mass. */
   support: Uint8Array;
   /** Number of window starts (frames with a whole window left in their clip). */
@@ -211,6 +216,8 @@ export function buildSearchDatabase(
   }
   const align = new Float64Array(total * ALIGN_STRIDE);
   for (let f = 0; f < total; f++) alignmentOf(frames, f * BODY_FRAME_STRIDE, align, f * ALIGN_STRIDE);
+  const firstFrames = new Float64Array(total * BODY_FRAME_STRIDE);
+  for (let f = 0; f < total; f++) localizeWindow(frames, f, 1, align, f * ALIGN_STRIDE, firstFrames, f * BODY_FRAME_STRIDE);
   const bodyMass = new Float64Array(BODY_COUNT);
   const bodyCom = new Float64Array(3 * BODY_COUNT);
   for (let b = 0; b < BODY_COUNT; b++) {
@@ -244,6 +251,7 @@ export function buildSearchDatabase(
     frames,
     frameCount: total,
     align,
+    firstFrames,
     support,
     ...index,
     clusterRadiusDefault,

@@ -38,44 +38,57 @@ interface Frames {
 const B2 = 2 * BODY_COUNT;
 if (B2 !== 32) throw new Error('Burst.Search: pivots.ts: the body count changed; update the literal 32');
 
-/** Chooses `count` pivots among the kept windows (farthest-point) and fills the distance tables. */
+/** Farthest-point selection runs over at most this many kept windows (evenly strided). */
+const SELECT_MAX = 1500;
+
+/**
+ * Chooses `count` pivots among the kept windows (farthest-point order over a strided subset) and
+ * fills the distance tables (one pass over the clusters, localising each kept window once).
+ */
 export function buildPivots(db: Frames, count: number): PivotIndex {
   const K = db.clusterCount;
-  const n = Math.min(count, K);
   const L = db.windowFrames;
-  const tables = buildWeightTables(undefined, db.window);
-  // Farthest-point order under the defaults with both feet raised (table 1).
-  const sel = 1 * B2;
-  const unit = new Float64Array(K * n * B2);
-  const start = new Int32Array(n);
-  const minD = new Float64Array(K).fill(Infinity);
   const W = L * BODY_FRAME_STRIDE;
-  const windows = new Float64Array(n * W);
-  const P = new Float64Array(W);
-  const U = new Float64Array(L * BODY_FRAME_STRIDE);
+  const tables = buildWeightTables(undefined, db.window);
+  // Selection under the defaults with both feet raised (table 1).
+  const sel = 1 * B2;
+  const stride = Math.max(1, Math.ceil(K / SELECT_MAX));
+  const cand: number[] = [];
+  for (let u = 0; u < K; u += stride) cand.push(u);
+  const n = Math.min(count, cand.length);
+  const C = new Float64Array(cand.length * W);
+  for (let k = 0; k < cand.length; k++) {
+    const us = db.clusterStart[cand[k]!]!;
+    localizeWindow(db.frames, us, L, db.align, us * ALIGN_STRIDE, C, k * W);
+  }
   const dist = new Float64Array(B2);
+  const minD = new Float64Array(cand.length).fill(Infinity);
+  const start = new Int32Array(n);
+  const windows = new Float64Array(n * W);
   let next = 0;
   for (let j = 0; j < n; j++) {
-    const ps = db.clusterStart[next]!;
-    start[j] = ps;
-    localizeWindow(db.frames, ps, L, db.align, ps * ALIGN_STRIDE, P, 0);
-    windows.set(P, j * W);
+    start[j] = db.clusterStart[cand[next]!]!;
+    windows.set(C.subarray(next * W, (next + 1) * W), j * W);
     let far = 0;
     let farD = -1;
-    for (let u = 0; u < K; u++) {
-      const us = db.clusterStart[u]!;
-      localizeWindow(db.frames, us, L, db.align, us * ALIGN_STRIDE, U, 0);
-      windowBodyDistances(P, 0, U, 0, L, db.window, dist, 0);
-      unit.set(dist, (u * n + j) * B2);
+    for (let k = 0; k < cand.length; k++) {
+      windowBodyDistances(windows, j * W, C, k * W, L, db.window, dist, 0);
       let d = 0;
       for (let b = 0; b < B2; b++) d += tables.body[sel + b]! * dist[b]!;
-      if (d < minD[u]!) minD[u] = d;
-      if (minD[u]! > farD) {
-        farD = minD[u]!;
-        far = u;
+      if (d < minD[k]!) minD[k] = d;
+      if (minD[k]! > farD) {
+        farD = minD[k]!;
+        far = k;
       }
     }
     next = far;
+  }
+  const unit = new Float64Array(K * n * B2);
+  const U = new Float64Array(W);
+  for (let u = 0; u < K; u++) {
+    const us = db.clusterStart[u]!;
+    localizeWindow(db.frames, us, L, db.align, us * ALIGN_STRIDE, U, 0);
+    for (let j = 0; j < n; j++) windowBodyDistances(windows, j * W, U, 0, L, db.window, unit, (u * n + j) * B2);
   }
   const index: PivotIndex = { count: n, start, windows, unit, defaults: new Float64Array(2 * K * n) };
   weightPivots(index, K, tables, index.defaults);

@@ -22,7 +22,7 @@ import type { SearchOptions, SearchQuery } from './query.ts';
 import { BODY_GROUPS, buildWeightTables } from './weights.ts';
 import type { BodyGroup, WeightTables } from './weights.ts';
 import { weightPivots, weightRadii } from './pivots.ts';
-import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowBodyDistances, windowCost } from './window.ts';
+import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCost, windowBodyDistances, windowCost } from './window.ts';
 
 /** Cost of a match split by body group, position and orientation; the parts sum to the distance. */
 export type CostBreakdown = Record<BodyGroup, { position: number; orientation: number }>;
@@ -52,6 +52,11 @@ export interface SearchStats {
   pairs: number;
   /** Calls of the D kernel (each possibly stopped early). */
   evaluations: number;
+  /** Of which: kept windows of clusters (with the cluster bound), and windows of expanded clusters. */
+  keptEvaluations: number;
+  memberEvaluations: number;
+  /** Per-start pivot bounds computed (after the block bounds). */
+  pivotBounds: number;
   clustersExpanded: number;
   clusters: number;
 }
@@ -86,7 +91,7 @@ interface Prepared {
 const BOUND_SLACK = 1e-5;
 
 /** Seeding: every SEED_STRIDE-th cluster is bounded, and the SEED_COUNT lowest pairs evaluated. */
-const SEED_STRIDE = 8;
+const SEED_STRIDE = 32;
 const SEED_COUNT = 16;
 
 /**
@@ -223,6 +228,9 @@ export class MotionSearcher {
   private separationFrames = 0;
   private band = 1;
   private evaluations = 0;
+  private keptEvaluations = 0;
+  private memberEvaluations = 0;
+  private bounds = 0;
   private buffers: Partial<Record<'qp' | 'pu' | 'iv' | 'rw', Float64Array>> = {};
   private mark = new Uint8Array(0);
   private orderBuf = new Int32Array(0);
@@ -320,7 +328,8 @@ export class MotionSearcher {
     }
     for (let qi = 0; qi < nq; qi++) {
       const sft = qSup[qi]!;
-      for (const g of [(qi / BLOCK) | 0, nb]) {
+      for (let pass = 0; pass < 2; pass++) {
+        const g = pass === 0 ? (qi / BLOCK) | 0 : nb;
         const o = ((g * 2 + sft) * 2) * np;
         for (let j = 0; j < np; j++) {
           const a = QP[qi * np + j]!;
@@ -334,6 +343,8 @@ export class MotionSearcher {
     // cut-off), then D to the kept window minus the radius, then, if that bound holds too, every
     // window of the interval.
     const mark = this.mark;
+    const FF = db.firstFrames;
+    const w0 = win[0]!;
     let expanded = 0;
     for (let u = 0; u < K; u++) {
       const r0 = RW[u]! * rscale + BOUND_SLACK;
@@ -357,13 +368,18 @@ export class MotionSearcher {
         const s = qSup[qi]!;
         const r = s === 0 ? r0 : r1;
         const lb = pivotBound(QP, qi * np, PU, (s * K + u) * np, np, order, rmax, rmin, cut + r) - r;
+        this.bounds++;
         if (lb > cut) continue;
+        // D to the kept window: its first frame is precomputed; the rest is localised only if needed.
+        this.evaluations++;
+        this.keptEvaluations++;
+        let d = firstFrameCost(qWin, qi * W, FF, rep * 112, w0, T, 3 * s * 32, cut + r);
+        if (d > cut + r) continue;
         if (!localized) {
           localizeWindow(db.frames, rep, L, db.align, rep * ALIGN_STRIDE, this.repWin, 0);
           localized = true;
         }
-        const d = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, 3 * s * 32, cut + r);
-        this.evaluations++;
+        d = restCost(qWin, qi * W, this.repWin, 0, L, win, T, 3 * s * 32, d, cut + r);
         if (d - r > cut) continue;
         if (s === repSup) {
           // The bound's weights are the kept window's own: d is its exact cost.
@@ -376,15 +392,23 @@ export class MotionSearcher {
       if (!any) continue;
       expanded++;
       for (let f = rep; f < end; f++) {
-        localizeWindow(db.frames, f, L, db.align, f * ALIGN_STRIDE, this.memWin, 0);
+        let memLocalized = false;
         const fs = db.support[f]!;
         for (let qi = 0; qi < nq; qi++) {
           if (mark[qi] === 0) continue;
           const s = qSup[qi]!;
           if (f === rep && s === repSup) continue;
           const cut = this.cutoff();
-          const d = windowCost(qWin, qi * W, this.memWin, 0, L, win, T, (2 * s + fs) * 32, cut);
+          const to = (2 * s + fs) * 32;
           this.evaluations++;
+          this.memberEvaluations++;
+          let d = firstFrameCost(qWin, qi * W, FF, f * 112, w0, T, to, cut);
+          if (d > cut) continue;
+          if (!memLocalized) {
+            localizeWindow(db.frames, f, L, db.align, f * ALIGN_STRIDE, this.memWin, 0);
+            memLocalized = true;
+          }
+          d = restCost(qWin, qi * W, this.memWin, 0, L, win, T, to, d, cut);
           if (d <= cut) this.offer(d, f, qi);
         }
       }
@@ -468,6 +492,9 @@ export class MotionSearcher {
     this.separationFrames = o.separation * db.rate;
     this.band = o.alternativeBand;
     this.evaluations = 0;
+    this.keptEvaluations = 0;
+    this.memberEvaluations = 0;
+    this.bounds = 0;
     return { nq, first: range.first, tables, qSupport: this.qSupport, ratio, ratioMin, defaultBodyWeights };
   }
 
@@ -546,6 +573,9 @@ export class MotionSearcher {
       handoverStarts: p.nq,
       pairs: this.db.windowCount * p.nq,
       evaluations: this.evaluations,
+      keptEvaluations: this.keptEvaluations,
+      memberEvaluations: this.memberEvaluations,
+      pivotBounds: this.bounds,
       clustersExpanded: expanded,
       clusters: this.db.clusterCount,
     };

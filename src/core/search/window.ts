@@ -19,6 +19,8 @@ import { headingOf } from './frame-math.ts';
 const NB = 16;
 const FS = 112;
 const BS = 7;
+/** Body order in a window's first frame: pelvis, feet (support), trunk, then the limbs. */
+const FIRST_FRAME_ORDER = Int32Array.of(0, 12, 15, 2, 1, 3, 10, 13, 11, 14, 4, 7, 5, 8, 6, 9);
 if (NB !== BODY_COUNT || FS !== BODY_FRAME_STRIDE || BS !== BODY_STRIDE) {
   throw new Error('Burst.Search: window.ts: the layout strides changed; update NB, FS and BS');
 }
@@ -87,10 +89,10 @@ export function localizeWindow(
 
 /**
  * D(A, B) between two localised windows of L frames: sum_i win_i sum_b (wp_b |dp| + wo_b angle),
- * with the body weights read from `table` at `to` (BODY_COUNT position weights, then
- * BODY_COUNT orientation weights; see weights.ts). Stops early and returns the partial sum as soon as it
+ * with the body weights read from `table` at `to` (BODY_COUNT position weights, then BODY_COUNT
+ * orientation weights; see weights.ts). Stops early and returns the partial sum as soon as it
  * exceeds `threshold` (pass Infinity for the full sum): every term is >= 0, so the full sum is then
- * larger still.
+ * larger still. Equal to restCost(A, ao, B, bo, ..., firstFrameCost(A, ao, B, bo, ...)) bit for bit.
  */
 export function windowCost(
   A: Float64Array,
@@ -103,8 +105,61 @@ export function windowCost(
   to: number,
   threshold: number,
 ): number {
-  let sum = 0;
-  for (let i = 0; i < L; i++) {
+  const s0 = firstFrameCost(A, ao, B, bo, win[0]!, table, to, threshold);
+  if (s0 > threshold) return s0;
+  return restCost(A, ao, B, bo, L, win, table, to, s0, threshold);
+}
+
+/**
+ * The first-frame term of D, w0 * sum_b (...), between the frames at A[ao] and B[bo] (each a
+ * localised first frame: BODY_FRAME_STRIDE float64s). Frame 0 carries the largest window weight:
+ * its bodies go heaviest first, and the sum is checked after each, so a poor candidate is usually
+ * dropped after a few bodies (the partial value returned then exceeds `threshold`).
+ */
+export function firstFrameCost(
+  A: Float64Array,
+  ao: number,
+  B: Float64Array,
+  bo: number,
+  w0: number,
+  table: Float64Array,
+  to: number,
+  threshold: number,
+): number {
+  let fs = 0;
+  for (let k = 0; k < NB; k++) {
+    const b = FIRST_FRAME_ORDER[k]!;
+    const a = ao + b * BS;
+    const c = bo + b * BS;
+    const dx = A[a]! - B[c]!;
+    const dy = A[a + 1]! - B[c + 1]!;
+    const dz = A[a + 2]! - B[c + 2]!;
+    let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
+    if (d < 0) d = -d;
+    const ang = d >= 1 ? 0 : 2 * Math.acos(d);
+    fs += table[to + b]! * Math.sqrt(dx * dx + dy * dy + dz * dz) + table[to + NB + b]! * ang;
+    if (w0 * fs > threshold) return w0 * fs;
+  }
+  return w0 * fs;
+}
+
+/**
+ * Adds frames 1 .. L-1 of D between localised windows A and B to `sum` (the first-frame term),
+ * stopping once the total exceeds `threshold`.
+ */
+export function restCost(
+  A: Float64Array,
+  ao: number,
+  B: Float64Array,
+  bo: number,
+  L: number,
+  win: Float64Array,
+  table: Float64Array,
+  to: number,
+  sum: number,
+  threshold: number,
+): number {
+  for (let i = 1; i < L; i++) {
     const fo = i * FS;
     let fs = 0;
     for (let b = 0; b < NB; b++) {
