@@ -55,6 +55,7 @@ enum {
 	BW_W_MAX_ANGULAR_SPEED,  // rad/s: a body or joint faster than this is divergence, default 500
 	BW_W_RECORD_CONTACTS,    // 1 or 0, default 1
 	BW_W_TIME,               // read only: simulated seconds since creation or the last restore
+	BW_W_TANGENT_RATIO,      // ground friction springs: tangential stiffness and damping / normal, default 0.3
 	BW_W_PARAM_COUNT
 };
 

@@ -201,6 +201,10 @@ BW_EXPORT int bw_world_set_param(int h, int param, double v) {
 		set_error("%s: param %d: expected a finite number, got %g", fn, param, v);
 		return BW_ERROR;
 	}
+	if (param == BW_W_TANGENT_RATIO && !(v > 0 && v <= 1)) {
+		set_error("%s: tangentRatio: expected a ratio in (0, 1], got %g", fn, v);
+		return BW_ERROR;
+	}
 	if (param == BW_W_DT && !(v > 0 && v <= 0.05)) {
 		set_error("%s: dt: expected a time step in (0, 0.05] s, got %g", fn, v);
 		return BW_ERROR;

@@ -33,7 +33,15 @@ static void record(World *w, int substep, int kind, int charA, int bodyA, int ch
 }
 
 static void add_force_at(Character *c, int b, const btVector3 &point, const btVector3 &f) {
+	c->inContact = true;
 	character_add_wrench(c, b, f, (point - c->pos[b]).cross(f));
+}
+
+// 1 / m_eff of body b for a force along unit n at r (from the COM, world): 1/m + (r x n) I^-1 (r x n).
+static double inv_effective_mass(const Character *c, int b, const btVector3 &r, const btVector3 &n) {
+	const BodyDef &d = c->defs[b];
+	btVector3 u = r.cross(n) * c->R[b];  // in the body frame
+	return 1.0 / d.mass + u.x() * u.x() / d.inertia.x() + u.y() * u.y() / d.inertia.y() + u.z() * u.z() / d.inertia.z();
 }
 
 void character_ground_contacts(Character *c, int substepIndex) {
@@ -43,6 +51,7 @@ void character_ground_contacts(Character *c, int substepIndex) {
 	const double mu = P[BW_W_FRICTION];
 	const double dt = P[BW_W_DT];
 	const bool enabled = P[BW_W_GROUND_ENABLED] != 0;
+	const double tr = P[BW_W_TANGENT_RATIO];
 	for (int b = 0; b < c->bodyCount; b++) {
 		Anchor *anchors = c->anchors[b];
 		if (!enabled || c->aabbMin[b].y() >= groundY) {
@@ -53,20 +62,34 @@ void character_ground_contacts(Character *c, int substepIndex) {
 		const double k = support ? P[BW_W_FOOT_STIFFNESS] : P[BW_W_BODY_STIFFNESS];
 		const double damp = support ? P[BW_W_FOOT_DAMPING] : P[BW_W_BODY_DAMPING];
 		const btMatrix3x3 &R = c->R[b];
-		btVector3 total(0, 0, 0), centre(0, 0, 0);
-		double normalTotal = 0;
+		btVector3 world[kMaxPoints];
+		int active = 0;
 		for (int i = 0; i < c->pointCount[b]; i++) {
 			const GroundPoint &gp = c->points[b][i];
-			btVector3 rel = R * gp.local;
-			btVector3 p = c->pos[b] + rel;
-			double depth = groundY + gp.radius - p.y();
-			if (depth <= 0) {
-				anchors[i].active = 0;
-				continue;
-			}
-			btVector3 cp(p.x(), groundY, p.z());
-			btVector3 v = c->vel[b] + c->omega[b].cross(cp - c->pos[b]);
-			double fn = k * depth - damp * v.y();
+			world[i] = c->pos[b] + R * gp.local;
+			if (groundY + gp.radius - world[i].y() > 0) active++;
+			else anchors[i].active = 0;
+		}
+		btVector3 total(0, 0, 0), centre(0, 0, 0);
+		double normalTotal = 0;
+		for (int i = 0; active > 0 && i < c->pointCount[b]; i++) {
+			double depth = groundY + c->points[b][i].radius - world[i].y();
+			if (depth <= 0) continue;
+			// Forces act at the point's material centre (a sphere's centre, a box's corner), and the
+			// friction spring stretches with it: a capsule rolls freely, and the spring's work
+			// matches its force (a spring on the moving lowest point of a rolling sphere is not
+			// conservative and fed energy into a ragdoll at rest). The vertical normal force has
+			// the same line of action through the centre as through the surface point.
+			btVector3 cp(world[i].x(), groundY, world[i].z());
+			btVector3 r = world[i] - c->pos[b];
+			btVector3 v = c->vel[b] + c->omega[b].cross(r);
+			// Each point is integrated implicitly against its share of the body's effective mass
+			// (single body, along the normal): stable for light bodies at any stiffness.
+			double invm = active * inv_effective_mass(c, b, r, btVector3(0, 1, 0));
+			double denom = 1 + (damp * dt + k * dt * dt) * invm;
+			double denomT = 1 + (damp * dt + k * dt * dt) * tr * invm;
+			double cv = damp + k * dt;
+			double fn = (k * depth - cv * v.y()) / denom;
 			if (fn < 0) fn = 0;
 			Anchor &a = anchors[i];
 			if (a.active == 0) {
@@ -75,20 +98,21 @@ void character_ground_contacts(Character *c, int substepIndex) {
 				a.y = groundY;
 				a.z = cp.z();
 			}
-			double fx = -k * (cp.x() - a.x) - damp * v.x();
-			double fz = -k * (cp.z() - a.z) - damp * v.z();
+			const double kt = k * tr, cvt = cv * tr;
+			double fx = (-kt * (cp.x() - a.x) - cvt * v.x()) / denomT;
+			double fz = (-kt * (cp.z() - a.z) - cvt * v.z()) / denomT;
 			double ft = std::sqrt(fx * fx + fz * fz);
 			double cap = mu * fn;
 			if (ft > cap) {
 				double s = ft > 0 ? cap / ft : 0;
 				fx *= s;
 				fz *= s;
-				// Slide the anchor so that the spring alone would give the capped force.
-				a.x = cp.x() + (fx + damp * v.x()) / k;
-				a.z = cp.z() + (fz + damp * v.z()) / k;
+				// Slide the anchor so that the spring gives the capped force.
+				a.x = cp.x() + (fx * denomT + cvt * v.x()) / kt;
+				a.z = cp.z() + (fz * denomT + cvt * v.z()) / kt;
 			}
 			btVector3 f(fx, fn, fz);
-			add_force_at(c, b, cp, f);
+			add_force_at(c, b, world[i], f);
 			total += f;
 			centre += cp * fn;
 			normalTotal += fn;
@@ -96,7 +120,11 @@ void character_ground_contacts(Character *c, int substepIndex) {
 		if (normalTotal <= 0) continue;
 		if (support) {
 			double spin = c->omega[b].y();
-			double tau = -P[BW_W_FOOT_SPIN_DAMPING] * spin;
+			const double cs = P[BW_W_FOOT_SPIN_DAMPING];
+			btVector3 u = btVector3(0, 1, 0) * R;  // the normal in the body frame
+			const btVector3 &I = c->defs[b].inertia;
+			double In = u.x() * u.x() * I.x() + u.y() * u.y() * I.y() + u.z() * u.z() * I.z();
+			double tau = -cs * spin / (1 + cs * dt / In);
 			double cap = mu * normalTotal * P[BW_W_FOOT_SPIN_RADIUS];
 			if (tau > cap) tau = cap;
 			if (tau < -cap) tau = -cap;
@@ -164,13 +192,15 @@ void characters_collide(Character *a, Character *b, int substepIndex) {
 				btVector3 vb = b->vel[j] + b->omega[j].cross(p - b->pos[j]);
 				btVector3 vr = va - vb;
 				double vn = vr.dot(nrm);
-				double fn = k * (-res.depth[n]) - damp * vn;
+				double invm = inv_effective_mass(a, i, p - a->pos[i], nrm) + inv_effective_mass(b, j, p - b->pos[j], nrm);
+				double denom = 1 + (damp * dt + k * dt * dt) * res.count * invm;
+				double fn = (k * (-res.depth[n]) - (damp + k * dt) * vn) / denom;
 				if (fn <= 0) continue;
 				btVector3 vt = vr - nrm * vn;
 				double speed = vt.length();
 				btVector3 f = nrm * fn;
 				if (speed > 1e-12) {
-					double ft = damp * speed;
+					double ft = damp * speed / denom;
 					if (ft > mu * fn) ft = mu * fn;
 					f -= vt * (ft / speed);
 				}

@@ -7,7 +7,10 @@
 // twist to the whole character (every body, joints unchanged) so that its linear momentum and its
 // angular momentum about the world origin equal their values at the start of the substep plus the
 // external impulses of the substep (gravity, contacts, loads; the servo's torques are internal).
-// The correction is O(dt^2) per substep, so the integrator keeps its order; a fixed root is exempt.
+// The correction is O(dt^2) per substep, so the integrator keeps its order. It is made only in
+// flight: a substep in which a contact force acted on the character is left to the integrator
+// (a whole-body twist is the wrong correction for a body held by stiff contacts: it pumped energy
+// into a ragdoll at rest), as is a character with a fixed root.
 #include "bw_world.h"
 
 #include "BulletDynamics/Featherstone/btMultiBody.h"

@@ -24,18 +24,19 @@ void world_init(World *w) {
 	P[BW_W_DT] = 0.0005;
 	P[BW_W_GROUND_ENABLED] = 1;
 	P[BW_W_FRICTION] = 1.0;
-	P[BW_W_FOOT_STIFFNESS] = 1.5e5;
-	P[BW_W_FOOT_DAMPING] = 400;
+	P[BW_W_FOOT_STIFFNESS] = 3e5;
+	P[BW_W_FOOT_DAMPING] = 600;
 	P[BW_W_FOOT_SPIN_DAMPING] = 2;
 	P[BW_W_FOOT_SPIN_RADIUS] = 0.05;
-	P[BW_W_BODY_STIFFNESS] = 5e5;
-	P[BW_W_BODY_DAMPING] = 600;
+	P[BW_W_BODY_STIFFNESS] = 3e6;
+	P[BW_W_BODY_DAMPING] = 3000;
 	P[BW_W_CHAR_STIFFNESS] = 5e4;
 	P[BW_W_CHAR_DAMPING] = 300;
 	P[BW_W_CHAR_FRICTION] = 0.5;
 	P[BW_W_MAX_LINEAR_SPEED] = 100;
 	P[BW_W_MAX_ANGULAR_SPEED] = 500;
 	P[BW_W_RECORD_CONTACTS] = 1;
+	P[BW_W_TANGENT_RATIO] = 0.3;
 	w->config = new btDefaultCollisionConfiguration();
 	w->dispatcher = new btCollisionDispatcher(w->config);
 	w->contacts.reserve(BW_CONTACT_STRIDE * 1024);
@@ -103,6 +104,7 @@ int world_step(World *w, int substeps) {
 			}
 			c->mb->clearForcesAndTorques();
 			c->sumForce.setZero();
+			c->inContact = false;
 			c->sumTorque.setZero();
 		}
 		for (int i = 0; i < w->charCount; i++) character_add_forces(w->chars[i], s == 0, s);
@@ -115,7 +117,7 @@ int world_step(World *w, int substeps) {
 			character_finish_torques(c);
 			c->mb->stepPositionsMultiDof(dt);
 			character_kinematics(c);
-			if (!c->rootFixed) character_project_momentum(c, P0[i] + c->sumForce * dt, H0[i] + c->sumTorque * dt);
+			if (!c->rootFixed && !c->inContact) character_project_momentum(c, P0[i] + c->sumForce * dt, H0[i] + c->sumTorque * dt);
 		}
 		w->time += dt;
 		w->substep += 1;

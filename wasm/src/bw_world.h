@@ -98,6 +98,7 @@ struct Character {
 	// Momentum balance of the current substep (bw_momentum.cpp): the external force and the
 	// external torque about the world origin, summed over everything applied.
 	btVector3 sumForce, sumTorque;
+	bool inContact = false;  // a contact force acted in this substep: no projection
 };
 
 struct World {

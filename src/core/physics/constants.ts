@@ -46,6 +46,7 @@ export const W = {
   maxAngularSpeed: 17,
   recordContacts: 18,
   time: 19,
+  tangentRatio: 20,
 } as const;
 
 /** Character parameter ids (bw_character_set_param). */

@@ -38,6 +38,11 @@ export interface WorldOptions {
   body?: ContactOptions;
   /** Character against character, per point (default 5e4 N/m, 300 N s/m, friction 0.5). */
   character?: ContactOptions & { friction?: number };
+  /**
+   * Ground friction springs (the stick phase of Coulomb friction): their stiffness and damping as a
+   * fraction of the normal ones, in (0, 1]; default 0.3.
+   */
+  tangentRatio?: number;
   /** Divergence bounds: a body faster than these stops the step (defaults 100 m/s, 500 rad/s). */
   maxLinearSpeed?: number;
   maxAngularSpeed?: number;
@@ -128,6 +133,7 @@ export class World {
     set(W.characterStiffness, o.character?.stiffness, 'character.stiffness');
     set(W.characterDamping, o.character?.damping, 'character.damping');
     set(W.characterFriction, o.character?.friction, 'character.friction');
+    set(W.tangentRatio, o.tangentRatio, 'tangentRatio');
     set(W.maxLinearSpeed, o.maxLinearSpeed, 'maxLinearSpeed');
     set(W.maxAngularSpeed, o.maxAngularSpeed, 'maxAngularSpeed');
     set(W.recordContacts, o.recordContacts, 'recordContacts');
