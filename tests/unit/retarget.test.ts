@@ -8,7 +8,8 @@ import { writeBvh } from '../../src/core/motion/bvh-write.ts';
 import type { Clip } from '../../src/core/motion/clip.ts';
 import { findClip } from '../../src/core/motion/library-file.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
-import { quatAngleBetween } from '../../src/core/motion/quat.ts';
+import { eulerOrder, eulerToQuat, quatToEuler } from '../../src/core/motion/bvh-euler.ts';
+import { quatAngleBetween, quatMul, quatMulConjB, quatRotate } from '../../src/core/motion/quat.ts';
 
 const fixture = (name: string) => readFileSync(new URL(`../fixtures/bvh/${name}`, import.meta.url), 'utf8');
 const source = JSON.parse(fixture('source-poses.json')) as { fps: number; frames: number; poses: number[] };
@@ -82,6 +83,35 @@ describe('retargeting BVH rigs onto the Burst character', () => {
     expect(retargetBvh(b, { map }).poses).toEqual(retargetBvh(b, { map: 'cmu' }).poses);
   });
 
+  it('3ds Max Biped names (with spaces) and Unreal mannequin names are recognised by "auto"', () => {
+    const rename = (table: Record<string, string>) => fixture('mixamo-tpose.bvh').replace(/mixamorig:(\w+)/g, (_, n: string) => {
+      const side = n.startsWith('Left') ? 'L' : n.startsWith('Right') ? 'R' : '';
+      const key = side ? n.slice(side === 'L' ? 4 : 5) : n;
+      const v = table[key];
+      if (v === undefined) throw new Error(`no name for ${n}`);
+      return v.replace('$', side === 'L' ? table.$L! : table.$R!);
+    });
+    const biped = rename({
+      $L: 'L', $R: 'R', Hips: 'Bip01 Pelvis', Spine: 'Bip01 Spine', Spine1: 'Bip01 Spine1', Spine2: 'Bip01 Spine2', Neck: 'Bip01 Neck',
+      Head: 'Bip01 Head', HeadTop_End: 'Bip01 HeadNub', Shoulder: 'Bip01 $ Clavicle', Arm: 'Bip01 $ UpperArm', ForeArm: 'Bip01 $ Forearm',
+      Hand: 'Bip01 $ Hand', HandMiddle1: 'Bip01 $ Finger2', UpLeg: 'Bip01 $ Thigh', Leg: 'Bip01 $ Calf', Foot: 'Bip01 $ Foot',
+      ToeBase: 'Bip01 $ Toe0', Toe_End: 'Bip01 $ Toe0Nub',
+    });
+    const unreal = rename({
+      $L: 'l', $R: 'r', Hips: 'pelvis', Spine: 'spine_01', Spine1: 'spine_02', Spine2: 'spine_03', Neck: 'neck_01', Head: 'head',
+      HeadTop_End: 'head_end', Shoulder: 'clavicle_$', Arm: 'upperarm_$', ForeArm: 'lowerarm_$', Hand: 'hand_$', HandMiddle1: 'middle_01_$',
+      UpLeg: 'thigh_$', Leg: 'calf_$', Foot: 'foot_$', ToeBase: 'ball_$', Toe_End: 'ball_end_$',
+    });
+    expect(parseBvh(biped, 'biped.bvh').joints.map((j) => j.name)).toContain('Bip01 L UpperArm');
+    for (const [file, text, preset] of [['biped.bvh', biped, 'biped'], ['unreal.bvh', unreal, 'unreal']] as const) {
+      const auto = bvhToClip(text, file);
+      expect(auto.poses, file).toEqual(bvhToClip(text, file, { map: preset }).poses);
+      const d = poseDiff(auto.poses, source.poses, source.frames);
+      expect(d.rot, file).toBeLessThan(1e-4);
+      expect(d.pos, file).toBeLessThan(1e-4);
+    }
+  });
+
   it('refuses unknown presets, unknown bodies and maps that miss a required joint', () => {
     const b = parseBvh(fixture('cmu-tpose.bvh'), 'cmu-tpose.bvh');
     expect(() => retargetBvh(b, { map: 'maya' })).toThrow('Burst.BVH: unknown map "maya"');
@@ -110,6 +140,42 @@ describe('BVH round trip', () => {
         expect(body, `${name} ${units}`).toBeLessThan(1e-4);
       }
     }
+  });
+
+  it('a Z-up file (the same motion turned so +Z is up) reads back the same with up: "z"', async () => {
+    const lib = await loadShippedLibrary();
+    const clip = findClip(lib, 'humanoid3d_kick')!;
+    const b = parseBvh(writeBvh(clip), 'kick.bvh');
+    // Turn the file's world by +90 degrees about X (Y up becomes Z up): offsets, root positions and
+    // every rotation (conjugated, so each joint's rotation is the same motion seen in new axes).
+    const T = [Math.SQRT1_2, 0, 0, Math.SQRT1_2];
+    const axes = eulerOrder('ZXY');
+    const turn = (v: number[]) => { const o = [0, 0, 0]; quatRotate(T, 0, v, 0, o, 0); return o as [number, number, number]; };
+    for (const j of b.joints) {
+      j.offset = turn(j.offset);
+      if (j.endSite) j.endSite = turn(j.endSite);
+    }
+    const q = [0, 0, 0, 0], t = [0, 0, 0, 0], e = [0, 0, 0];
+    for (let f = 0; f < b.frameCount; f++) {
+      for (const j of b.joints) {
+        const o = f * b.channelCount + j.channelStart;
+        const rot = j.channels.length === 6 ? o + 3 : o;
+        if (j.channels.length === 6) b.motion.set(turn(Array.from(b.motion.subarray(o, o + 3))), o);
+        eulerToQuat(axes, (b.motion[rot]! * Math.PI) / 180, (b.motion[rot + 1]! * Math.PI) / 180, (b.motion[rot + 2]! * Math.PI) / 180, q, 0);
+        quatMul(T, 0, q, 0, t, 0);
+        quatMulConjB(t, 0, T, 0, q, 0);
+        quatToEuler(q, 0, axes, e, 0);
+        for (let k = 0; k < 3; k++) b.motion[rot + k] = (e[k]! * 180) / Math.PI;
+      }
+    }
+    expect(detectBvhUnits(b, 'z').units).toBe('cm');
+    const back = retargetBvh(b, { map: 'burst', up: 'z' });
+    const d = poseDiff(back.poses, clip.poses, clip.frameCount);
+    expect(d.rot).toBeLessThan(1e-4);
+    expect(d.pos).toBeLessThan(1e-4);
+    // Read as Y-up, the same file lies on its back: the pelvis is rotated by 90 degrees.
+    const wrong = retargetBvh(b, { map: 'burst', up: 'y' });
+    expect(quatAngleBetween(wrong.poses, 3, clip.poses, 3)).toBeGreaterThan(1);
   });
 
   it('"auto" recognises Burst\'s own export', () => {

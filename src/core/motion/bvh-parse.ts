@@ -78,6 +78,17 @@ class Reader {
     return true;
   }
 
+  /** Consumes and returns the text from here to the end of the line (the line break stays). */
+  restOfLine(): string {
+    const s = this.s;
+    let i = this.i;
+    const n = s.length;
+    while (i < n && s.charCodeAt(i) !== 10) i++;
+    const text = s.slice(this.i, i).replace(/\r$/, '');
+    this.i = i;
+    return text;
+  }
+
   token(): string {
     return this.s.slice(this.start, this.end);
   }
@@ -178,12 +189,18 @@ export function parseBvh(text: string, file = 'BVH'): Bvh {
   // Iterative descent: a stack of open joints; each "{...}" holds OFFSET, CHANNELS, then children.
   const readJoint = (parent: number): void => {
     const line = r.line;
-    if (!r.next()) r.fail('unexpected end of file: expected a joint name');
-    const name = r.token();
-    if (r.is('{')) r.fail('expected a joint name before "{"');
+    // The name is the rest of the line: 3ds Max Biped names hold spaces ("Bip01 L Thigh"). A "{"
+    // on the same line opens the joint.
+    let name = r.restOfLine().trim();
+    let opened = false;
+    if (name.endsWith('{')) {
+      name = name.slice(0, -1).trimEnd();
+      opened = true;
+    }
+    if (name === '') r.fail('expected a joint name after ROOT or JOINT');
     if (names.has(name)) r.fail(`duplicate joint name "${name}"`);
     names.add(name);
-    r.expect('{', `after joint "${name}"`);
+    if (!opened) r.expect('{', `after joint "${name}"`);
     r.expect('OFFSET', `in joint "${name}"`);
     const offset: [number, number, number] = [r.number('OFFSET x'), r.number('OFFSET y'), r.number('OFFSET z')];
     if (!r.next()) r.fail(`unexpected end of file in joint "${name}"`);
