@@ -24,10 +24,10 @@
  * 1010 kg/m^3 (living human tissue and whole-body densities lie between 1.0 and 1.1 g/cm^3; the
  * segment densities of Dempster's cadaver study, as tabulated in biomechanics texts, are in that
  * range), and are then scaled uniformly so that the total is TOTAL_MASS, 62 kg: an adult of 1.62 m
- * at a body-mass index of 23.6. The slim collision shapes hold 47.6 kg at that density, so the scale
- * is 1.30. Inertias are those of the same uniform-density shapes at the scaled masses (mass.ts).
- * Resulting masses (kg): pelvis 9.63, abdomen 6.69, chest 10.46, head 6.69, upper arm 2.01,
- * forearm 1.26, hand 0.57, thigh 5.50, shin 3.78, foot 1.15 (each side); computed below, not typed
+ * at a body-mass index of 23.6. The slim collision shapes hold 46.4 kg at that density, so the scale
+ * is 1.34. Inertias are those of the same uniform-density shapes at the scaled masses (mass.ts).
+ * Resulting masses (kg): pelvis 8.20, abdomen 6.87, chest 10.75, head 6.87, upper arm 2.06,
+ * forearm 1.29, hand 0.58, thigh 5.65, shin 3.89, foot 1.18 (each side); computed below, not typed
  * in. The URDF's own masses (45 kg in all, inertias a placeholder 0.1) are not used.
  */
 import { BODY_NAMES, BODY_PARENT } from './layout.ts';
@@ -58,8 +58,9 @@ function box(center: Vec3, halfExtents: Vec3): BodyShape {
 
 /** Joint offsets (in the parent frame) and shapes, in BODY_NAMES order. */
 const GEOMETRY: { jointOffset: Vec3; shape: BodyShape }[] = [
-  // pelvis: the URDF root sphere (r 0.09 at y 0.07), as a lateral capsule spanning the hips.
-  { jointOffset: [0, 0, 0], shape: capsule([0, 0.07, 0], 'x', 0.1, 0.05) },
+  // pelvis: the URDF root sphere (r 0.09 at y 0.07), as a lateral capsule over the hips, narrow
+  // enough (0.13 m each side) to clear the hanging forearms (inner side 0.145 m out).
+  { jointOffset: [0, 0, 0], shape: capsule([0, 0.07, 0], 'x', 0.1, 0.03) },
   // abdomen: from the waist to the back, the lower half of the URDF chest sphere.
   { jointOffset: [0, CHEST_JOINT_Y - SPINE_SPLIT, 0], shape: capsule([0, 0.04, 0], 'x', 0.09, 0.04) },
   // chest: the URDF chest sphere (r 0.11, 0.12 above its joint) as a lateral capsule.
