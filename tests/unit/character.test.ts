@@ -84,6 +84,56 @@ describe('HUMANOID', () => {
   });
 });
 
+describe('HUMANOID shapes at rest', () => {
+  // Rest pose: every body frame aligned with the world; body origins by summing joint offsets.
+  const origin: number[][] = [];
+  HUMANOID.bodies.forEach((b, i) => {
+    const p = i === 0 ? [0, 0, 0] : origin[b.parent]!;
+    origin.push([p[0]! + b.jointOffset[0], p[1]! + b.jointOffset[1], p[2]! + b.jointOffset[2]]);
+  });
+  /** Points filling a shape (world, rest pose) and the radius each stands for. */
+  function fill(b: number): { pts: number[][]; r: number } {
+    const s = HUMANOID.bodies[b]!.shape;
+    const c = [0, 1, 2].map((k) => origin[b]![k]! + s.center[k]!);
+    const pts: number[][] = [];
+    if (s.kind === 'capsule') {
+      const ax = { x: 0, y: 1, z: 2 }[s.axis];
+      for (let i = 0; i <= 20; i++) {
+        const p = c.slice();
+        p[ax] = c[ax]! + s.halfLength * (2 * (i / 20) - 1);
+        pts.push(p);
+      }
+      return { pts, r: s.radius };
+    }
+    for (let i = 0; i <= 6; i++) for (let j = 0; j <= 6; j++) for (let k = 0; k <= 6; k++) {
+      pts.push([c[0]! + s.halfExtents[0] * (i / 3 - 1), c[1]! + s.halfExtents[1] * (j / 3 - 1), c[2]! + s.halfExtents[2] * (k / 3 - 1)]);
+    }
+    return { pts, r: 0 };
+  }
+
+  it('no two bodies that are not parent and child overlap', () => {
+    for (let a = 0; a < BODY_COUNT; a++) {
+      for (let b = a + 1; b < BODY_COUNT; b++) {
+        if (BODY_PARENT[b] === a || BODY_PARENT[a] === b) continue;
+        const A = fill(a), B = fill(b);
+        let d = Infinity;
+        for (const p of A.pts) for (const q of B.pts) d = Math.min(d, Math.hypot(p[0]! - q[0]!, p[1]! - q[1]!, p[2]! - q[2]!));
+        expect(d - A.r - B.r, `${HUMANOID.bodies[a]!.name} / ${HUMANOID.bodies[b]!.name}`).toBeGreaterThan(0);
+      }
+    }
+  });
+
+  it('each shape reaches its child joint region, so the body looks connected', () => {
+    for (let b = 1; b < BODY_COUNT; b++) {
+      const p = HUMANOID.bodies[b]!.parent;
+      const A = fill(p);
+      let d = Infinity;
+      for (const q of A.pts) d = Math.min(d, Math.hypot(q[0]! - origin[b]![0]!, q[1]! - origin[b]![1]!, q[2]! - origin[b]![2]!));
+      expect(d - A.r, `${HUMANOID.bodies[p]!.name} to joint of ${HUMANOID.bodies[b]!.name}`).toBeLessThan(0.08);
+    }
+  });
+});
+
 describe('computeBodyTransforms', () => {
   it('matches a slow matrix FK on random poses', () => {
     const rand = seeded(7);
