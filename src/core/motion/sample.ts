@@ -42,7 +42,9 @@ export function samplePose(clip: Clip, t: number, out: Float32Array | Float64Arr
   let x = t * clip.fps;
   if (!(x > 0)) x = 0; // also catches NaN
   if (x >= last) {
-    out.set(clip.poses.subarray(last * POSE_STRIDE, last * POSE_STRIDE + POSE_STRIDE), oo);
+    const src = clip.poses;
+    const o = last * POSE_STRIDE;
+    for (let k = 0; k < POSE_STRIDE; k++) out[oo + k] = src[o + k]!;
     return;
   }
   const i = Math.floor(x);
