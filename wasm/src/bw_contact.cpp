@@ -34,6 +34,11 @@ static void record(World *w, int substep, int kind, int charA, int bodyA, int ch
 
 static void add_force_at(Character *c, int b, const btVector3 &point, const btVector3 &f) {
 	c->inContact = true;
+	double m = f.length();
+	if (m > c->maxContactForce) {
+		c->maxContactForce = m;
+		c->maxContactBody = b;
+	}
 	character_add_wrench(c, b, f, (point - c->pos[b]).cross(f));
 }
 

@@ -78,8 +78,9 @@ static bool check_character(World *w, Character *c, int substep) {
 		const btScalar *v = mb->getJointVelMultiDof(j);
 		double s = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
 		if (!finite(q[0] + q[1] + q[2] + q[3]) || !(s <= maxAng)) {
-			set_error("bw_world_step: substep %d: character %d: joint %d angular speed %g rad/s is past the bound %g rad/s",
-			          substep, c->handle, j, s, maxAng);
+			set_error("bw_world_step: substep %d: character %d: joint %d angular speed %g rad/s is past the bound %g rad/s"
+			          " (joint torque %g N m; largest contact force %g N on body %d)",
+			          substep, c->handle, j, s, maxAng, c->torque[j].length(), c->maxContactForce, c->maxContactBody);
 			return false;
 		}
 	}
@@ -105,6 +106,8 @@ int world_step(World *w, int substeps) {
 			c->mb->clearForcesAndTorques();
 			c->sumForce.setZero();
 			c->inContact = false;
+			c->maxContactForce = 0;
+			c->maxContactBody = -1;
 			c->sumTorque.setZero();
 		}
 		for (int i = 0; i < w->charCount; i++) character_add_forces(w->chars[i], s == 0, s);

@@ -99,6 +99,8 @@ struct Character {
 	// external torque about the world origin, summed over everything applied.
 	btVector3 sumForce, sumTorque;
 	bool inContact = false;  // a contact force acted in this substep: no projection
+	double maxContactForce = 0;  // the largest contact force of the substep (for divergence reports)
+	int maxContactBody = -1;
 };
 
 struct World {
