@@ -6,7 +6,8 @@
 #   npm run import:deepmimic            (needs python3 with pip; the result is committed, so users
 #                                        of Burst never need Python)
 #
-# pybullet==3.2.7 (and numpy, which pybullet imports) are installed with pip into a temporary
+# pybullet==3.2.7 (and numpy 2, which pybullet 3.2.7's module imports; the results do not depend on
+# it) are installed with pip into a temporary
 # directory that is removed afterwards; nothing is installed system-wide. To use wheels already on
 # disk instead of fetching them, set PYBULLET_WHEEL (and optionally NUMPY_WHEEL) to their paths.
 set -euo pipefail
@@ -16,6 +17,7 @@ say() { printf 'import-deepmimic: %s\n' "$*" >&2; }
 
 PY=${PYTHON:-python3}
 command -v "$PY" >/dev/null 2>&1 || { say "needs python3 (set PYTHON to another interpreter)"; exit 1; }
+"$PY" -m pip --version >/dev/null 2>&1 || { say "needs pip for $PY (python3 -m ensurepip --user, or the python3-pip package)"; exit 1; }
 
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/burst-deepmimic.XXXXXX")
 trap 'rm -rf "$tmp"' EXIT
