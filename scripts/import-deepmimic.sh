@@ -7,9 +7,9 @@
 #                                        of Burst never need Python)
 #
 # pybullet==3.2.7 (and numpy 2, which pybullet 3.2.7's module imports; the results do not depend on
-# it) are installed with pip into a temporary
-# directory that is removed afterwards; nothing is installed system-wide. To use wheels already on
-# disk instead of fetching them, set PYBULLET_WHEEL (and optionally NUMPY_WHEEL) to their paths.
+# it) are installed with pip into a temporary directory that is removed afterwards; nothing is
+# installed system-wide. To use wheels already on disk instead of fetching them, set PYBULLET_WHEEL
+# (and optionally NUMPY_WHEEL) to their paths. Running it twice gives byte-identical output.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
