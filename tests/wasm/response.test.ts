@@ -12,6 +12,11 @@ import { CONTROL_RATE } from '../../src/core/response/passes.ts';
 import { computeResponse, type ResponseContext } from '../../src/core/response/pipeline.ts';
 import type { ResponseResult, Scenario } from '../../src/core/response/types.ts';
 import { physics } from './load.ts';
+import { BODY_NAMES, POSE_STRIDE } from '../../src/core/character/layout.ts';
+import { parseBvh } from '../../src/core/motion/bvh-parse.ts';
+import { retargetBvh } from '../../src/core/motion/bvh-retarget.ts';
+import { writeResultBvh } from '../../src/core/response/export.ts';
+import { poseErrorDeg } from '../../src/core/response/quality.ts';
 
 let library: MotionLibrary;
 let local: LocalPhysics;
@@ -124,4 +129,23 @@ test('the same scenario twice gives bit-identical frames', async () => {
   expect(Buffer.from(a.recipient.poses.buffer).equals(Buffer.from(b.recipient.poses.buffer))).toBe(true);
   expect(Buffer.from(a.attacker.poses.buffer).equals(Buffer.from(b.attacker.poses.buffer))).toBe(true);
   expect(a.match).toEqual(b.match);
+});
+
+test('the BVH export holds both characters, every frame, and reads back as the same motion', async () => {
+  const r = await computeResponse(ctx, kick(45));
+  const bvh = parseBvh(writeResultBvh(r, HUMANOID), 'result.bvh');
+  expect(bvh.frameCount).toBe(r.frameCount);
+  expect(bvh.joints.filter((j) => j.name.startsWith('attacker_')).length).toBe(16);
+  for (const who of ['recipient', 'attacker'] as const) {
+    const map = Object.fromEntries(BODY_NAMES.map((b) => [b, `${who}_${b}`]));
+    const clip = retargetBvh(bvh, { map, units: 'cm', name: who });
+    const poses = r[who].poses;
+    let worst = 0, rootErr = 0;
+    for (let f = 0; f < r.frameCount; f++) {
+      worst = Math.max(worst, poseErrorDeg(clip.poses, f * POSE_STRIDE, poses, f * POSE_STRIDE));
+      for (let a = 0; a < 3; a++) rootErr = Math.max(rootErr, Math.abs(clip.poses[f * POSE_STRIDE + a]! - poses[f * POSE_STRIDE + a]!));
+    }
+    expect(worst, who).toBeLessThan(0.01);
+    expect(rootErr, who).toBeLessThan(1e-4);
+  }
 });
