@@ -37,7 +37,11 @@ void world_init(World *w) {
 	P[BW_W_MAX_ANGULAR_SPEED] = 500;
 	P[BW_W_RECORD_CONTACTS] = 1;
 	P[BW_W_TANGENT_RATIO] = 0.3;
-	w->config = new btDefaultCollisionConfiguration();
+	// Small pools: we run one narrowphase pair at a time (the defaults hold 4096 of each, ~3 MB).
+	btDefaultCollisionConstructionInfo info;
+	info.m_defaultMaxPersistentManifoldPoolSize = 16;
+	info.m_defaultMaxCollisionAlgorithmPoolSize = 16;
+	w->config = new btDefaultCollisionConfiguration(info);
 	w->dispatcher = new btCollisionDispatcher(w->config);
 	w->contacts.reserve(BW_CONTACT_STRIDE * 1024);
 }
