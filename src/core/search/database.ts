@@ -89,11 +89,12 @@ export interface SearchDatabase {
 const E = 'Burst.Search';
 
 /**
- * Writes, for each of `count` frames of body transforms, which support body is horizontally
- * nearest the centre of mass (0 or 1, index into SUPPORT_BODIES) into out at oo.
+ * Writes, for each of `count` frames of body transforms starting at frame `first`, which support
+ * body is horizontally nearest the centre of mass (0 or 1, index into SUPPORT_BODIES) into out at oo.
  */
 export function supportOfFrames(
   frames: ArrayLike<number>,
+  first: number,
   count: number,
   mass: Float64Array,
   com: Float64Array,
@@ -103,7 +104,7 @@ export function supportOfFrames(
   let total = 0;
   for (let b = 0; b < BODY_COUNT; b++) total += mass[b]!;
   for (let f = 0; f < count; f++) {
-    const fo = f * BODY_FRAME_STRIDE;
+    const fo = (first + f) * BODY_FRAME_STRIDE;
     let cx = 0;
     let cz = 0;
     for (let b = 0; b < BODY_COUNT; b++) {
@@ -226,7 +227,7 @@ export function buildSearchDatabase(
     bodyCom.set(d.com, 3 * b);
   }
   const support = new Uint8Array(total);
-  supportOfFrames(frames, total, bodyMass, bodyCom, support, 0);
+  supportOfFrames(frames, 0, total, bodyMass, bodyCom, support, 0);
 
   const window = quadraticWindowWeights(L, o.windowFloor);
   const index = buildUniqueIndex(frames, align, clipStart, L, window, o.uniqueTolerance);

@@ -3,16 +3,21 @@
  * impact, that best matches a simulated trajectory under the window distance D (window.ts).
  *
  * The fast path is EXACT: it returns the same best match as the brute force over every window
- * (every library frame with a whole window left as a start, every hand-over start). It walks the
- * unique-frame clusters (database.ts); for each hand-over start it computes D to the cluster's
- * kept window with the query's support foot raised only, and subtracts the cluster's radius
- * (per body, weighted by the query's weights). By the triangle inequality (positions and geodesic
- * angles are metrics, and raising the candidate's foot only adds cost) this bounds D from below
- * for every window of the cluster; only clusters whose bound does not exceed the current cut-off
- * (the worst of the best few kept) have their windows evaluated. Every evaluation of D stops as
- * soon as its partial sum passes the cut-off; the quadratic window weight front-loads the cost,
- * so most stop after one or two frames. Windows are localised once and compared with every
- * hand-over start; nothing is allocated per window.
+ * (every library frame with a whole window left, every hand-over start); no heuristic can lose it.
+ * It walks the unique-frame clusters (database.ts: intervals of window starts around a kept
+ * frame, with per-body radii) and prunes with lower bounds only:
+ *   1. Pivot bounds (pivots.ts, bounds.ts): D(Q, P) to a dozen fixed library windows P is computed
+ *      once per hand-over start; |D(Q, P) - D(P, U)| - radius(U) bounds D from Q to every window
+ *      of cluster U (triangle inequality: positions and geodesic angles are metrics, and raising
+ *      the candidate's support foot only adds cost). Checked first for a whole block of hand-over
+ *      starts at once (intervals of D(Q, P)), then per start, stopping once past the cut-off.
+ *   2. D to the cluster's kept window minus its radius, computed frame by frame and stopped as
+ *      soon as it passes the cut-off (the first frame, precomputed and taken heaviest bodies
+ *      first, carries a quarter of the weight, so most stop there).
+ *   3. Only clusters that survive both have their windows evaluated, each again with early exit.
+ * The cut-off is the worst of the best few kept (best-few.ts), at most alternativeBand times the
+ * best; a seeding pass evaluates the most promising pairs first so that it is low early.
+ * Allocation: the result objects and a few per-query scratch buffers (reused), nothing per window.
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE, SUPPORT_BODIES } from '../character/layout.ts';
 import type { SearchDatabase } from './database.ts';
@@ -21,6 +26,8 @@ import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from './quer
 import type { SearchOptions, SearchQuery } from './query.ts';
 import { BODY_GROUPS, buildWeightTables } from './weights.ts';
 import type { BodyGroup, WeightTables } from './weights.ts';
+import { BLOCK, BOUND_SLACK, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, pivotBound } from './bounds.ts';
+import { BestFew } from './best-few.ts';
 import { weightPivots, weightRadii } from './pivots.ts';
 import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCost, windowBodyDistances, windowCost } from './window.ts';
 
@@ -84,130 +91,6 @@ interface Prepared {
 }
 
 /**
- * Absolute slack (weighted metres) taken off every lower bound: acos near 1 turns float64
- * rounding into ~4e-8 rad per term, so computed D's can breach the triangle inequality by ~1e-6
- * at most. Far below any meaningful difference between matches.
- */
-const BOUND_SLACK = 1e-5;
-
-/** Seeding: every SEED_STRIDE-th cluster is bounded, and the SEED_COUNT lowest pairs evaluated. */
-const SEED_STRIDE = 32;
-const SEED_COUNT = 16;
-
-/**
- * max over pivots of the triangle-inequality bound |D(Q, P) - D(P, U)| (with the window-weight
- * ratios rmax and rmin, see pivots.ts), taking pivots in `order`, and returning as soon as the
- * bound exceeds `stop`. Shrunk by a relative 1e-9 for rounding.
- */
-function pivotBound(
-  QP: Float64Array,
-  qo: number,
-  PU: Float64Array,
-  po: number,
-  np: number,
-  order: Int32Array,
-  rmax: number,
-  rmin: number,
-  stop: number,
-): number {
-  let m = 0;
-  for (let k = 0; k < np; k++) {
-    const j = order[qo + k]!;
-    const a = QP[qo + j]!;
-    const d = PU[po + j]!;
-    const v1 = a - rmax * d;
-    const v2 = rmin * d - a;
-    if (v1 > m) m = v1;
-    if (v2 > m) m = v2;
-    if (m * (1 - 1e-9) > stop) break;
-  }
-  return m * (1 - 1e-9);
-}
-
-function rmaxOf(p: Prepared): number {
-  return p.ratio;
-}
-
-/** Hand-over starts per block of the block bounds. */
-const BLOCK = 7;
-
-/**
- * Lower bound on D from any hand-over window of block g to any window of cluster u: for each
- * query foot present in the block, the largest distance of a pivot's D(P, U) from the block's
- * interval of D(Q, P), minus the cluster's radius; the smaller over the feet. Infinity when the
- * block is empty.
- */
-function blockBound(
-  IV: Float64Array,
-  g: number,
-  np: number,
-  PU: Float64Array,
-  K: number,
-  u: number,
-  r0: number,
-  r1: number,
-  rmax: number,
-  rmin: number,
-  cut: number,
-): number {
-  let best = Infinity;
-  for (let s = 0; s < 2; s++) {
-    const o = ((g * 2 + s) * 2) * np;
-    if (IV[o]! === Infinity) continue;
-    const r = s === 0 ? r0 : r1;
-    const po = (s * K + u) * np;
-    let m = 0;
-    for (let j = 0; j < np; j++) {
-      const d = PU[po + j]!;
-      const v1 = IV[o + j]! - rmax * d;
-      const v2 = rmin * d - IV[o + np + j]!;
-      if (v1 > m) m = v1;
-      if (v2 > m) m = v2;
-      if (m * (1 - 1e-9) - r > cut) break;
-    }
-    const lb = m * (1 - 1e-9) - r;
-    if (lb < best) best = lb;
-    if (best <= cut) return best;
-  }
-  return best;
-}
-
-/** The `cap` lowest (value, item) pairs offered, unordered except for tracking the worst. */
-class LowestFew {
-  value = new Float64Array(0);
-  item = new Int32Array(0);
-  n = 0;
-  cap = 0;
-  private worst = 0;
-  reset(cap: number): void {
-    if (this.value.length < cap) {
-      this.value = new Float64Array(cap);
-      this.item = new Int32Array(cap);
-    }
-    this.cap = cap;
-    this.n = 0;
-  }
-  offer(v: number, item: number): void {
-    if (this.n < this.cap) {
-      this.value[this.n] = v;
-      this.item[this.n] = item;
-      this.n++;
-      if (this.n === this.cap) this.findWorst();
-      return;
-    }
-    if (v >= this.value[this.worst]!) return;
-    this.value[this.worst] = v;
-    this.item[this.worst] = item;
-    this.findWorst();
-  }
-  private findWorst(): void {
-    let w = 0;
-    for (let k = 1; k < this.n; k++) if (this.value[k]! > this.value[w]!) w = k;
-    this.worst = w;
-  }
-}
-
-/**
  * A searcher over one database: holds the scratch buffers, so repeated queries allocate only the
  * result objects. Not re-entrant (one query at a time per searcher).
  */
@@ -219,14 +102,7 @@ export class MotionSearcher {
   private readonly repWin: Float64Array;
   private readonly memWin: Float64Array;
   private readonly dist = new Float64Array(2 * BODY_COUNT);
-  // The best few: parallel arrays, sorted by cost.
-  private topCost = new Float64Array(0);
-  private topFrame = new Int32Array(0);
-  private topQ = new Int32Array(0);
-  private topN = 0;
-  private topCap = 0;
-  private separationFrames = 0;
-  private band = 1;
+  private readonly top = new BestFew();
   private evaluations = 0;
   private keptEvaluations = 0;
   private memberEvaluations = 0;
@@ -263,7 +139,7 @@ export class MotionSearcher {
       RW = this.scratch('rw', 2 * K);
       weightRadii(db.clusterRadius, K, T, RW);
     }
-    const rscale = rmaxOf(p) * (1 + 1e-9);
+    const rscale = p.ratio * (1 + 1e-9);
 
     // D from every hand-over window to every pivot, with the query foot's lower-bound table.
     const QP = this.scratch('qp', nq * np);
@@ -308,10 +184,10 @@ export class MotionSearcher {
       const rep = db.clusterStart[u]!;
       localizeWindow(db.frames, rep, L, db.align, rep * ALIGN_STRIDE, this.repWin, 0);
       const to = (2 * qSup[qi]! + db.support[rep]!) * 32;
-      const cut = this.cutoff();
+      const cut = this.top.cutoff();
       const d = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, to, cut);
       this.evaluations++;
-      if (d <= cut) this.offer(d, rep, qi);
+      if (d <= cut) this.top.offer(d, rep, qi);
     }
 
     // Intervals of D(Q, P) over blocks of hand-over starts (block nb is all of them), per query
@@ -349,7 +225,7 @@ export class MotionSearcher {
     for (let u = 0; u < K; u++) {
       const r0 = RW[u]! * rscale + BOUND_SLACK;
       const r1 = RW[K + u]! * rscale + BOUND_SLACK;
-      let cut = this.cutoff();
+      let cut = this.top.cutoff();
       if (blockBound(IV, nb, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut) continue;
       const rep = db.clusterStart[u]!;
       const end = db.clusterEnd[u]!;
@@ -358,7 +234,7 @@ export class MotionSearcher {
       let any = false;
       for (let qi = 0; qi < nq; qi++) {
         mark[qi] = 0;
-        cut = this.cutoff();
+        cut = this.top.cutoff();
         if (qi % BLOCK === 0 && blockBound(IV, (qi / BLOCK) | 0, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut) {
           const stop = Math.min(nq, qi + BLOCK);
           for (let k = qi + 1; k < stop; k++) mark[k] = 0;
@@ -383,7 +259,7 @@ export class MotionSearcher {
         if (d - r > cut) continue;
         if (s === repSup) {
           // The bound's weights are the kept window's own: d is its exact cost.
-          if (d <= cut) this.offer(d, rep, qi);
+          if (d <= cut) this.top.offer(d, rep, qi);
           if (end - rep === 1) continue;
         }
         mark[qi] = 1;
@@ -398,7 +274,7 @@ export class MotionSearcher {
           if (mark[qi] === 0) continue;
           const s = qSup[qi]!;
           if (f === rep && s === repSup) continue;
-          const cut = this.cutoff();
+          const cut = this.top.cutoff();
           const to = (2 * s + fs) * 32;
           this.evaluations++;
           this.memberEvaluations++;
@@ -409,7 +285,7 @@ export class MotionSearcher {
             memLocalized = true;
           }
           d = restCost(qWin, qi * W, this.memWin, 0, L, win, T, to, d, cut);
-          if (d <= cut) this.offer(d, f, qi);
+          if (d <= cut) this.top.offer(d, f, qi);
         }
       }
     }
@@ -445,7 +321,7 @@ export class MotionSearcher {
           const to = (2 * p.qSupport[qi]! + fs) * 2 * BODY_COUNT;
           const d = windowCost(this.qWin, qi * W, this.memWin, 0, L, p.tables.window, p.tables.body, to, Infinity);
           this.evaluations++;
-          this.offer(d, f, qi);
+          this.top.offer(d, f, qi);
         }
       }
     }
@@ -469,7 +345,7 @@ export class MotionSearcher {
       const f = range.first + qi;
       alignmentOf(traj, f * BODY_FRAME_STRIDE, this.qAlign, qi * ALIGN_STRIDE);
       localizeWindow(traj, f, L, this.qAlign, qi * ALIGN_STRIDE, this.qWin, qi * W);
-      supportOfFrames(traj.subarray(f * BODY_FRAME_STRIDE, (f + 1) * BODY_FRAME_STRIDE), 1, db.bodyMass, db.bodyCom, this.qSupport, qi);
+      supportOfFrames(traj, f, 1, db.bodyMass, db.bodyCom, this.qSupport, qi);
     }
     let ratio = 0;
     let ratioMin = Infinity;
@@ -481,16 +357,7 @@ export class MotionSearcher {
     const w = o.weights;
     const defaultBodyWeights =
       w.position === undefined && w.orientation === undefined && w.supportPosition === undefined && w.supportOrientation === undefined;
-    const cap = o.alternatives + 1;
-    if (this.topCost.length < cap) {
-      this.topCost = new Float64Array(cap);
-      this.topFrame = new Int32Array(cap);
-      this.topQ = new Int32Array(cap);
-    }
-    this.topCap = cap;
-    this.topN = 0;
-    this.separationFrames = o.separation * db.rate;
-    this.band = o.alternativeBand;
+    this.top.reset(o.alternatives + 1, o.separation * db.rate, o.alternativeBand, db.clipOf);
     this.evaluations = 0;
     this.keptEvaluations = 0;
     this.memberEvaluations = 0;
@@ -498,77 +365,10 @@ export class MotionSearcher {
     return { nq, first: range.first, tables, qSupport: this.qSupport, ratio, ratioMin, defaultBodyWeights };
   }
 
-  /** The cost above which a candidate cannot enter the best few. */
-  private cutoff(): number {
-    let c = this.topN < this.topCap ? Infinity : this.topCost[this.topN - 1]!;
-    if (this.topN > 0) {
-      const b = this.topCost[0]! * this.band;
-      if (b < c) c = b;
-    }
-    return c;
-  }
-
-  /** True when (cost, frame, q) ranks before entry j: lower cost, then earlier frame, then earlier start. */
-  private before(cost: number, frame: number, q: number, j: number): boolean {
-    const c = this.topCost[j]!;
-    if (cost !== c) return cost < c;
-    const f = this.topFrame[j]!;
-    if (frame !== f) return frame < f;
-    return q < this.topQ[j]!;
-  }
-
-  /**
-   * Offers a candidate to the best few. Entries in the same clip closer than the separation are
-   * one answer: the better one stays.
-   */
-  private offer(cost: number, frame: number, q: number): void {
-    const db = this.db;
-    const clip = db.clipOf[frame]!;
-    let n = this.topN;
-    for (let j = 0; j < n; j++) {
-      const fj = this.topFrame[j]!;
-      if (db.clipOf[fj] === clip && Math.abs(fj - frame) < this.separationFrames && !this.before(cost, frame, q, j)) {
-        return;
-      }
-    }
-    // Drop the entries this one supersedes.
-    let k = 0;
-    for (let j = 0; j < n; j++) {
-      const fj = this.topFrame[j]!;
-      if (db.clipOf[fj] === clip && Math.abs(fj - frame) < this.separationFrames) continue;
-      this.topCost[k] = this.topCost[j]!;
-      this.topFrame[k] = fj;
-      this.topQ[k] = this.topQ[j]!;
-      k++;
-    }
-    n = k;
-    if (n === this.topCap) {
-      if (!this.before(cost, frame, q, n - 1)) {
-        this.topN = n;
-        return;
-      }
-      n--;
-    }
-    let i = n;
-    while (i > 0 && this.before(cost, frame, q, i - 1)) {
-      this.topCost[i] = this.topCost[i - 1]!;
-      this.topFrame[i] = this.topFrame[i - 1]!;
-      this.topQ[i] = this.topQ[i - 1]!;
-      i--;
-    }
-    this.topCost[i] = cost;
-    this.topFrame[i] = frame;
-    this.topQ[i] = q;
-    this.topN = n + 1;
-  }
-
   private result(p: Prepared, expanded: number): SearchResult {
     const matches: SearchMatch[] = [];
-    const limit = this.topCost[0]! * this.band;
-    for (let j = 0; j < this.topN; j++) {
-      if (j > 0 && this.topCost[j]! > limit) break;
-      matches.push(this.match(p, this.topFrame[j]!, this.topQ[j]!));
-    }
+    const n = this.top.reported();
+    for (let j = 0; j < n; j++) matches.push(this.match(p, this.top.frame[j]!, this.top.start[j]!));
     const stats: SearchStats = {
       handoverStarts: p.nq,
       pairs: this.db.windowCount * p.nq,

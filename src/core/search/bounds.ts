@@ -1,0 +1,127 @@
+/**
+ * The search's cheap lower bounds on D and its small bookkeeping: the pivot (triangle inequality)
+ * bound per hand-over start, the block bound over a block of starts, and the list of the lowest
+ * bounds used to seed the search. See search.ts for how they combine, pivots.ts for the tables.
+ * Nothing here allocates.
+ */
+
+/**
+ * Absolute slack (weighted metres) taken off every lower bound: acos near 1 turns float64
+ * rounding into ~4e-8 rad per term, so computed D's can breach the triangle inequality by ~1e-6
+ * at most. Far below any meaningful difference between matches.
+ */
+export const BOUND_SLACK = 1e-5;
+
+/** Seeding: every SEED_STRIDE-th cluster is bounded, and the SEED_COUNT lowest pairs evaluated. */
+export const SEED_STRIDE = 32;
+export const SEED_COUNT = 16;
+
+/**
+ * max over pivots of the triangle-inequality bound |D(Q, P) - D(P, U)| (with the window-weight
+ * ratios rmax and rmin, see pivots.ts), taking pivots in `order`, and returning as soon as the
+ * bound exceeds `stop`. Shrunk by a relative 1e-9 for rounding.
+ */
+export function pivotBound(
+  QP: Float64Array,
+  qo: number,
+  PU: Float64Array,
+  po: number,
+  np: number,
+  order: Int32Array,
+  rmax: number,
+  rmin: number,
+  stop: number,
+): number {
+  let m = 0;
+  for (let k = 0; k < np; k++) {
+    const j = order[qo + k]!;
+    const a = QP[qo + j]!;
+    const d = PU[po + j]!;
+    const v1 = a - rmax * d;
+    const v2 = rmin * d - a;
+    if (v1 > m) m = v1;
+    if (v2 > m) m = v2;
+    if (m * (1 - 1e-9) > stop) break;
+  }
+  return m * (1 - 1e-9);
+}
+
+/** Hand-over starts per block of the block bounds. */
+export const BLOCK = 7;
+
+/**
+ * Lower bound on D from any hand-over window of block g to any window of cluster u: for each
+ * query foot present in the block, the largest distance of a pivot's D(P, U) from the block's
+ * interval of D(Q, P), minus the cluster's radius; the smaller over the feet. Infinity when the
+ * block is empty.
+ */
+export function blockBound(
+  IV: Float64Array,
+  g: number,
+  np: number,
+  PU: Float64Array,
+  K: number,
+  u: number,
+  r0: number,
+  r1: number,
+  rmax: number,
+  rmin: number,
+  cut: number,
+): number {
+  let best = Infinity;
+  for (let s = 0; s < 2; s++) {
+    const o = ((g * 2 + s) * 2) * np;
+    if (IV[o]! === Infinity) continue;
+    const r = s === 0 ? r0 : r1;
+    const po = (s * K + u) * np;
+    let m = 0;
+    for (let j = 0; j < np; j++) {
+      const d = PU[po + j]!;
+      const v1 = IV[o + j]! - rmax * d;
+      const v2 = rmin * d - IV[o + np + j]!;
+      if (v1 > m) m = v1;
+      if (v2 > m) m = v2;
+      if (m * (1 - 1e-9) - r > cut) break;
+    }
+    const lb = m * (1 - 1e-9) - r;
+    if (lb < best) best = lb;
+    if (best <= cut) return best;
+  }
+  return best;
+}
+
+/** The `cap` lowest (value, item) pairs offered, unordered except for tracking the worst. */
+export class LowestFew {
+  value = new Float64Array(0);
+  item = new Int32Array(0);
+  n = 0;
+  cap = 0;
+  private worst = 0;
+  reset(cap: number): void {
+    if (this.value.length < cap) {
+      this.value = new Float64Array(cap);
+      this.item = new Int32Array(cap);
+    }
+    this.cap = cap;
+    this.n = 0;
+  }
+  offer(v: number, item: number): void {
+    if (this.n < this.cap) {
+      this.value[this.n] = v;
+      this.item[this.n] = item;
+      this.n++;
+      if (this.n === this.cap) this.findWorst();
+      return;
+    }
+    if (v >= this.value[this.worst]!) return;
+    this.value[this.worst] = v;
+    this.item[this.worst] = item;
+    this.findWorst();
+  }
+  private findWorst(): void {
+    let w = 0;
+    for (let k = 1; k < this.n; k++) if (this.value[k]! > this.value[w]!) w = k;
+    this.worst = w;
+  }
+}
+
