@@ -29,7 +29,8 @@ import type { BodyGroup, WeightTables } from './weights.ts';
 import { BLOCK, BOUND_SLACK, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, pivotBound } from './bounds.ts';
 import { BestFew } from './best-few.ts';
 import { weightPivots, weightRadii } from './pivots.ts';
-import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCost, windowBodyDistances, windowCost } from './window.ts';
+import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
+import type { LocalizedFrames } from './window.ts';
 
 /** Cost of a match split by body group, position and orientation; the parts sum to the distance. */
 export type CostBreakdown = Record<BodyGroup, { position: number; orientation: number }>;
@@ -103,6 +104,8 @@ export class MotionSearcher {
   private readonly memWin: Float64Array;
   private readonly dist = new Float64Array(2 * BODY_COUNT);
   private readonly top = new BestFew();
+  private readonly repHave: LocalizedFrames = { have: 0 };
+  private readonly memHave: LocalizedFrames = { have: 0 };
   private evaluations = 0;
   private keptEvaluations = 0;
   private memberEvaluations = 0;
@@ -220,6 +223,8 @@ export class MotionSearcher {
     // window of the interval.
     const mark = this.mark;
     const FF = db.firstFrames;
+    const repHave = this.repHave;
+    const memHave = this.memHave;
     const w0 = win[0]!;
     let expanded = 0;
     for (let u = 0; u < K; u++) {
@@ -230,7 +235,7 @@ export class MotionSearcher {
       const rep = db.clusterStart[u]!;
       const end = db.clusterEnd[u]!;
       const repSup = db.support[rep]!;
-      let localized = false;
+      repHave.have = 1;
       let any = false;
       for (let qi = 0; qi < nq; qi++) {
         mark[qi] = 0;
@@ -251,11 +256,7 @@ export class MotionSearcher {
         this.keptEvaluations++;
         let d = firstFrameCost(qWin, qi * W, FF, rep * 112, w0, T, 3 * s * 32, cut + r);
         if (d > cut + r) continue;
-        if (!localized) {
-          localizeWindow(db.frames, rep, L, db.align, rep * ALIGN_STRIDE, this.repWin, 0);
-          localized = true;
-        }
-        d = restCost(qWin, qi * W, this.repWin, 0, L, win, T, 3 * s * 32, d, cut + r);
+        d = restCostLocalizing(qWin, qi * W, db.frames, rep, db.align, rep * ALIGN_STRIDE, this.repWin, repHave, L, win, T, 3 * s * 32, d, cut + r);
         if (d - r > cut) continue;
         if (s === repSup) {
           // The bound's weights are the kept window's own: d is its exact cost.
@@ -268,7 +269,7 @@ export class MotionSearcher {
       if (!any) continue;
       expanded++;
       for (let f = rep; f < end; f++) {
-        let memLocalized = false;
+        memHave.have = 1;
         const fs = db.support[f]!;
         for (let qi = 0; qi < nq; qi++) {
           if (mark[qi] === 0) continue;
@@ -280,11 +281,7 @@ export class MotionSearcher {
           this.memberEvaluations++;
           let d = firstFrameCost(qWin, qi * W, FF, f * 112, w0, T, to, cut);
           if (d > cut) continue;
-          if (!memLocalized) {
-            localizeWindow(db.frames, f, L, db.align, f * ALIGN_STRIDE, this.memWin, 0);
-            memLocalized = true;
-          }
-          d = restCost(qWin, qi * W, this.memWin, 0, L, win, T, to, d, cut);
+          d = restCostLocalizing(qWin, qi * W, db.frames, f, db.align, f * ALIGN_STRIDE, this.memWin, memHave, L, win, T, to, d, cut);
           if (d <= cut) this.top.offer(d, f, qi);
         }
       }

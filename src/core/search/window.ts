@@ -179,6 +179,57 @@ export function restCost(
   return sum;
 }
 
+/** How many frames of a lazily localised window are done (restCostLocalizing). Reused, not kept. */
+export interface LocalizedFrames {
+  have: number;
+}
+
+/**
+ * restCost against a window that is localised only as far as the sum goes: frames of B below
+ * `state.have` are ready; each later frame is localised from `frames` (window start `start`,
+ * alignment `align` at `alo`) into B just before use, and `state.have` advanced. Gives the same
+ * sums as localizeWindow then restCost, bit for bit, but an early exit skips the rest of the work.
+ */
+export function restCostLocalizing(
+  A: Float64Array,
+  ao: number,
+  frames: ArrayLike<number>,
+  start: number,
+  align: Float64Array,
+  alo: number,
+  B: Float64Array,
+  state: LocalizedFrames,
+  L: number,
+  win: Float64Array,
+  table: Float64Array,
+  to: number,
+  sum: number,
+  threshold: number,
+): number {
+  for (let i = 1; i < L; i++) {
+    const fo = i * FS;
+    if (i >= state.have) {
+      localizeWindow(frames, start + i, 1, align, alo, B, fo);
+      state.have = i + 1;
+    }
+    let fs = 0;
+    for (let b = 0; b < NB; b++) {
+      const a = ao + fo + b * BS;
+      const c = fo + b * BS;
+      const dx = A[a]! - B[c]!;
+      const dy = A[a + 1]! - B[c + 1]!;
+      const dz = A[a + 2]! - B[c + 2]!;
+      let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
+      if (d < 0) d = -d;
+      const ang = d >= 1 ? 0 : 2 * Math.acos(d);
+      fs += table[to + b]! * Math.sqrt(dx * dx + dy * dy + dz * dz) + table[to + NB + b]! * ang;
+    }
+    sum += win[i]! * fs;
+    if (sum > threshold) return sum;
+  }
+  return sum;
+}
+
 /**
  * Per-body window distances with unit body weights: out[b] = sum_i win_i |dp_b|, out[BODY_COUNT + b]
  * = sum_i win_i angle_b (2 * BODY_COUNT floats at oo). For any body weights, D = sum_b wp_b out[b]
