@@ -135,11 +135,14 @@ export default async function searchBench(): Promise<object> {
   }
 
   // Growth with the library: the first n clips of the paper-size library.
+  // Queries: cut from the first 10 clips (in every library of the series) and new performances.
   const scaling: object[] = [];
+  const first10 = buildSearchDatabase({ clips: paperLib.clips.slice(0, 10) }, HUMANOID);
+  const scaleQueries = [...cutQueries(first10, 4, 3), ...fresh.slice(0, 4)];
   for (const n of [10, 20, 40, 80, 110]) {
-    const db = n === 110 ? paperDb : buildSearchDatabase({ clips: paperLib.clips.slice(0, n) }, HUMANOID);
+    const db = n === 110 ? paperDb : n === 10 ? first10 : buildSearchDatabase({ clips: paperLib.clips.slice(0, n) }, HUMANOID);
     const s = new MotionSearcher(db);
-    const m = timeQueries(s, fresh.slice(0, 4)).median;
+    const m = timeQueries(s, scaleQueries).median;
     scaling.push({ clips: n, frames: db.frameCount, uniqueFrames: db.clusterCount, queryMs: round(m) });
   }
 

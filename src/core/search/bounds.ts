@@ -53,7 +53,8 @@ export const BLOCK = 7;
  * Lower bound on D from any hand-over window of block g to any window of cluster u: for each
  * query foot present in the block, the largest distance of a pivot's D(P, U) from the block's
  * interval of D(Q, P), minus the cluster's radius; the smaller over the feet. Infinity when the
- * block is empty.
+ * block is empty. With a finite `cut`, it may return early any value known to be <= cut, or one
+ * known to be > cut; with cut = Infinity it returns the bound itself.
  */
 export function blockBound(
   IV: Float64Array,
@@ -85,7 +86,8 @@ export function blockBound(
     }
     const lb = m * (1 - 1e-9) - r;
     if (lb < best) best = lb;
-    if (best <= cut) return best;
+    // Only whether the bound passes a finite cut-off matters then; with Infinity, the exact min.
+    if (best <= cut && cut < Infinity) return best;
   }
   return best;
 }
