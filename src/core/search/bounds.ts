@@ -127,3 +127,76 @@ export class LowestFew {
   }
 }
 
+
+/** Consecutive clusters per group of the group bound. */
+export const GROUP = 16;
+
+/**
+ * Fills the group tables: for group g and query foot s, at (g * 2 + s) * (2 * np + 1): np lows and
+ * np highs of the pivots' D(P, U) over the group's clusters, then the largest weighted radius.
+ */
+export function buildGroupTables(PU: Float64Array, RW: Float64Array, K: number, np: number, out: Float64Array): void {
+  const ng = Math.ceil(K / GROUP);
+  const rec = 2 * np + 1;
+  for (let g = 0; g < ng; g++) {
+    const u0 = g * GROUP;
+    const u1 = Math.min(K, u0 + GROUP);
+    for (let s = 0; s < 2; s++) {
+      const o = (g * 2 + s) * rec;
+      for (let j = 0; j < np; j++) {
+        out[o + j] = Infinity;
+        out[o + np + j] = -Infinity;
+      }
+      let r = 0;
+      for (let u = u0; u < u1; u++) {
+        const po = (s * K + u) * np;
+        for (let j = 0; j < np; j++) {
+          const d = PU[po + j]!;
+          if (d < out[o + j]!) out[o + j] = d;
+          if (d > out[o + np + j]!) out[o + np + j] = d;
+        }
+        if (RW[s * K + u]! > r) r = RW[s * K + u]!;
+      }
+      out[o + 2 * np] = r;
+    }
+  }
+}
+
+/**
+ * Lower bound on D from any hand-over window (the all-starts intervals of D(Q, P), block nb of IV)
+ * to any window of any cluster of group g: per query foot present, the largest gap between a
+ * pivot's interval of D(Q, P) and its interval of D(P, U) over the group, minus the group's
+ * largest radius; the smaller over the feet. May return early once the answer is known to be
+ * <= cut.
+ */
+export function groupBound(
+  IV: Float64Array,
+  nb: number,
+  np: number,
+  GT: Float64Array,
+  g: number,
+  rmax: number,
+  rmin: number,
+  rscale: number,
+  cut: number,
+): number {
+  let best = Infinity;
+  const rec = 2 * np + 1;
+  for (let s = 0; s < 2; s++) {
+    const o = ((nb * 2 + s) * 2) * np;
+    if (IV[o]! === Infinity) continue;
+    const go = (g * 2 + s) * rec;
+    const r = GT[go + 2 * np]! * rscale + BOUND_SLACK;
+    let m = 0;
+    for (let j = 0; j < np; j++) {
+      const v1 = IV[o + j]! - rmax * GT[go + np + j]!;
+      const v2 = rmin * GT[go + j]! - IV[o + np + j]!;
+      if (v1 > m) m = v1;
+      if (v2 > m) m = v2;
+    }
+    const lb = m * (1 - 1e-9) - r;
+    if (lb < best) best = lb;
+    if (best <= cut) return best;
+  }
+  return best;
+}

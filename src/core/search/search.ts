@@ -26,7 +26,7 @@ import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from './quer
 import type { SearchOptions, SearchQuery } from './query.ts';
 import { BODY_GROUPS, buildWeightTables } from './weights.ts';
 import type { BodyGroup, WeightTables } from './weights.ts';
-import { BLOCK, BOUND_SLACK, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, pivotBound } from './bounds.ts';
+import { BLOCK, BOUND_SLACK, GROUP, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
 import { BestFew } from './best-few.ts';
 import { weightPivots, weightRadii } from './pivots.ts';
 import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
@@ -104,13 +104,14 @@ export class MotionSearcher {
   private readonly memWin: Float64Array;
   private readonly dist = new Float64Array(2 * BODY_COUNT);
   private readonly top = new BestFew();
+  private defaultGroups: Float64Array | null = null;
   private readonly repHave: LocalizedFrames = { have: 0 };
   private readonly memHave: LocalizedFrames = { have: 0 };
   private evaluations = 0;
   private keptEvaluations = 0;
   private memberEvaluations = 0;
   private bounds = 0;
-  private buffers: Partial<Record<'qp' | 'pu' | 'iv' | 'rw', Float64Array>> = {};
+  private buffers: Partial<Record<'qp' | 'pu' | 'iv' | 'rw' | 'gt', Float64Array>> = {};
   private mark = new Uint8Array(0);
   private orderBuf = new Int32Array(0);
   private readonly seeds = new LowestFew();
@@ -227,7 +228,15 @@ export class MotionSearcher {
     const memHave = this.memHave;
     const w0 = win[0]!;
     let expanded = 0;
+    const GT = this.groupTables(PU, RW, K, np);
     for (let u = 0; u < K; u++) {
+      if (u % GROUP === 0) {
+        const gcut = this.top.cutoff();
+        if (groupBound(IV, nb, np, GT, (u / GROUP) | 0, rmax, rmin, rscale, gcut) > gcut) {
+          u += GROUP - 1;
+          continue;
+        }
+      }
       const r0 = RW[u]! * rscale + BOUND_SLACK;
       const r1 = RW[K + u]! * rscale + BOUND_SLACK;
       let cut = this.top.cutoff();
@@ -289,12 +298,27 @@ export class MotionSearcher {
     return this.result(p, expanded);
   }
 
+  /**
+   * Per group of GROUP consecutive clusters and query foot: the range of each pivot's D(P, U) and
+   * the largest weighted radius (groupBound's tables). Cached for the default body weights.
+   */
+  private groupTables(PU: Float64Array, RW: Float64Array, K: number, np: number): Float64Array {
+    const isDefault = PU === this.db.pivots.defaults && RW === this.db.clusterRadiusDefault;
+    if (isDefault && this.defaultGroups !== null) return this.defaultGroups;
+    const ng = Math.ceil(K / GROUP);
+    const stride = 2 * (2 * np + 1);
+    const G = isDefault ? new Float64Array(ng * stride) : this.scratch('gt', ng * stride);
+    buildGroupTables(PU, RW, K, np, G);
+    if (isDefault) this.defaultGroups = G;
+    return G;
+  }
+
   private order(n: number): Int32Array {
     if (this.orderBuf.length < n) this.orderBuf = new Int32Array(n);
     return this.orderBuf;
   }
 
-  private scratch(name: 'qp' | 'pu' | 'iv' | 'rw', n: number): Float64Array {
+  private scratch(name: 'qp' | 'pu' | 'iv' | 'rw' | 'gt', n: number): Float64Array {
     let a = this.buffers[name];
     if (a === undefined || a.length < n) {
       a = new Float64Array(n);
