@@ -6,11 +6,25 @@
  */
 
 /**
- * Absolute slack (weighted metres) taken off every lower bound: acos near 1 turns float64
- * rounding into ~4e-8 rad per term, so computed D's can breach the triangle inequality by ~1e-6
- * at most. Far below any meaningful difference between matches.
+ * Slack (weighted metres) taken off every lower bound, so that rounding can never prune the true
+ * best: float64 rounding through acos near 1 (~4e-8 rad a term) and the kernel's polynomial acos
+ * (within 4.4e-8 rad, window.ts) let computed D's breach the triangle inequality by at most about
+ * 1e-7 rad per unit of orientation weight, and a bound combines four D's. boundSlack gives
+ * BOUND_SLACK plus 1e-6 per unit of the largest orientation-weight sum, far below any meaningful
+ * difference between matches.
  */
 export const BOUND_SLACK = 1e-5;
+
+/** The slack for a query's weight tables (weights.ts) and window-weight ratio. */
+export function boundSlack(body: Float64Array, ratio: number): number {
+  let most = 0;
+  for (let k = 0; k < 4; k++) {
+    let sum = 0;
+    for (let b = 16; b < 32; b++) sum += body[k * 32 + b]!;
+    if (sum > most) most = sum;
+  }
+  return BOUND_SLACK + 1e-6 * most * Math.max(1, ratio);
+}
 
 /** Seeding: every SEED_STRIDE-th cluster is bounded, and the SEED_COUNT lowest pairs evaluated. */
 export const SEED_STRIDE = 32;
@@ -178,6 +192,7 @@ export function groupBound(
   rmax: number,
   rmin: number,
   rscale: number,
+  slack: number,
   cut: number,
 ): number {
   let best = Infinity;
@@ -186,7 +201,7 @@ export function groupBound(
     const o = ((nb * 2 + s) * 2) * np;
     if (IV[o]! === Infinity) continue;
     const go = (g * 2 + s) * rec;
-    const r = GT[go + 2 * np]! * rscale + BOUND_SLACK;
+    const r = GT[go + 2 * np]! * rscale + slack;
     let m = 0;
     for (let j = 0; j < np; j++) {
       const v1 = IV[o + j]! - rmax * GT[go + np + j]!;

@@ -89,7 +89,8 @@ export function slerpInto(
 /**
  * Geodesic angle between the rotations of two unit quaternions given their dot product:
  * 2 acos(|d|), in [0, pi] radians. q and -q are the same rotation, hence |d|. This is a metric on
- * rotations (the angle of the relative rotation), which the search's bounds rely on.
+ * rotations (the angle of the relative rotation), which the search's bounds rely on. The search's
+ * kernel (window.ts) computes the same angle with a polynomial acos, within 4.4e-8 rad.
  */
 export function angleFromDot(d: number): number {
   const a = d < 0 ? -d : d;

@@ -26,7 +26,7 @@ import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from './quer
 import type { SearchOptions, SearchQuery } from './query.ts';
 import { BODY_GROUPS, buildWeightTables } from './weights.ts';
 import type { BodyGroup, WeightTables } from './weights.ts';
-import { BLOCK, BOUND_SLACK, GROUP, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
+import { BLOCK, GROUP, boundSlack, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
 import { BestFew } from './best-few.ts';
 import { weightPivots, weightRadii } from './pivots.ts';
 import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
@@ -144,6 +144,7 @@ export class MotionSearcher {
       weightRadii(db.clusterRadius, K, T, RW);
     }
     const rscale = p.ratio * (1 + 1e-9);
+    const slack = boundSlack(T, p.ratio);
 
     // D from every hand-over window to every pivot, with the query foot's lower-bound table.
     const QP = this.scratch('qp', nq * np);
@@ -173,8 +174,8 @@ export class MotionSearcher {
     const seeds = this.seeds;
     seeds.reset(SEED_COUNT);
     for (let u = 0; u < K; u += SEED_STRIDE) {
-      const r0 = RW[u]! * rscale + BOUND_SLACK;
-      const r1 = RW[K + u]! * rscale + BOUND_SLACK;
+      const r0 = RW[u]! * rscale + slack;
+      const r1 = RW[K + u]! * rscale + slack;
       for (let qi = 0; qi < nq; qi++) {
         const s = qSup[qi]!;
         const lb = pivotBound(QP, qi * np, PU, (s * K + u) * np, np, order, rmax, rmin, Infinity) - (s === 0 ? r0 : r1);
@@ -232,13 +233,13 @@ export class MotionSearcher {
     for (let u = 0; u < K; u++) {
       if (u % GROUP === 0) {
         const gcut = this.top.cutoff();
-        if (groupBound(IV, nb, np, GT, (u / GROUP) | 0, rmax, rmin, rscale, gcut) > gcut) {
+        if (groupBound(IV, nb, np, GT, (u / GROUP) | 0, rmax, rmin, rscale, slack, gcut) > gcut) {
           u += GROUP - 1;
           continue;
         }
       }
-      const r0 = RW[u]! * rscale + BOUND_SLACK;
-      const r1 = RW[K + u]! * rscale + BOUND_SLACK;
+      const r0 = RW[u]! * rscale + slack;
+      const r1 = RW[K + u]! * rscale + slack;
       let cut = this.top.cutoff();
       if (blockBound(IV, nb, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut) continue;
       const rep = db.clusterStart[u]!;

@@ -19,6 +19,20 @@ import { headingOf } from './frame-math.ts';
 const NB = 16;
 const FS = 112;
 const BS = 7;
+/**
+ * acos(x) / sqrt(1 - x) on [0, 1] as a degree-7 polynomial (Abramowitz and Stegun 4.4.46): the
+ * kernel's angle 2 sqrt(1 - |d|) acosPoly(|d|) is the geodesic angle to within 4.4e-8 rad, at
+ * about a third of the cost of Math.acos. Every use of D (search, brute force, radii, pivots,
+ * breakdowns) goes through this one formula, so they agree exactly; the bounds' slack
+ * (bounds.ts BOUND_SLACK) covers the approximation's breach of the triangle inequality.
+ */
+function acosPoly(x: number): number {
+  return (
+    1.570796305 +
+    x * (-0.2145988016 + x * (0.0889789874 + x * (-0.0501743046 + x * (0.030891881 + x * (-0.0170881256 + x * (0.0066700901 + x * -0.0012624911))))))
+  );
+}
+
 /** Body order in a window's first frame: pelvis, feet (support), trunk, then the limbs. */
 const FIRST_FRAME_ORDER = Int32Array.of(0, 12, 15, 2, 1, 3, 10, 13, 11, 14, 4, 7, 5, 8, 6, 9);
 if (NB !== BODY_COUNT || FS !== BODY_FRAME_STRIDE || BS !== BODY_STRIDE) {
@@ -136,7 +150,7 @@ export function firstFrameCost(
     const dz = A[a + 2]! - B[c + 2]!;
     let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
     if (d < 0) d = -d;
-    const ang = d >= 1 ? 0 : 2 * Math.acos(d);
+    const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
     fs += table[to + b]! * Math.sqrt(dx * dx + dy * dy + dz * dz) + table[to + NB + b]! * ang;
     if (w0 * fs > threshold) return w0 * fs;
   }
@@ -170,7 +184,7 @@ export function restCost(
       const dz = A[a + 2]! - B[c + 2]!;
       let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
       if (d < 0) d = -d;
-      const ang = d >= 1 ? 0 : 2 * Math.acos(d);
+      const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
       fs += table[to + b]! * Math.sqrt(dx * dx + dy * dy + dz * dz) + table[to + NB + b]! * ang;
     }
     sum += win[i]! * fs;
@@ -221,7 +235,7 @@ export function restCostLocalizing(
       const dz = A[a + 2]! - B[c + 2]!;
       let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
       if (d < 0) d = -d;
-      const ang = d >= 1 ? 0 : 2 * Math.acos(d);
+      const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
       fs += table[to + b]! * Math.sqrt(dx * dx + dy * dy + dz * dz) + table[to + NB + b]! * ang;
     }
     sum += win[i]! * fs;
@@ -257,7 +271,7 @@ export function windowBodyDistances(
       const dz = A[a + 2]! - B[c + 2]!;
       let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
       if (d < 0) d = -d;
-      const ang = d >= 1 ? 0 : 2 * Math.acos(d);
+      const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
       out[oo + b]! += wi * Math.sqrt(dx * dx + dy * dy + dz * dz);
       out[oo + NB + b]! += wi * ang;
     }
