@@ -17,11 +17,16 @@ BULLET_ORIG="bullet_3.24+dfsg.orig.tar.xz"
 BULLET_SHA256="43c1edae2024ba18bb5d7bfd3bb2394b066a79151a29789504a2d8efcdc333d7"
 BULLET_DIR_NAME="bullet3-3.24"
 
-# Pinned flags. Double precision: the penalty contacts and the momentum checks want it, and wasm
-# computes doubles as fast as floats in scalar code. Measured with bench/physics.bench.ts.
+# Pinned flags, chosen with bench/physics.bench.ts (interleaved runs, this machine, 2 cores shared):
+# - double precision: the penalty contacts and the momentum checks want it; single precision with
+#   -msse (Bullet's SSE paths through emscripten's SIMD translation) was not faster (11.6-12.3 us
+#   against 10.7-11.3 us per substep).
+# - wasm: -msimd128 -flto: LTO inlines across Bullet and our code, about 3-5 % faster; -O2 and
+#   dropping -msimd128 were no faster. -fno-math-errno changed nothing in the wasm.
+# - native: plain -O3 (the reference the benchmark compares against).
 COMMON_FLAGS="-O3 -DBT_USE_DOUBLE_PRECISION -DBT_NO_PROFILE=1 -DNDEBUG -fno-exceptions -std=c++17"
-WASM_FLAGS="$COMMON_FLAGS -msimd128"
-WASM_LINK_FLAGS="-sSTANDALONE_WASM --no-entry -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=16777216 -sTOTAL_STACK=1048576 -sFILESYSTEM=0 -sEXPORTED_FUNCTIONS=_malloc,_free"
+WASM_FLAGS="$COMMON_FLAGS -msimd128 -flto"
+WASM_LINK_FLAGS="-flto -sSTANDALONE_WASM --no-entry -sALLOW_MEMORY_GROWTH=1 -sINITIAL_MEMORY=16777216 -sTOTAL_STACK=1048576 -sFILESYSTEM=0 -sEXPORTED_FUNCTIONS=_malloc,_free"
 NATIVE_FLAGS="$COMMON_FLAGS"
 
 # Burst's one change to Bullet: a hook in the articulated-body algorithm that adds a per-link 3x3

@@ -3,7 +3,7 @@
 #include <cstdarg>
 #include <cstdio>
 #include <cstdlib>
-#include <malloc.h>
+#include <malloc.h>  // mallinfo, for bw_heap_used
 #include <new>
 
 #include "BulletDynamics/Featherstone/btMultiBody.h"
@@ -155,7 +155,13 @@ using namespace bw;
 
 BW_EXPORT int bw_version(void) { return 1; }
 BW_EXPORT const char *bw_last_error(void) { return g_error; }
-BW_EXPORT double bw_heap_used(void) { return double(mallinfo().uordblks); }
+BW_EXPORT double bw_heap_used(void) {
+#if defined(__GLIBC__) && (__GLIBC__ > 2 || (__GLIBC__ == 2 && __GLIBC_MINOR__ >= 33))
+	return double(mallinfo2().uordblks);
+#else
+	return double(mallinfo().uordblks);
+#endif
+}
 BW_EXPORT void *bw_malloc(int bytes) { return bytes > 0 ? std::malloc(size_t(bytes)) : nullptr; }
 BW_EXPORT void bw_free(void *p) { std::free(p); }
 

@@ -263,15 +263,36 @@ void character_read_bodies(Character *c, double *out) {
 }
 
 void character_add_wrench(Character *c, int b, const btVector3 &f, const btVector3 &t) {
-	c->sumForce += f;
-	c->sumTorque += c->pos[b].cross(f) + t;
-	if (b == 0) {
-		c->mb->addBaseForce(f);
-		c->mb->addBaseTorque(t);
-	} else {
-		c->mb->addLinkForce(b - 1, f);
-		c->mb->addLinkTorque(b - 1, t);
+	c->bodyForce[b] += f;
+	c->bodyTorque[b] += t;
+}
+
+void character_flush_forces(Character *c) {
+	btMultiBody *mb = c->mb;
+	mb->clearForcesAndTorques();
+	btVector3 F(0, 0, 0), T(0, 0, 0);
+	for (int b = 0; b < c->bodyCount; b++) {
+		const btVector3 &f = c->bodyForce[b], &t = c->bodyTorque[b];
+		F += f;
+		T += c->pos[b].cross(f) + t;
+		if (b == 0) {
+			mb->addBaseForce(f);
+			mb->addBaseTorque(t);
+		} else {
+			btMultibodyLink &link = mb->getLink(b - 1);
+			link.m_appliedForce = f;
+			link.m_appliedTorque = t;
+		}
 	}
+	c->sumForce = F;
+	c->sumTorque = T;
+	if (!c->passive)
+		for (int j = 0; j < c->bodyCount - 1; j++) {
+			btScalar *q = mb->getJointTorqueMultiDof(j);
+			q[0] = c->tauExplicit[j].x();
+			q[1] = c->tauExplicit[j].y();
+			q[2] = c->tauExplicit[j].z();
+		}
 }
 
 void character_finish_torques(Character *c) {
@@ -345,8 +366,6 @@ void character_add_forces(Character *c, bool firstSubstep, int substepIndex) {
 				for (int k = 0; k < 3; k++) c->implicitD[j][3 * r + k] = scale * I[j][r][k];
 			c->tauExplicit[j] = tau;
 			c->jointVelBefore[j] = omega;
-			double t3[3] = {tau.x(), tau.y(), tau.z()};
-			mb->addJointTorqueMultiDof(j, t3);
 		}
 	}
 	character_ground_contacts(c, substepIndex);

@@ -104,11 +104,11 @@ int world_step(World *w, int substeps) {
 				c->mb->setBaseVel(btVector3(0, 0, 0));
 				c->mb->setBaseOmega(btVector3(0, 0, 0));
 				character_kinematics(c);
-			} else {
-				character_momentum(c, P0[i], H0[i]);
 			}
-			c->mb->clearForcesAndTorques();
-			c->sumForce.setZero();
+			for (int b = 0; b < c->bodyCount; b++) {
+				c->bodyForce[b].setZero();
+				c->bodyTorque[b].setZero();
+			}
 			c->inContact = false;
 			c->maxContactForce = 0;
 			c->maxContactBody = -1;
@@ -119,6 +119,10 @@ int world_step(World *w, int substeps) {
 			for (int j = i + 1; j < w->charCount; j++) characters_collide(w->chars[i], w->chars[j], s);
 		for (int i = 0; i < w->charCount; i++) {
 			Character *c = w->chars[i];
+			// The momentum at the start of the substep, only where it will be projected (the
+			// kinematics arrays still hold the start of the substep).
+			if (!c->rootFixed && !c->inContact) character_momentum(c, P0[i], H0[i]);
+			character_flush_forces(c);
 			c->mb->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, c->scratchR, c->scratchV, c->scratchM,
 			                                                            false, false, false);
 			character_finish_torques(c);

@@ -80,7 +80,7 @@ struct Character {
 	btVector3 tauExplicit[kMaxBodies], jointVelBefore[kMaxBodies];
 	// Per joint: dt * B + dt^2 * K (B = kv I, K = kp I), row-major 3x3, read by the ABA hook
 	// through the link's m_userPtr (see wasm/build.sh): the servo is integrated implicitly.
-	double implicitD[kMaxBodies][9];
+	btScalar implicitD[kMaxBodies][9];  // btScalar: the hook reads it as btScalar
 	double implicitScale[kMaxBodies];
 
 	// Contacts.
@@ -98,6 +98,7 @@ struct Character {
 	// Momentum balance of the current substep (bw_momentum.cpp): the external force and the
 	// external torque about the world origin, summed over everything applied.
 	btVector3 sumForce, sumTorque;
+	btVector3 bodyForce[kMaxBodies], bodyTorque[kMaxBodies];  // this substep's, at the COMs
 	bool inContact = false;  // a contact force acted in this substep: no projection
 	double maxContactForce = 0;  // the largest contact force of the substep (for divergence reports)
 	int maxContactBody = -1;
@@ -129,8 +130,10 @@ void character_apply_point_load(Character *c, int body, const btVector3 &point, 
 // Adds gravity, external loads and PD torques; then ground contacts (bw_contact.cpp).
 void character_add_forces(Character *c, bool firstSubstep, int substepIndex);
 void character_ground_contacts(Character *c, int substepIndex);
-// Every external force goes through here: f at the COM of body b plus a torque t, world frame.
+// Every external force goes through here: f at the COM of body b plus a torque t, world frame;
+// accumulated per body, then handed to the multibody once by character_flush_forces.
 void character_add_wrench(Character *c, int b, const btVector3 &f, const btVector3 &t);
+void character_flush_forces(Character *c);
 // Linear momentum and angular momentum about the world origin, from the kinematics arrays.
 void character_momentum(const Character *c, btVector3 &linear, btVector3 &angular);
 // Adds one rigid twist to the whole character so that its momentum becomes (linear, angular);
