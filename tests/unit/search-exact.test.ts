@@ -85,3 +85,24 @@ describe('fast search = brute force, shipped library', async () => {
     }
   });
 });
+
+describe('paper-size library', async () => {
+  const shipped = await loadShippedLibrary();
+  it('makes clips of 3 to 10 s from the real clips, no two alike, the same for a seed', () => {
+    const a = paperSizeLibrary(shipped, { count: 8, seed: 5 });
+    const b = paperSizeLibrary(shipped, { count: 8, seed: 5 });
+    const c = paperSizeLibrary(shipped, { count: 8, seed: 6 });
+    expect(a.clips.length).toBe(8);
+    for (let i = 0; i < 8; i++) {
+      const clip = a.clips[i]!;
+      const seconds = (clip.frameCount - 1) / clip.fps;
+      expect(seconds).toBeGreaterThanOrEqual(3 - 1 / 30);
+      expect(seconds).toBeLessThanOrEqual(10 + 1 / 30);
+      expect(clip.bodies).toEqual(b.clips[i]!.bodies);
+      expect(clip.bodies.subarray(0, 112)).not.toEqual(c.clips[i]!.bodies.subarray(0, 112));
+      for (let j = 0; j < i; j++) expect(clip.bodies.subarray(0, 112 * 30)).not.toEqual(a.clips[j]!.bodies.subarray(0, 112 * 30));
+      // Made of shipped clips: the source names them.
+      expect(clip.source).toMatch(/humanoid3d_|walker\//);
+    }
+  });
+});
