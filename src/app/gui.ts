@@ -50,10 +50,12 @@ export class ControlPanel {
     views.add({ f: () => actions.frameFight() }, 'f').name('frame the fight');
     views.add({ f: () => actions.frameRow() }, 'f').name('frame the Figure 2 row');
 
+    views.close();
     const exp = gui.addFolder('export current result');
     exp.add({ f: () => actions.exportBvh('recipient') }, 'f').name('download BVH (recipient)');
     exp.add({ f: () => actions.exportBvh('attacker') }, 'f').name('download BVH (attacker)');
     exp.add({ f: () => actions.exportJson() }, 'f').name('download JSON');
+    exp.close();
   }
 
   private addNumber(folder: GUI, name: keyof typeof NUMERIC): void {

@@ -17,6 +17,8 @@ export interface ResultSummary {
   transition: { start: number; end: number } | null;
   /** FNV-1a hash of the recipient's poses (bytes): equal hashes, equal motion. */
   recipientHash: string;
+  /** The result's warnings (e.g. a simulation pass that diverged). */
+  warnings: string[];
   /** Request-to-result wall time on the page, milliseconds, and the responder's own total. */
   pageMs: number;
   totalMs: number;
@@ -41,9 +43,10 @@ export interface BurstHook {
   /** Worker deaths and restarts the page reported. */
   workerEvents: string[];
   facingRow: { filled: number; size: number };
-  /** The renderer's figures: frames drawn, pixel ratio, mean draw time (ms), and where it draws. */
-  render: { frames: number; pixelRatio: number; frameMs: number; mode: 'worker' | 'page' } | null;
-  playback: { time: number; duration: number; playing: boolean };
+  /** The renderer's figures: frames drawn, pixel ratio, mean render() time and frame cost (ms), and where it draws. */
+  render: { frames: number; pixelRatio: number; frameMs: number; intervalMs: number; mode: 'worker' | 'page' } | null;
+  /** The renderer's clock (seconds): scene time, the result's length, and the time of the last 3D frame drawn. */
+  playback: { time: number; duration: number; playing: boolean; drawnTime: number };
   /** BVH imports in progress. */
   importing: number;
   /** The page's URL query for the current controls. */

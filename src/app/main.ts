@@ -1,7 +1,8 @@
 /**
- * The demo page: loads the shipped library, starts the responder (physics and search in two Web
- * Workers), and renders. The main thread only renders and routes messages: every response is
- * computed in the workers, and results are turned into display frames once each.
+ * The demo page: loads the shipped library, starts the responder (physics and search in Web
+ * Workers) and the render worker (the 3D view, the timeline bar, the Figure 1 plot and the playback
+ * clock). The main thread only routes: it runs the controls and the DOM panels, turns each result
+ * into display frames once, and posts messages; nothing runs on it per frame but the orbit camera.
  */
 import './style.css';
 import * as THREE from 'three';
@@ -16,13 +17,11 @@ import {
   controlsFromQuery, controlsToQuery, DEFAULT_CONTROLS, RESPONSE_KEYS, scenarioKey, scenarioOf, type Controls,
 } from './controls-state.ts';
 import { download, fileStem, resultToJson } from './export.ts';
-import { Figure1Plot } from './figure1-plot.ts';
 import { ControlPanel } from './gui.ts';
 import { hashBytes, type BurstHook } from './hook.ts';
 import { LibraryPanel, type LibraryEntry } from './library-panel.ts';
 import { importBvhFiles, JOINT_MAPS, resultToBvh } from './motion-io.ts';
-import { Playback } from './playback.ts';
-import type { FramesMessage } from './render/protocol.ts';
+import type { FramesMessage, PlaybackCommand } from './render/protocol.ts';
 import { RenderClient } from './render-client.ts';
 import { startResponder } from './responder-link.ts';
 import { ROW_FACINGS_DEG, rowExtent } from './row-layout.ts';
@@ -37,9 +36,6 @@ const banner = $('banner');
 // --- state -----------------------------------------------------------------------------------
 const fromUrl = controlsFromQuery(location.search, DEFAULT_CONTROLS);
 const controls: Controls = fromUrl.controls;
-const playback = new Playback();
-playback.speed = controls.speed;
-playback.loop = controls.loop;
 let entries: LibraryEntry[] = [];
 let library: MotionLibrary = { clips: [] };
 const clipByName = new Map<string, Clip>();
@@ -61,12 +57,12 @@ const hook: BurstHook = {
   facingRow: { filled: 0, size: ROW_FACINGS_DEG.length },
   render: null,
   importing: 0,
-  playback: { time: 0, duration: 0, playing: true },
+  playback: { time: 0, duration: 0, playing: true, drawnTime: -1 },
   query: '',
   setControl: (name, value) => panel?.setControl(name, value),
-  seek: (t) => playback.seek(t),
-  play: () => { playback.playing = true; },
-  pause: () => { playback.playing = false; },
+  seek: (t) => playbackCommand({ op: 'seek', value: t }),
+  play: () => playbackCommand({ op: 'play' }),
+  pause: () => playbackCommand({ op: 'pause' }),
   pickCandidate: (i) => candidates.pick(i),
   exportJson: () => (shown?.result ? resultToJson(shown.result, controls, location.href) : null),
   exportBvh: (who = 'recipient') => (shown?.result ? resultToBvh(shown.result, who) : null),
@@ -84,9 +80,28 @@ function setBanner(text: string, kind: 'warn' | 'info' = 'warn'): void {
   banner.className = text ? kind : '';
 }
 
-// --- scene: drawn by the render worker; the page keeps the camera and the clock ------------------
-const renderClient = new RenderClient($('viewport'));
+// --- panels ----------------------------------------------------------------------------------
+const timeline = new Timeline((c) => playbackCommand(c));
+const candidates = new CandidatesPanel();
+const libraryPanel = new LibraryPanel(JOINT_MAPS);
+const plotHost = document.createElement('div');
+plotHost.id = 'figure1-host';
+$('dock').append(timeline.element);
+const lower = document.createElement('div');
+lower.id = 'dock-lower';
+lower.append(plotHost, candidates.element);
+$('dock').append(lower);
+$('side').append(libraryPanel.element);
+let panel: ControlPanel | null = null;
+
+// --- drawing: all of it in the render worker; the page keeps the orbit camera ---------------------
+const renderClient = new RenderClient({ view: $('viewport'), plot: plotHost, timeline: timeline.barHost });
 let rig: CameraRig | null = null;
+renderClient.onResize = (w, h) => rig?.setAspect(w / h);
+
+function playbackCommand(command: PlaybackCommand): void {
+  renderClient.post({ type: 'playback', command });
+}
 renderClient.onCanvas = (c) => rig?.attach(c);
 renderClient.onRestart = (why) => {
   const text = `the render worker stopped (${why}); a new one was started`;
@@ -95,7 +110,15 @@ renderClient.onRestart = (why) => {
 };
 renderClient.onMessage = (m) => {
   if (m.type === 'error') showError(m.message);
-  else if (m.type === 'stats') hook.render = { frames: m.frames, pixelRatio: m.pixelRatio, frameMs: m.frameMs, mode: renderClient.mode };
+  else if (m.type === 'stats') hook.render = { frames: m.frames, pixelRatio: m.pixelRatio, frameMs: m.frameMs, intervalMs: m.intervalMs, mode: renderClient.mode };
+  else if (m.type === 'clock') {
+    hook.playback.time = m.time;
+    hook.playback.duration = m.duration;
+    hook.playback.playing = m.playing;
+    hook.playback.drawnTime = m.drawnTime;
+    if (hook.render) hook.render.frames = m.frames;
+    timeline.setClock(m.time, m.duration, m.fps, m.playing);
+  }
 };
 const focus = new THREE.Vector3();
 let rowFilled = 0;
@@ -103,19 +126,6 @@ let rowFilled = 0;
 function framesOf(s: Shown): FramesMessage {
   return { fps: s.fps, frameCount: s.frameCount, duration: s.duration, recipient: s.recipient, attacker: s.attacker, segment: s.segment, focus: s.focus };
 }
-
-// --- panels ----------------------------------------------------------------------------------
-const timeline = new Timeline(playback);
-const plot = new Figure1Plot();
-const candidates = new CandidatesPanel();
-const libraryPanel = new LibraryPanel(JOINT_MAPS);
-$('dock').append(timeline.element);
-const lower = document.createElement('div');
-lower.id = 'dock-lower';
-lower.append(plot.canvas, candidates.element);
-$('dock').append(lower);
-$('side').append(libraryPanel.element);
-let panel: ControlPanel | null = null;
 
 candidates.onPick = (c) => {
   const clip = c ? clipByName.get(c.clip) : undefined;
@@ -140,11 +150,13 @@ function updateUrl(): void {
 
 function show(next: Shown): void {
   shown = next;
-  playback.setDuration(next.duration, next.fps);
-  timeline.setMarks({ duration: next.duration, fps: next.fps, segment: next.segment, impactTime: next.impactTime, transition: next.transition });
-  plot.setData(next.plot);
   focus.set(next.focus.x, 0.9, next.focus.z);
-  renderClient.post({ type: 'shown', frames: framesOf(next) });
+  renderClient.post({
+    type: 'shown',
+    frames: framesOf(next),
+    marks: { duration: next.duration, fps: next.fps, segment: next.segment, impactTime: next.impactTime, transition: next.transition },
+    plot: next.plot,
+  });
   renderClient.post({ type: 'row-place', x: next.focus.x, z: next.focus.z });
   if (!framedOnce && rig) {
     rig.frame(focus, next.focus.radius);
@@ -170,6 +182,7 @@ function summarise(key: string, r: ResponseResult, ms: number): void {
     alternatives: r.match ? r.match.alternatives.length : 0,
     transition: r.transition,
     recipientHash: hashBytes(r.recipient.poses),
+    warnings: r.warnings ?? [],
     pageMs: ms,
     totalMs: r.timings.totalMs,
   };
@@ -187,6 +200,9 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
     `response in ${ms.toFixed(0)} ms (sim 1 ${t.sim1Ms.toFixed(0)}, search ${t.searchMs.toFixed(0)}, ` +
     `sim 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms)` +
     (r.match ? `: lands on ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : r.contact ? '' : ': no contact');
+  const warnings = r.warnings ?? [];
+  setBanner(warnings.length ? `${warnings.length} warning${warnings.length > 1 ? 's' : ''}: ${warnings[0]!.slice(0, 90)}${warnings[0]!.length > 90 || warnings.length > 1 ? '\u2026' : ''}` : '', 'info');
+  banner.title = warnings.join('\n');
   clearRow();
   if (controls.showRow) queueRow();
 }
@@ -215,8 +231,8 @@ function recompute(debounceMs = 120): void {
 }
 
 function onControl(name: keyof Controls, responseChanged: boolean): void {
-  playback.speed = controls.speed;
-  playback.loop = controls.loop;
+  if (name === 'speed') playbackCommand({ op: 'speed', value: controls.speed });
+  if (name === 'loop') playbackCommand({ op: 'loop', value: controls.loop });
   if (name === 'showRow') {
     renderClient.post({ type: 'row-visible', visible: controls.showRow });
     if (controls.showRow && rowFilled === 0 && shown?.result) queueRow();
@@ -266,13 +282,10 @@ async function start(): Promise<void> {
   for (const p of fromUrl.problems) showError(p);
   updateUrl();
   await renderClient.start();
-  rig = new CameraRig(renderClient.canvas);
-  const size = renderClient.resize();
-  rig.setAspect(size.width / size.height);
-  new ResizeObserver(() => {
-    const s = renderClient.resize();
-    rig?.setAspect(s.width / s.height);
-  }).observe($('viewport'));
+  rig = new CameraRig(renderClient.canvases.view);
+  rig.setAspect(renderClient.viewSize.width / renderClient.viewSize.height);
+  playbackCommand({ op: 'speed', value: controls.speed });
+  playbackCommand({ op: 'loop', value: controls.loop });
   statusLine.textContent = 'loading the motion library\u2026';
   let shipped: MotionLibrary;
   try {
@@ -292,8 +305,8 @@ async function start(): Promise<void> {
   }
   panel = new ControlPanel(controls, hook.library, {
     changed: onControl,
-    playPause: () => playback.toggle(),
-    step: (n) => playback.step(n),
+    playPause: () => playbackCommand({ op: 'toggle' }),
+    step: (n) => playbackCommand({ op: 'step', value: n }),
     frameFight: () => shown && rig?.frame(focus, shown.focus.radius),
     frameRow: () => {
       const e = rowExtent(focus.x, focus.z);
@@ -353,20 +366,10 @@ async function start(): Promise<void> {
   hook.ready = true;
 }
 
-// --- the clock: each frame the page advances playback, redraws the 2D panels and tells the
-// renderer the time and (if it moved) the camera -------------------------------------------------
-let last = performance.now();
-function tick(now: number): void {
-  const dt = Math.min(0.1, Math.max(0, (now - last) / 1000));
-  last = now;
-  playback.advance(dt);
-  const t = playback.time;
-  renderClient.post({ type: 'frame', time: t, camera: rig ? rig.update() : null });
-  hook.playback.time = t;
-  hook.playback.duration = playback.duration;
-  hook.playback.playing = playback.playing;
-  timeline.draw();
-  plot.draw(t);
+// --- the orbit camera: the only per-frame work on the page, and it posts only when the camera moves
+function tick(): void {
+  const cam = rig?.update();
+  if (cam) renderClient.post({ type: 'camera', camera: cam });
   requestAnimationFrame(tick);
 }
 requestAnimationFrame(tick);

@@ -1,82 +1,125 @@
 /**
- * The page's handle on the 3D view: a canvas in the viewport whose drawing is done by the render
- * worker (render/render.worker.ts) through an OffscreenCanvas, or on the page itself when the
- * browser cannot transfer a canvas. Keeps the last scene messages so that a render worker that
- * dies is replaced, on a fresh canvas, without losing the picture.
+ * The page's handle on everything the renderer draws: the 3D view, the Figure 1 plot and the
+ * timeline bar, three canvases in their hosts whose drawing is done by the render worker
+ * (render/render.worker.ts) through OffscreenCanvas, or on the page itself when the browser cannot
+ * transfer a canvas. Keeps the last scene messages so that a render worker that dies is replaced,
+ * on fresh canvases, without losing the picture. Sizes follow the hosts (ResizeObserver).
  */
-import type { FromRender, ToRender } from './render/protocol.ts';
+import type { FromRender, Sizes, ToRender } from './render/protocol.ts';
+
+export interface RenderHosts {
+  view: HTMLElement;
+  plot: HTMLElement;
+  timeline: HTMLElement;
+}
+
+type Canvases = { view: HTMLCanvasElement; plot: HTMLCanvasElement; timeline: HTMLCanvasElement };
 
 export class RenderClient {
-  canvas!: HTMLCanvasElement;
-  /** 'worker' or 'page': where the scene is drawn. */
+  canvases!: Canvases;
+  /** 'worker' or 'page': where the drawing is done. */
   mode: 'worker' | 'page' = 'worker';
   private worker: Worker | null = null;
   private local: { handle(m: ToRender): void } | null = null;
   private readonly replay = new Map<string, ToRender>();
-  private rowResults = new Map<number, ToRender>();
-  /** Renderer stats, errors and restarts. */
+  private readonly rowResults = new Map<number, ToRender>();
+  private readonly sizes: Sizes = { view: { width: 1, height: 1 }, plot: { width: 1, height: 1 }, timeline: { width: 1, height: 1 } };
+  /** Renderer messages: stats, clock, errors. */
   onMessage: (m: FromRender) => void = () => {};
   onRestart: (why: string) => void = () => {};
-  /** Called with the new canvas whenever one is made (to re-bind pointer controls). */
+  /** Called with the new 3D canvas whenever one is made (to bind the pointer controls to it). */
   onCanvas: (c: HTMLCanvasElement) => void = () => {};
+  /** Called when the view's size changes (CSS pixels). */
+  onResize: (width: number, height: number) => void = () => {};
 
-  constructor(private readonly host: HTMLElement) {}
+  constructor(private readonly hosts: RenderHosts) {}
 
   async start(): Promise<void> {
-    const canvas = this.makeCanvas();
-    if (typeof canvas.transferControlToOffscreen === 'function' && typeof Worker === 'function') {
-      this.startWorker(canvas);
+    this.measure();
+    const canvases = this.makeCanvases();
+    if (typeof canvases.view.transferControlToOffscreen === 'function' && typeof Worker === 'function') {
+      this.startWorker(canvases);
     } else {
       this.mode = 'page';
       const { RenderScene } = await import('./render/render-scene.ts');
-      const scene = new RenderScene((m) => this.onMessage(m));
+      const scene = new RenderScene((m) => this.receive(m));
       this.local = scene;
-      const { width, height } = this.size();
-      scene.handle({ type: 'init', canvas: canvas as unknown as OffscreenCanvas, width, height, pixelRatio: this.pixelRatio() });
+      const as = (c: HTMLCanvasElement) => c as unknown as OffscreenCanvas;
+      scene.handle({ type: 'init', canvas: as(canvases.view), plot: as(canvases.plot), timeline: as(canvases.timeline), sizes: this.sizes, pixelRatio: this.pixelRatio() });
+    }
+    const observer = new ResizeObserver(() => {
+      this.measure();
+      this.post({ type: 'resize', sizes: this.sizes, pixelRatio: this.pixelRatio() });
+      this.onResize(this.sizes.view.width, this.sizes.view.height);
+    });
+    for (const h of [this.hosts.view, this.hosts.plot, this.hosts.timeline]) observer.observe(h);
+  }
+
+  get viewSize(): { width: number; height: number } {
+    return this.sizes.view;
+  }
+
+  private measure(): void {
+    for (const k of ['view', 'plot', 'timeline'] as const) {
+      this.sizes[k].width = Math.max(1, this.hosts[k].clientWidth);
+      this.sizes[k].height = Math.max(1, this.hosts[k].clientHeight);
     }
   }
 
-  private makeCanvas(): HTMLCanvasElement {
-    this.canvas?.remove();
-    const c = document.createElement('canvas');
-    c.style.width = '100%';
-    c.style.height = '100%';
-    c.style.display = 'block';
-    this.host.appendChild(c);
-    this.canvas = c;
-    this.onCanvas(c);
-    return c;
-  }
-
-  private size(): { width: number; height: number } {
-    return { width: Math.max(1, this.host.clientWidth), height: Math.max(1, this.host.clientHeight) };
+  /**
+   * New canvases for the three surfaces. The 2D ones join their hosts at once; the 3D one joins
+   * with its first picture (see receive), so the view never flashes blank.
+   */
+  private makeCanvases(): Canvases {
+    const make = (): HTMLCanvasElement => {
+      const c = document.createElement('canvas');
+      c.style.width = '100%';
+      c.style.height = '100%';
+      c.style.display = 'block';
+      return c;
+    };
+    if (this.canvases) for (const c of Object.values(this.canvases)) c.remove();
+    const canvases = { view: make(), plot: make(), timeline: make() };
+    canvases.plot.id = 'figure1';
+    this.hosts.plot.appendChild(canvases.plot);
+    this.hosts.timeline.appendChild(canvases.timeline);
+    this.canvases = canvases;
+    this.onCanvas(canvases.view);
+    return canvases;
   }
 
   private pixelRatio(): number {
     return Math.min(window.devicePixelRatio || 1, 1.5);
   }
 
-  private startWorker(canvas: HTMLCanvasElement): void {
+  private startWorker(c: Canvases): void {
     const worker = new Worker(new URL('./render/render.worker.ts', import.meta.url), { type: 'module', name: 'burst-render' });
     this.worker = worker;
-    worker.onmessage = (e: MessageEvent<FromRender>) => this.onMessage(e.data);
+    worker.onmessage = (e: MessageEvent<FromRender>) => this.receive(e.data);
     worker.onerror = (e) => {
       e.preventDefault();
       this.restart(e.message || 'the render worker failed');
     };
-    const offscreen = canvas.transferControlToOffscreen();
-    const { width, height } = this.size();
-    worker.postMessage({ type: 'init', canvas: offscreen, width, height, pixelRatio: this.pixelRatio() } satisfies ToRender, [offscreen]);
+    const view = c.view.transferControlToOffscreen();
+    const plot = c.plot.transferControlToOffscreen();
+    const timeline = c.timeline.transferControlToOffscreen();
+    const init: ToRender = { type: 'init', canvas: view, plot, timeline, sizes: this.sizes, pixelRatio: this.pixelRatio() };
+    worker.postMessage(init, [view, plot, timeline]);
   }
 
-  /** Replaces a dead render worker with a new one on a new canvas and replays the scene. */
+  /** Replaces a dead render worker with a new one on new canvases and replays the scene. */
   private restart(why: string): void {
     this.worker?.terminate();
     this.worker = null;
     this.onRestart(why);
-    this.startWorker(this.makeCanvas());
+    this.startWorker(this.makeCanvases());
     for (const m of this.replay.values()) this.send(m);
     for (const m of this.rowResults.values()) this.send(m);
+  }
+
+  private receive(m: FromRender): void {
+    if (m.type === 'drawn' && !this.canvases.view.isConnected) this.hosts.view.appendChild(this.canvases.view);
+    this.onMessage(m);
   }
 
   private send(m: ToRender): void {
@@ -87,14 +130,11 @@ export class RenderClient {
   post(m: ToRender): void {
     if (m.type === 'row-result') this.rowResults.set(m.facingDeg, m);
     else if (m.type === 'row-clear') this.rowResults.clear();
-    else if (m.type !== 'frame') this.replay.set(m.type, m);
+    else if (m.type === 'playback') {
+      // settings survive a restart; one-off commands (toggle, seek, step) do not
+      if (m.command.op === 'speed' || m.command.op === 'loop') this.replay.set(`playback-${m.command.op}`, m);
+    }
+    else this.replay.set(m.type, m);
     this.send(m);
-  }
-
-  /** Tells the renderer the viewport's current size. */
-  resize(): { width: number; height: number } {
-    const s = this.size();
-    this.post({ type: 'resize', width: s.width, height: s.height, pixelRatio: this.pixelRatio() });
-    return s;
   }
 }

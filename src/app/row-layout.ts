@@ -3,8 +3,8 @@
  * along world X, ROW_BEHIND metres behind (towards -Z of) the main fight's centre.
  */
 export const ROW_FACINGS_DEG: readonly number[] = [0, 45, 90, 135, 180, -135, -90, -45];
-export const ROW_SPACING = 2.4;
-export const ROW_BEHIND = 4.5;
+export const ROW_SPACING = 2.6;
+export const ROW_BEHIND = 6.5;
 
 /** The row's centre on the ground (x, z, metres) and its half-width, for a fight centred at (x, z). */
 export function rowExtent(x: number, z: number): { x: number; z: number; radius: number } {

@@ -4,8 +4,8 @@
  * - request() debounces control changes; only the newest pending scenario is kept, and a result
  *   that comes back after the controls moved on is dropped as stale (never shown).
  * - Library changes (setLibrary) go ahead of everything, then the current scenario is recomputed.
- * - Background jobs (the Figure 2 row) run only while nothing newer waits, and are abandoned when
- *   the controls change.
+ * - Background jobs (the Figure 2 row) run only while nothing newer waits, start only after the
+ *   controls have been still for BACKGROUND_IDLE_MS, and are abandoned when the controls change.
  * - A job that fails because a worker died is reported and retried once after the responder has
  *   restarted the worker.
  * The main thread only posts messages and receives results here; all the work is in the workers.
@@ -19,6 +19,9 @@ export interface PageResponder {
   setLibrary(library: MotionLibrary): Promise<void>;
   free(): void;
 }
+
+/** Quiet time (ms) after the last request before background jobs may start. */
+export const BACKGROUND_IDLE_MS = 1000;
 
 export interface BackgroundJob {
   tag: string;
@@ -49,6 +52,8 @@ export class ResponseSession {
   private timer: ReturnType<typeof setTimeout> | undefined;
   private requestedAt = 0;
   private debouncing = false;
+  private lastRequest = 0;
+  private idleTimer: ReturnType<typeof setTimeout> | undefined;
   /** Results shown, results dropped as stale, failures: for the page's test hook. */
   readonly counts = { requested: 0, shown: 0, stale: 0, failed: 0, background: 0 };
 
@@ -58,6 +63,7 @@ export class ResponseSession {
   request(scenario: Scenario, key: string, debounceMs = 120): void {
     this.gen++;
     this.counts.requested++;
+    this.lastRequest = performance.now();
     this.backgroundQueue.length = 0;
     const job = { kind: 'main' as const, gen: this.gen, key, scenario, tries: 0 };
     clearTimeout(this.timer);
@@ -109,6 +115,13 @@ export class ResponseSession {
       const j = this.pendingMain;
       this.pendingMain = null;
       return j;
+    }
+    const quiet = performance.now() - this.lastRequest;
+    if (this.backgroundQueue.length > 0 && quiet < BACKGROUND_IDLE_MS) {
+      // come back when the controls have been still long enough
+      clearTimeout(this.idleTimer);
+      this.idleTimer = setTimeout(() => this.pump(), BACKGROUND_IDLE_MS - quiet + 1);
+      return null;
     }
     while (this.backgroundQueue.length > 0) {
       const j = this.backgroundQueue.shift()!;
@@ -163,6 +176,7 @@ export class ResponseSession {
 
   free(): void {
     clearTimeout(this.timer);
+    clearTimeout(this.idleTimer);
     this.backgroundQueue.length = 0;
     this.pendingMain = null;
     this.responder.free();

@@ -11,7 +11,7 @@ import type { Clip } from '../core/motion/clip.ts';
 import { bodyTransformsOf } from '../core/motion/fk.ts';
 import type { ResponseResult } from '../core/response/types.ts';
 import type { Controls } from './controls-state.ts';
-import type { PlotCurve, PlotData } from './figure1-plot.ts';
+import type { PlotCurve, PlotData } from './render/figure1-painter.ts';
 import { headingOf } from './sampling.ts';
 
 /** The waist is the joint that carries the abdomen: body 1's frame origin. */
@@ -47,16 +47,12 @@ function focusOf(a: Float32Array, b: Float32Array, frame: number): Shown['focus'
   return { x: (ax + bx) / 2, z: (az + bz) / 2, radius: half + 1.4 };
 }
 
-/**
- * The trajectories are sampled from the impact; their times may count from the impact or from the
- * scene start, so they are moved onto scene time when they start before the impact does.
- */
+/** A trajectory sampled from the impact (times count from it) on scene time; as long as both arrays. */
 function curve(times: Float32Array, y: Float32Array, impactTime: number): PlotCurve {
-  const shift = times.length > 0 && impactTime > 0 && times[0]! < impactTime - 1e-3 ? impactTime - times[0]! : 0;
-  if (shift === 0) return { times, y };
-  const t = new Float32Array(times.length);
-  for (let i = 0; i < t.length; i++) t[i] = times[i]! + shift;
-  return { times: t, y };
+  const n = Math.min(times.length, y.length);
+  const t = new Float32Array(n);
+  for (let i = 0; i < n; i++) t[i] = times[i]! + Math.max(0, impactTime);
+  return { times: t, y: y.subarray(0, n) };
 }
 
 export function shownFromResult(def: CharacterDefinition, r: ResponseResult): Shown {

@@ -57,15 +57,24 @@ export async function typeControl(page: Page, name: string, value: number): Prom
   await input.press('Enter');
 }
 
-/** Pauses playback at scene time t (seconds) and waits for the renderer to draw a few frames. */
+/** Pauses playback at scene time t (seconds) and waits until the renderer has drawn that moment. */
 export async function holdAt(page: Page, t: number): Promise<void> {
   await page.evaluate((time) => {
     window.__burst!.pause();
     window.__burst!.seek(time);
   }, t);
-  const frames = (await hookState(page)).render?.frames ?? 0;
-  await page.waitForFunction((f) => (window.__burst?.render?.frames ?? 0) > f + 1, frames, { timeout: 20_000 }).catch(() => undefined);
-  await page.waitForTimeout(600);
+  // the clock reports the seek, and a 3D frame of that moment drawn
+  await page.waitForFunction(
+    (time) => {
+      const p = window.__burst!.playback;
+      const target = Math.min(time, p.duration);
+      return !p.playing && Math.abs(p.time - target) < 1e-6 && Math.abs(p.drawnTime - target) < 1e-6;
+    },
+    t,
+    { timeout: 20_000 },
+  );
+  // and the picture has reached the canvas
+  await page.waitForTimeout(400);
 }
 
 /** The 3D view's pixels, downscaled to 160 px wide, as RGB bytes. */

@@ -50,12 +50,21 @@ test('no task on the main thread takes over 50 ms during three recomputes in a r
   const { page, errors } = session;
   await page.goto(`${inject('burstUrl')}?facing=0`, { waitUntil: 'load' });
   let count = (await waitReady(page, { responder: true })).recomputeCount;
+  const drawnBefore = (await hookState(page)).render?.frames ?? 0;
   await page.evaluate(() => {
-    const w = window as unknown as { __longTasks: number[] };
+    const w = window as unknown as { __longTasks: number[]; __frames: number; __t0: number };
     w.__longTasks = [];
     new PerformanceObserver((list) => {
       for (const e of list.getEntries()) w.__longTasks.push(e.duration);
     }).observe({ type: 'longtask' });
+    // count the page's animation frames too: it must keep animating while the workers compute
+    w.__frames = 0;
+    w.__t0 = performance.now();
+    const tick = (): void => {
+      w.__frames++;
+      requestAnimationFrame(tick);
+    };
+    requestAnimationFrame(tick);
   });
   const keys = new Set<string>();
   for (const facing of [40, 95, -150]) {
@@ -65,11 +74,14 @@ test('no task on the main thread takes over 50 ms during three recomputes in a r
     keys.add(r.key);
   }
   expect(keys.size).toBe(3);
-  const long = await page.evaluate(() => (window as unknown as { __longTasks: number[] }).__longTasks);
-  expect(long.filter((d) => d > 50)).toEqual([]);
-  // and the page kept animating: the renderer drew frames throughout
-  const s = await hookState(page);
-  expect(s.render?.frames ?? 0).toBeGreaterThan(10);
+  const seen = await page.evaluate(() => {
+    const w = window as unknown as { __longTasks: number[]; __frames: number; __t0: number };
+    return { long: w.__longTasks, fps: w.__frames / ((performance.now() - w.__t0) / 1000) };
+  });
+  expect(seen.long.filter((d) => d > 50)).toEqual([]);
+  // the page kept animating (the main thread's clock and panels), and the renderer kept drawing
+  expect(seen.fps).toBeGreaterThan(20);
+  expect((await hookState(page)).render?.frames ?? 0).toBeGreaterThan(drawnBefore);
   expect(errors).toEqual([]);
 });
 

@@ -1,16 +1,22 @@
 /**
- * A character drawn from its definition: one mesh per body, a capsule or a box matching the
- * physics body (types.ts), posed each frame from one frame of body transforms (layout.ts:
- * BODY_STRIDE floats per body, the body frame origin in metres then its rotation x y z w).
+ * A character drawn from its definition: a capsule or a box per body, matching the physics body
+ * (types.ts), posed each frame from one frame of body transforms (layout.ts: BODY_STRIDE floats per
+ * body, the body frame origin in metres then its rotation x y z w).
  *
- * The view owns its meshes and its one material; geometries are shared between every view of the
- * same definition. setBodyFrame allocates nothing.
+ * All bodies are one skinned mesh with one bone per body and every vertex bound wholly to its
+ * body's bone, so a character is one draw call (sixteen meshes would be sixteen, which a software
+ * rasteriser feels). Shapes are built in their body frames, so the bind pose is the identity: a
+ * vertex lands at bone transform * body-frame position.
+ *
+ * The view owns its material and skeleton; the geometry is shared between every view of the same
+ * definition. setBodyFrame allocates nothing.
  */
 import * as THREE from 'three';
+import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import { BODY_COUNT, BODY_STRIDE } from '../../core/character/layout.ts';
 import type { BodyShape, CharacterDefinition } from '../../core/character/types.ts';
 
-const geometries = new WeakMap<CharacterDefinition, THREE.BufferGeometry[]>();
+const geometries = new WeakMap<CharacterDefinition, THREE.BufferGeometry>();
 
 function shapeGeometry(shape: BodyShape): THREE.BufferGeometry {
   let g: THREE.BufferGeometry;
@@ -27,16 +33,31 @@ function shapeGeometry(shape: BodyShape): THREE.BufferGeometry {
   return g;
 }
 
-function geometriesOf(def: CharacterDefinition): THREE.BufferGeometry[] {
-  let list = geometries.get(def);
-  if (!list) {
-    if (def.bodies.length !== BODY_COUNT) {
-      throw new Error(`Burst.App: character "${def.name}": expected ${BODY_COUNT} bodies, got ${def.bodies.length}`);
-    }
-    list = def.bodies.map((b) => shapeGeometry(b.shape));
-    geometries.set(def, list);
+/** Every body's shape in its own body frame, merged, each vertex bound to its body (skinIndex = body). */
+function geometryOf(def: CharacterDefinition): THREE.BufferGeometry {
+  let merged = geometries.get(def);
+  if (merged) return merged;
+  if (def.bodies.length !== BODY_COUNT) {
+    throw new Error(`Burst.Render: character "${def.name}": expected ${BODY_COUNT} bodies, got ${def.bodies.length}`);
   }
-  return list;
+  const parts = def.bodies.map((body, b) => {
+    const g = shapeGeometry(body.shape);
+    const n = g.getAttribute('position').count;
+    const index = new Uint16Array(4 * n);
+    const weight = new Float32Array(4 * n);
+    for (let v = 0; v < n; v++) {
+      index[4 * v] = b;
+      weight[4 * v] = 1;
+    }
+    g.setAttribute('skinIndex', new THREE.Uint16BufferAttribute(index, 4));
+    g.setAttribute('skinWeight', new THREE.Float32BufferAttribute(weight, 4));
+    return g;
+  });
+  merged = mergeGeometries(parts);
+  if (!merged) throw new Error(`Burst.Render: character "${def.name}": could not merge the body shapes`);
+  for (const p of parts) p.dispose();
+  geometries.set(def, merged);
+  return merged;
 }
 
 export interface CharacterViewOptions {
@@ -50,8 +71,9 @@ export class CharacterView {
   /** Add this to the scene; its own transform places the whole character (identity for world poses). */
   readonly group = new THREE.Group();
   readonly material: THREE.MeshStandardMaterial;
-  private readonly meshes: THREE.Mesh[] = [];
-  private colour = -1;
+  private readonly bones: THREE.Bone[] = [];
+  private readonly mesh: THREE.SkinnedMesh;
+  private colour: number;
 
   constructor(def: CharacterDefinition, options: CharacterViewOptions) {
     const opacity = options.opacity ?? 1;
@@ -65,15 +87,22 @@ export class CharacterView {
       depthWrite: !ghost,
     });
     this.colour = options.colour;
-    const cast = options.castShadow ?? !ghost;
-    for (const g of geometriesOf(def)) {
-      const mesh = new THREE.Mesh(g, this.material);
-      mesh.castShadow = cast;
-      mesh.receiveShadow = !ghost;
-      mesh.matrixAutoUpdate = false;
-      this.meshes.push(mesh);
-      this.group.add(mesh);
+    const mesh = new THREE.SkinnedMesh(geometryOf(def), this.material);
+    for (let b = 0; b < BODY_COUNT; b++) {
+      const bone = new THREE.Bone();
+      bone.name = def.bodies[b]!.name;
+      this.bones.push(bone);
+      this.group.add(bone);
     }
+    // bones in the bind pose are the identity, so their inverses are too
+    const inverses = this.bones.map(() => new THREE.Matrix4());
+    mesh.bind(new THREE.Skeleton(this.bones, inverses), new THREE.Matrix4());
+    mesh.castShadow = options.castShadow ?? !ghost;
+    mesh.receiveShadow = !ghost;
+    // the bounds move with the bones; the characters are always near the camera anyway
+    mesh.frustumCulled = false;
+    this.group.add(mesh);
+    this.mesh = mesh;
   }
 
   /** Sets the material colour (0xRRGGBB) if it changed. */
@@ -87,10 +116,9 @@ export class CharacterView {
   setBodyFrame(frame: ArrayLike<number>, offset = 0): void {
     for (let b = 0; b < BODY_COUNT; b++) {
       const o = offset + b * BODY_STRIDE;
-      const m = this.meshes[b]!;
-      m.position.set(frame[o]!, frame[o + 1]!, frame[o + 2]!);
-      m.quaternion.set(frame[o + 3]!, frame[o + 4]!, frame[o + 5]!, frame[o + 6]!);
-      m.updateMatrix();
+      const bone = this.bones[b]!;
+      bone.position.set(frame[o]!, frame[o + 1]!, frame[o + 2]!);
+      bone.quaternion.set(frame[o + 3]!, frame[o + 4]!, frame[o + 5]!, frame[o + 6]!);
     }
   }
 
@@ -101,9 +129,10 @@ export class CharacterView {
     return this.group.visible;
   }
 
-  /** Frees the material; the shared geometries stay for other views. Idempotent. */
+  /** Frees the material and skeleton; the shared geometry stays for other views. Idempotent. */
   dispose(): void {
     this.group.removeFromParent();
     this.material.dispose();
+    this.mesh.skeleton.dispose();
   }
 }

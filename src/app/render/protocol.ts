@@ -1,12 +1,17 @@
 /**
- * Messages between the page and its render worker, which draws the three.js scene into an
- * OffscreenCanvas so that the page's main thread never waits on the GPU (or on a software
- * rasteriser): it runs the controls, the panels and the playback clock, and posts the time and the
- * camera each frame.
+ * Messages between the page and its render worker. The worker owns the playback clock and draws
+ * everything that moves each frame: the three.js scene (into an OffscreenCanvas), the timeline bar
+ * and the Figure 1 plot (transferred 2D canvases). So the page's main thread never waits on the
+ * GPU (or on a software rasteriser) and does no per-frame drawing: it runs the controls and the
+ * DOM panels, posts commands, and shows the clock the worker reports.
  *
  * Body frames are world body transforms, BODY_FRAME_STRIDE floats a frame (layout.ts), metres,
  * quaternions x y z w. Arrays are copied by structured clone; the sender keeps its own.
  */
+import type { PlotData } from './figure1-painter.ts';
+import type { TimelineMarks } from './timeline-painter.ts';
+
+export type { PlotData, TimelineMarks };
 
 /** A result (or preview) as the renderer needs it. */
 export interface FramesMessage {
@@ -44,21 +49,48 @@ export interface CameraMessage {
   fov: number;
 }
 
+export type PlaybackCommand =
+  | { op: 'toggle' }
+  | { op: 'play' }
+  | { op: 'pause' }
+  /** Steps `value` display frames (negative: back) and pauses. */
+  | { op: 'step'; value: number }
+  /** Moves to scene time `value` (seconds), pausing if `pause`. */
+  | { op: 'seek'; value: number; pause?: boolean }
+  /** Playback speed, a multiple of real time (below 1: slow motion). */
+  | { op: 'speed'; value: number }
+  | { op: 'loop'; value: boolean };
+
+/** CSS pixel sizes of the three drawing surfaces. */
+export interface Sizes {
+  view: { width: number; height: number };
+  plot: { width: number; height: number };
+  timeline: { width: number; height: number };
+}
+
 export type ToRender =
-  | { type: 'init'; canvas: OffscreenCanvas; width: number; height: number; pixelRatio: number }
-  | { type: 'resize'; width: number; height: number; pixelRatio: number }
-  | { type: 'shown'; frames: FramesMessage }
+  | { type: 'init'; canvas: OffscreenCanvas; plot: OffscreenCanvas; timeline: OffscreenCanvas; sizes: Sizes; pixelRatio: number }
+  | { type: 'resize'; sizes: Sizes; pixelRatio: number }
+  /** A new result (or preview): the 3D frames, the timeline marks and the plot's curves. */
+  | { type: 'shown'; frames: FramesMessage; marks: TimelineMarks; plot: PlotData }
   | { type: 'row-clear' }
   | { type: 'row-result'; facingDeg: number; frames: FramesMessage }
   | { type: 'row-visible'; visible: boolean }
   | { type: 'row-place'; x: number; z: number }
   | { type: 'ghost'; ghost: GhostMessage | null }
-  /** Draw the scene at scene time `time` (seconds) from `camera` (null: unchanged). */
-  | { type: 'frame'; time: number; camera: CameraMessage | null };
+  | { type: 'playback'; command: PlaybackCommand }
+  | { type: 'camera'; camera: CameraMessage };
 
 export type FromRender =
   | { type: 'ready' }
+  /** The first picture is drawn (the page shows the canvas from then on). */
+  | { type: 'drawn' }
   /** Something failed in the renderer; `message` says what, with the Burst.Render prefix. */
   | { type: 'error'; message: string }
-  /** Frames drawn so far and the current pixel ratio (lowered when frames take too long). */
-  | { type: 'stats'; frames: number; pixelRatio: number; frameMs: number };
+  /** Frames drawn so far, the pixel ratio, the mean time (ms) spent in render() and the mean frame cost (ms). */
+  | { type: 'stats'; frames: number; pixelRatio: number; frameMs: number; intervalMs: number }
+  /**
+   * The clock: scene time and the result's length (seconds), its display rate, playing or not; 3D
+   * frames drawn so far and the scene time of the last one (-1 before the first).
+   */
+  | { type: 'clock'; time: number; duration: number; fps: number; playing: boolean; frames: number; drawnTime: number };

@@ -1,20 +1,34 @@
 /**
- * Everything the 3D view draws, driven by ToRender messages: the stage, the recipient (coloured by
- * segment), the attacker, the ghost of a picked candidate and the Figure 2 row. DOM-free: it runs
- * in the render worker, or on the page when OffscreenCanvas is missing. Draws at most once per
- * animation frame, from the newest time and camera; allocates nothing per frame.
+ * Everything that moves on the page, driven by ToRender messages and run off the main thread: the
+ * playback clock, the 3D view (the recipient coloured by segment, the attacker, the ghost of a
+ * picked candidate, the Figure 2 row), the timeline bar and the Figure 1 plot. DOM-free: it runs in
+ * the render worker, or on the page when OffscreenCanvas is missing. Allocates nothing per frame.
+ *
+ * Pacing: a renderer slower than the display (a software rasteriser, a weak GPU) would otherwise
+ * take every core it can get; the 3D view then rests for half its frame cost between frames, while
+ * the clock and the 2D panels keep the display rate.
  */
 import { HUMANOID } from '../../core/character/humanoid.ts';
 import { BODY_FRAME_STRIDE } from '../../core/character/layout.ts';
 import { ATTACKER_COLOUR, GHOST_COLOUR, SEGMENT_COLOURS } from '../colours.ts';
+import { Playback } from '../playback.ts';
 import { sampleBodies } from '../sampling.ts';
 import { CharacterView } from './character-view.ts';
 import { FacingRow } from './facing-row.ts';
-import type { CameraMessage, FramesMessage, FromRender, GhostMessage, ToRender } from './protocol.ts';
+import { Figure1Painter } from './figure1-painter.ts';
+import type { FramesMessage, FromRender, GhostMessage, PlaybackCommand, Sizes, ToRender } from './protocol.ts';
 import { Stage } from './stage.ts';
+import { TimelinePainter } from './timeline-painter.ts';
 
-const nextFrame: (cb: () => void) => void =
-  typeof requestAnimationFrame === 'function' ? (cb) => requestAnimationFrame(cb) : (cb) => setTimeout(cb, 16);
+const nextFrame: (cb: (t: number) => void) => void =
+  typeof requestAnimationFrame === 'function' ? (cb) => requestAnimationFrame(cb) : (cb) => setTimeout(() => cb(performance.now()), 16);
+
+/** 3D frames costlier than this (ms) mark a renderer that is the bottleneck. */
+const SLOW_FRAME_MS = 40;
+/** Rest between such frames, as a fraction of their cost. */
+const REST_FRACTION = 0.5;
+/** How often the clock is reported to the page, ms. */
+const CLOCK_MS = 100;
 
 export class RenderScene {
   private stage: Stage | null = null;
@@ -22,15 +36,24 @@ export class RenderScene {
   private attacker: CharacterView | null = null;
   private ghostView: CharacterView | null = null;
   private row: FacingRow | null = null;
+  private plot: Figure1Painter | null = null;
+  private timeline: TimelinePainter | null = null;
   private shown: FramesMessage | null = null;
   private ghost: GhostMessage | null = null;
-  private time = 0;
-  private camera: CameraMessage | null = null;
-  private scheduled = false;
+  private readonly playback = new Playback();
+  private readonly scratch = new Float32Array(BODY_FRAME_STRIDE);
+  private running = false;
+  private lastTick = 0;
+  private lastClock = 0;
   private frames = 0;
   private lastStats = 0;
   private frameMs = 0;
-  private readonly scratch = new Float32Array(BODY_FRAME_STRIDE);
+  /** Smoothed cost of one 3D frame, ms, and when the next one may start. */
+  private cost = 0;
+  private lastDraw = 0;
+  private notBefore = 0;
+  private dirty = true;
+  private drawnTime = -1;
 
   constructor(private readonly post: (m: FromRender) => void) {}
 
@@ -42,9 +65,16 @@ export class RenderScene {
     }
   }
 
+  private resize(sizes: Sizes, pixelRatio: number): void {
+    this.stage!.resize(sizes.view.width, sizes.view.height, pixelRatio);
+    this.plot!.setSize(sizes.plot.width, sizes.plot.height);
+    this.timeline!.setSize(sizes.timeline.width, sizes.timeline.height);
+    this.dirty = true;
+  }
+
   private apply(m: ToRender): void {
     if (m.type === 'init') {
-      const stage = new Stage(m.canvas, m.width, m.height, m.pixelRatio);
+      const stage = new Stage(m.canvas, m.sizes.view.width, m.sizes.view.height, m.pixelRatio);
       this.recipient = new CharacterView(HUMANOID, { colour: SEGMENT_COLOURS[0]! });
       this.attacker = new CharacterView(HUMANOID, { colour: ATTACKER_COLOUR });
       this.ghostView = new CharacterView(HUMANOID, { colour: GHOST_COLOUR, opacity: 0.4 });
@@ -52,18 +82,26 @@ export class RenderScene {
       this.row = new FacingRow(HUMANOID);
       stage.scene.add(this.recipient.group, this.attacker.group, this.ghostView.group, this.row.group);
       this.stage = stage;
+      this.plot = new Figure1Painter(m.plot);
+      this.timeline = new TimelinePainter(m.timeline);
+      this.resize(m.sizes, m.pixelRatio);
       this.post({ type: 'ready' });
+      this.start();
       return;
     }
     const stage = this.stage;
     if (!stage) throw new Error('not initialised (expected an init message first)');
     switch (m.type) {
       case 'resize':
-        stage.resize(m.width, m.height, m.pixelRatio);
+        this.resize(m.sizes, m.pixelRatio);
         break;
       case 'shown':
         this.shown = m.frames;
+        this.playback.setDuration(m.frames.duration, m.frames.fps);
+        this.timeline!.setMarks(m.marks);
+        this.plot!.setData(m.plot);
         stage.followShadow(m.frames.focus.x, m.frames.focus.z, m.frames.focus.radius);
+        this.reportClock();
         break;
       case 'row-clear':
         this.row!.clear();
@@ -85,26 +123,68 @@ export class RenderScene {
           this.ghostView!.group.position.set(m.ghost.x, 0, m.ghost.z);
         }
         break;
-      case 'frame':
-        this.time = m.time;
-        if (m.camera) this.camera = m.camera;
-        if (!this.scheduled) {
-          this.scheduled = true;
-          nextFrame(() => this.draw());
-        }
+      case 'playback':
+        this.command(m.command);
+        this.reportClock();
         break;
+      case 'camera':
+        stage.setCamera(m.camera);
+        break;
+    }
+    this.dirty = true;
+  }
+
+  private command(c: PlaybackCommand): void {
+    const p = this.playback;
+    switch (c.op) {
+      case 'toggle': p.toggle(); break;
+      case 'play': p.playing = true; break;
+      case 'pause': p.playing = false; break;
+      case 'step': p.step(c.value); break;
+      case 'seek':
+        if (c.pause) p.playing = false;
+        p.seek(c.value);
+        break;
+      case 'speed': p.speed = c.value; break;
+      case 'loop': p.loop = c.value; break;
     }
   }
 
-  private draw(): void {
-    this.scheduled = false;
-    const stage = this.stage!;
-    const t0 = performance.now();
-    if (this.camera) {
-      stage.setCamera(this.camera);
-      this.camera = null;
+  private reportClock(): void {
+    const p = this.playback;
+    this.post({ type: 'clock', time: p.time, duration: p.duration, fps: p.fps, playing: p.playing, frames: this.frames, drawnTime: this.drawnTime });
+  }
+
+  private start(): void {
+    if (this.running) return;
+    this.running = true;
+    this.lastTick = performance.now();
+    const loop = (): void => {
+      this.tick(performance.now());
+      nextFrame(loop);
+    };
+    nextFrame(loop);
+  }
+
+  private tick(now: number): void {
+    const dt = Math.min(0.1, Math.max(0, (now - this.lastTick) / 1000));
+    this.lastTick = now;
+    const before = this.playback.time;
+    this.playback.advance(dt);
+    const t = this.playback.time;
+    if (t !== before) this.dirty = true;
+    this.timeline!.draw(t);
+    this.plot!.draw(t);
+    if (now - this.lastClock > CLOCK_MS) {
+      this.lastClock = now;
+      this.reportClock();
     }
-    const t = this.time;
+    if (this.dirty && now >= this.notBefore) this.draw3d(t, now);
+  }
+
+  private draw3d(t: number, now: number): void {
+    this.dirty = false;
+    const stage = this.stage!;
     const s = this.shown;
     const out = this.scratch;
     if (s) {
@@ -121,12 +201,26 @@ export class RenderScene {
       this.ghostView!.setBodyFrame(out);
     }
     this.row!.update(t);
+    const t0 = performance.now();
     stage.render();
     this.frames++;
+    this.drawnTime = t;
+    if (this.frames === 1) {
+      // Let the first picture reach the screen before the page shows the canvas.
+      stage.renderer.getContext().finish();
+      setTimeout(() => this.post({ type: 'drawn' }), 150);
+    }
     this.frameMs = 0.9 * this.frameMs + 0.1 * (performance.now() - t0);
-    if (t0 - this.lastStats > 1000) {
-      this.lastStats = t0;
-      this.post({ type: 'stats', frames: this.frames, pixelRatio: stage.renderer.getPixelRatio(), frameMs: this.frameMs });
+    // the cost of a frame: the time since the last one, less the rest we imposed
+    if (this.lastDraw > 0) {
+      const c = Math.max(1, now - this.lastDraw - Math.max(0, this.notBefore - this.lastDraw));
+      this.cost = this.cost === 0 ? c : 0.8 * this.cost + 0.2 * c;
+    }
+    this.lastDraw = now;
+    this.notBefore = this.cost > SLOW_FRAME_MS ? now + this.cost * REST_FRACTION : 0;
+    if (now - this.lastStats > 1000) {
+      this.lastStats = now;
+      this.post({ type: 'stats', frames: this.frames, pixelRatio: stage.renderer.getPixelRatio(), frameMs: this.frameMs, intervalMs: this.cost });
     }
   }
 }

@@ -1,10 +1,11 @@
 /**
  * The paper's Figure 1 plot, live: the recipient's waist height (metres) over scene time (seconds),
  * coloured by segment (blue before the impact, red transition, green after), with simulation 1,
- * simulation 2 and the final blend of the transition, the impact and the playhead. A 2D canvas,
- * repainted from a cached background each frame.
+ * simulation 2 and the final blend of the transition, the impact and the playhead. Painted in the
+ * render worker on a transferred 2D canvas, from a cached background; DOM-free.
  */
-import { cssColour as css, SEGMENT_COLOURS } from './colours.ts';
+import { cssColour as css, SEGMENT_COLOURS } from '../colours.ts';
+import { makeCanvas, type AnyCanvas } from './canvas.ts';
 
 export interface PlotCurve {
   /** Scene times, seconds. */
@@ -32,19 +33,29 @@ const STYLE = {
   blend: { colour: '#f4f4f4', dash: [] as number[], label: 'final blend' },
 };
 
-export class Figure1Plot {
-  readonly canvas = document.createElement('canvas');
-  private readonly ctx: CanvasRenderingContext2D;
-  private readonly background = document.createElement('canvas');
+type Ctx2D = CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D;
+
+export class Figure1Painter {
+  private readonly ctx: Ctx2D;
+  private readonly background: AnyCanvas = makeCanvas(1, 1);
   private data: PlotData | null = null;
+  private width = 1;
+  private height = 1;
   private sized = '';
   private yMin = 0;
   private yMax = 1.2;
   private readonly pad = { l: 34, r: 8, t: 16, b: 18 };
 
-  constructor() {
-    this.canvas.id = 'figure1';
-    this.ctx = this.canvas.getContext('2d')!;
+  private drawnAt = NaN;
+
+  constructor(private readonly canvas: AnyCanvas) {
+    this.ctx = canvas.getContext('2d') as Ctx2D;
+  }
+
+  /** The canvas's size in pixels. */
+  setSize(width: number, height: number): void {
+    this.width = Math.max(1, Math.round(width));
+    this.height = Math.max(1, Math.round(height));
   }
 
   setData(data: PlotData | null): void {
@@ -67,14 +78,17 @@ export class Figure1Plot {
   /** Repaints; `time` is the playhead (scene seconds). */
   draw(time: number): void {
     const c = this.canvas;
-    const w = Math.max(1, c.clientWidth), h = Math.max(1, c.clientHeight);
+    const w = this.width, h = this.height;
     const key = `${w}x${h}`;
     if (key !== this.sized) {
       c.width = w; c.height = h;
       this.background.width = w; this.background.height = h;
-      this.paint(this.background.getContext('2d')!, w, h);
+      this.paint(this.background.getContext('2d') as Ctx2D, w, h);
       this.sized = key;
+    } else if (time === this.drawnAt) {
+      return;
     }
+    this.drawnAt = time;
     const ctx = this.ctx;
     ctx.clearRect(0, 0, w, h);
     ctx.drawImage(this.background, 0, 0);
@@ -98,7 +112,7 @@ export class Figure1Plot {
     return h - this.pad.b - ((v - this.yMin) / (this.yMax - this.yMin)) * (h - this.pad.t - this.pad.b);
   }
 
-  private paint(ctx: CanvasRenderingContext2D, w: number, h: number): void {
+  private paint(ctx: Ctx2D, w: number, h: number): void {
     const p = this.pad;
     ctx.fillStyle = '#1f2228';
     ctx.fillRect(0, 0, w, h);
@@ -144,6 +158,14 @@ export class Figure1Plot {
     }
     // the intermediate trajectories
     let legendX = w - p.r - 4;
+    // the segment colours, then the trajectories, right-aligned along the top
+    for (const [label, colour] of [['after', SEGMENT_COLOURS[2]!], ['transition', SEGMENT_COLOURS[1]!], ['before', SEGMENT_COLOURS[0]!]] as const) {
+      const tw = ctx.measureText(label).width;
+      legendX -= tw;
+      ctx.fillStyle = css(colour);
+      ctx.fillText(label, legendX, 11);
+      legendX -= 10;
+    }
     for (const name of ['blend', 'sim2', 'sim1'] as const) {
       const curve = d[name];
       const st = STYLE[name];
@@ -152,7 +174,8 @@ export class Figure1Plot {
       ctx.lineWidth = name === 'blend' ? 1.2 : 1.5;
       ctx.setLineDash(st.dash);
       ctx.beginPath();
-      for (let i = 0; i < curve.times.length; i++) {
+      const n = Math.min(curve.times.length, curve.y.length);
+      for (let i = 0; i < n; i++) {
         const x = this.x(curve.times[i]!, w), y = this.y(curve.y[i]!, h);
         if (i === 0) ctx.moveTo(x, y); else ctx.lineTo(x, y);
       }

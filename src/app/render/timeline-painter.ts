@@ -1,0 +1,99 @@
+/**
+ * The timeline bar, painted in the render worker: the recipient's segments (blue before, red
+ * transition, green after), the transition band, the impact, a tick each second and the playhead.
+ * A cached background is repainted when the marks or the size change; DOM-free.
+ */
+import { cssColour as css, SEGMENT_COLOURS } from '../colours.ts';
+import { makeCanvas, type AnyCanvas } from './canvas.ts';
+
+export interface TimelineMarks {
+  duration: number;
+  fps: number;
+  /** One segment label per display frame (SEGMENT values), or null before a result. */
+  segment: Uint8Array | null;
+  /** Scene time of the impact, seconds; negative when there is none. */
+  impactTime: number;
+  transition: { start: number; end: number } | null;
+}
+
+type Ctx2D = CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D;
+
+export class TimelinePainter {
+  private readonly ctx: Ctx2D;
+  private readonly background: AnyCanvas = makeCanvas(1, 1);
+  private marks: TimelineMarks = { duration: 0, fps: 30, segment: null, impactTime: -1, transition: null };
+  private width = 1;
+  private height = 1;
+  private painted = false;
+  private drawnTime = NaN;
+
+  constructor(private readonly canvas: AnyCanvas) {
+    this.ctx = canvas.getContext('2d') as Ctx2D;
+  }
+
+  setSize(width: number, height: number): void {
+    this.width = Math.max(1, Math.round(width));
+    this.height = Math.max(1, Math.round(height));
+    this.painted = false;
+  }
+
+  setMarks(marks: TimelineMarks): void {
+    this.marks = marks;
+    this.painted = false;
+  }
+
+  /** Paints the bar with the playhead at `time` (seconds); skips the work when nothing moved. */
+  draw(time: number): void {
+    const w = this.width, h = this.height;
+    if (!this.painted) {
+      this.canvas.width = w; this.canvas.height = h;
+      this.background.width = w; this.background.height = h;
+      this.paintBackground(this.background.getContext('2d') as Ctx2D, w, h);
+      this.painted = true;
+      this.drawnTime = NaN;
+    }
+    if (time === this.drawnTime) return;
+    this.drawnTime = time;
+    const ctx = this.ctx;
+    ctx.clearRect(0, 0, w, h);
+    ctx.drawImage(this.background, 0, 0);
+    const d = this.marks.duration;
+    if (d > 0) {
+      const x = Math.round((time / d) * (w - 1)) + 0.5;
+      ctx.strokeStyle = '#ffffff';
+      ctx.lineWidth = 2;
+      ctx.beginPath(); ctx.moveTo(x, 0); ctx.lineTo(x, h); ctx.stroke();
+    }
+  }
+
+  private paintBackground(ctx: Ctx2D, w: number, h: number): void {
+    const m = this.marks;
+    ctx.fillStyle = '#2c3038';
+    ctx.fillRect(0, 0, w, h);
+    if (m.duration <= 0) return;
+    const xOf = (t: number): number => (t / m.duration) * w;
+    // the segment strip along the lower half
+    if (m.segment && m.segment.length > 0) {
+      const n = m.segment.length;
+      let start = 0;
+      for (let i = 1; i <= n; i++) {
+        if (i === n || m.segment[i] !== m.segment[start]) {
+          ctx.fillStyle = css(SEGMENT_COLOURS[m.segment[start]!] ?? 0x888888);
+          ctx.fillRect(xOf(start / m.fps), h * 0.55, xOf(i / m.fps) - xOf(start / m.fps) + 1, h * 0.45);
+          start = i;
+        }
+      }
+    }
+    if (m.transition) {
+      ctx.fillStyle = 'rgba(224, 70, 60, 0.35)';
+      ctx.fillRect(xOf(m.transition.start), 0, xOf(m.transition.end) - xOf(m.transition.start), h * 0.55);
+    }
+    // one tick a second
+    ctx.fillStyle = '#6d7584';
+    for (let s = 0; s <= m.duration; s += 1) ctx.fillRect(Math.round(xOf(s)), 0, 1, h * 0.25);
+    if (m.impactTime >= 0) {
+      ctx.fillStyle = '#ffd34d';
+      ctx.fillRect(Math.round(xOf(m.impactTime)) - 1, 0, 3, h);
+    }
+  }
+}
