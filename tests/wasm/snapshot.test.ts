@@ -2,7 +2,7 @@ import { afterEach, describe, expect, it } from 'vitest';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { BODY_FRAME_STRIDE, POSE_JOINT_ROT, POSE_STRIDE, VEL_STRIDE } from '../../src/core/character/layout.ts';
 import { quatFromAxisAngle } from '../../src/core/motion/quat.ts';
-import type { Physics, World } from '../../src/core/physics/index.ts';
+import { physicsFingerprint, type Physics, type World } from '../../src/core/physics/index.ts';
 import { freshPhysics, physics } from './load.ts';
 import { bentPose, restPose, standingHeight } from './scene.ts';
 
@@ -80,6 +80,13 @@ describe('determinism', () => {
     const z = run(await freshPhysics());
     expect(bitsEqual(x, y)).toBe(true);
     expect(bitsEqual(x, z)).toBe(true);
+  });
+
+  it('the fingerprint scenario (for comparing Node with the page) is stable across module instances', async () => {
+    const f1 = physicsFingerprint(await physics());
+    const f2 = physicsFingerprint(await freshPhysics());
+    expect(f1).toMatch(/^[0-9a-f]{16}$/);
+    expect(f2).toBe(f1);
   });
 
   it('a changed input changes the result (the comparison is not vacuous)', async () => {

@@ -32,6 +32,7 @@ export { Character, type CharacterOptions } from './character.ts';
 export type { PhysicsSource } from './module.ts';
 export * from './constants.ts';
 export { encodeDefinition } from './definition.ts';
+export { physicsFingerprint } from './fingerprint.ts';
 
 /** One instance of the wasm module: its memory holds every world created from it. */
 export class Physics {

@@ -43,8 +43,6 @@ export interface RawExports {
 /** What loadPhysics accepts: the module's bytes, a compiled module, or where to find it. */
 export type PhysicsSource = ArrayBuffer | ArrayBufferView | WebAssembly.Module | URL | string;
 
-const DEFAULT_URL = '../../../wasm/dist/burst_physics.wasm';
-
 function isNode(): boolean {
   const p = (globalThis as { process?: { versions?: { node?: string } } }).process;
   return typeof p?.versions?.node === 'string';
@@ -76,7 +74,8 @@ export async function instantiate(source?: PhysicsSource): Promise<RawExports> {
     module = source;
   } else {
     let bytes: ArrayBuffer | ArrayBufferView;
-    if (source === undefined) bytes = await bytesFrom(new URL(DEFAULT_URL, import.meta.url));
+    // The literal URL inside new URL(..., import.meta.url) lets vite bundle the module as an asset.
+    if (source === undefined) bytes = await bytesFrom(new URL('../../../wasm/dist/burst_physics.wasm', import.meta.url));
     else if (source instanceof URL || typeof source === 'string') bytes = await bytesFrom(source);
     else bytes = source;
     try {
