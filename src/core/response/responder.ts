@@ -17,6 +17,8 @@ export interface ResponderServices {
   /** Search database window length (frames) and rate (Hz). */
   searchWindowFrames: number;
   searchRate: number;
+  /** Registers a listener for a worker that died (workers only). */
+  onWorkerError?(listener: (message: string) => void): void;
   free(): void;
 }
 
@@ -47,6 +49,11 @@ export class Responder {
 
   get library(): MotionLibrary {
     return this.#library;
+  }
+
+  /** Calls `listener` with a message whenever a worker dies (it is replaced on the next request). */
+  onWorkerError(listener: (message: string) => void): void {
+    void this.#services.then((s) => s.onWorkerError?.(listener));
   }
 
   /** Resolves once the physics module is loaded and the search database built. */
