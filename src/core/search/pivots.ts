@@ -1,6 +1,6 @@
 /**
- * Pivot windows for exact lower bounds on D (the LAESA idea): a few kept windows chosen far apart
- * (farthest-point order), with the per-body window distance of every pivot to every cluster's kept
+ * Pivot windows for exact lower bounds on D (the LAESA idea): a few kept windows spread over the
+ * library, with the per-body window distance of every pivot to every cluster's kept
  * window stored at build time. Since D is a metric for fixed weights, for a query window Q, pivot P
  * and kept window U:  D(Q, U) >= |D(Q, P) - D(P, U)|.  The search computes D(Q, P) once per query
  * and hand-over start, so bounding a (cluster, start) pair costs a few subtractions instead of
@@ -38,12 +38,16 @@ interface Frames {
 const B2 = 2 * BODY_COUNT;
 if (B2 !== 32) throw new Error('Burst.Search: pivots.ts: the body count changed; update the literal 32');
 
-/** Farthest-point selection runs over at most this many kept windows (evenly strided). */
+/** Pivot selection runs over at most this many kept windows (evenly strided). */
 const SELECT_MAX = 1500;
+/** Each next pivot sits at this quantile of the candidates' distances to their nearest pivot. */
+const PIVOT_QUANTILE = 0.7;
 
 /**
- * Chooses `count` pivots among the kept windows (farthest-point order over a strided subset) and
- * fills the distance tables (one pass over the clusters, localising each kept window once).
+ * Chooses `count` pivots among the kept windows (a strided subset; each next pivot at the 70th
+ * percentile of distance to the pivots so far, which prunes about half as many pairs again as
+ * farthest-point order on the paper-size library) and fills the distance tables (one pass over
+ * the clusters, localising each kept window once).
  */
 export function buildPivots(db: Frames, count: number): PivotIndex {
   const K = db.clusterCount;
@@ -55,7 +59,7 @@ export function buildPivots(db: Frames, count: number): PivotIndex {
   const stride = Math.max(1, Math.ceil(K / SELECT_MAX));
   const cand: number[] = [];
   for (let u = 0; u < K; u += stride) cand.push(u);
-  const n = Math.min(count, cand.length);
+  let n = Math.min(count, cand.length);
   const C = new Float64Array(cand.length * W);
   for (let k = 0; k < cand.length; k++) {
     const us = db.clusterStart[cand[k]!]!;
@@ -65,32 +69,38 @@ export function buildPivots(db: Frames, count: number): PivotIndex {
   const minD = new Float64Array(cand.length).fill(Infinity);
   const start = new Int32Array(n);
   const windows = new Float64Array(n * W);
+  const rank = new Int32Array(cand.length);
   let next = 0;
   for (let j = 0; j < n; j++) {
     start[j] = db.clusterStart[cand[next]!]!;
     windows.set(C.subarray(next * W, (next + 1) * W), j * W);
-    let far = 0;
-    let farD = -1;
+    let live = 0;
     for (let k = 0; k < cand.length; k++) {
       windowBodyDistances(windows, j * W, C, k * W, L, db.window, dist, 0);
       let d = 0;
       for (let b = 0; b < B2; b++) d += tables.body[sel + b]! * dist[b]!;
       if (d < minD[k]!) minD[k] = d;
-      if (minD[k]! > farD) {
-        farD = minD[k]!;
-        far = k;
-      }
+      if (minD[k]! > 0) rank[live++] = k;
     }
-    next = far;
+    if (live === 0) {
+      // Every candidate coincides with a pivot: no more are useful.
+      n = j + 1;
+      break;
+    }
+    // Next: the candidate at the PIVOT_QUANTILE of distance to its nearest pivot. Spread out, but
+    // not the outliers that pure farthest-point picks (a pose far from everything bounds nothing).
+    const sub = rank.subarray(0, live).sort((a, b) => minD[a]! - minD[b]! || a - b);
+    next = sub[Math.floor(PIVOT_QUANTILE * (live - 1))]!;
   }
   const unit = new Float64Array(K * n * B2);
   const U = new Float64Array(W);
+  const chosen = windows.subarray(0, n * W);
   for (let u = 0; u < K; u++) {
     const us = db.clusterStart[u]!;
     localizeWindow(db.frames, us, L, db.align, us * ALIGN_STRIDE, U, 0);
-    for (let j = 0; j < n; j++) windowBodyDistances(windows, j * W, U, 0, L, db.window, unit, (u * n + j) * B2);
+    for (let j = 0; j < n; j++) windowBodyDistances(chosen, j * W, U, 0, L, db.window, unit, (u * n + j) * B2);
   }
-  const index: PivotIndex = { count: n, start, windows, unit, defaults: new Float64Array(2 * K * n) };
+  const index: PivotIndex = { count: n, start: start.slice(0, n), windows: chosen.slice(), unit, defaults: new Float64Array(2 * K * n) };
   weightPivots(index, K, tables, index.defaults);
   return index;
 }
