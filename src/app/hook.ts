@@ -42,7 +42,8 @@ export interface BurstHook {
   errors: string[];
   /** Worker deaths and restarts the page reported. */
   workerEvents: string[];
-  facingRow: { filled: number; size: number };
+  /** The Figure 2 row: results in so far, slots, and each result's recipient hash by facing (degrees). */
+  facingRow: { filled: number; size: number; hashes: Record<string, string> };
   /** The renderer's figures: frames drawn, pixel ratio, mean render() time and frame cost (ms), and where it draws. */
   render: { frames: number; pixelRatio: number; frameMs: number; intervalMs: number; mode: 'worker' | 'page' } | null;
   /** The renderer's clock (seconds): scene time, the result's length, and the time of the last 3D frame drawn. */
@@ -57,6 +58,11 @@ export interface BurstHook {
   pause(): void;
   pickCandidate(index: number): void;
   exportJson(): string | null;
+  /**
+   * Test hook: makes a worker fail as if it had crashed ('render', or a responder worker such as
+   * 'responder' or 'physics'); false when that worker offers no way to.
+   */
+  crashWorker(worker: string): boolean;
   /** The current result's recipient (default) or attacker as BVH text; null before a result. */
   exportBvh(who?: 'recipient' | 'attacker'): string | null;
 }

@@ -13,7 +13,9 @@ import type { ResponseResult, Scenario } from '../core/response/types.ts';
 
 export type InterimRequest =
   | { id: number; type: 'library'; library: MotionLibrary }
-  | { id: number; type: 'respond'; scenario: Scenario };
+  | { id: number; type: 'respond'; scenario: Scenario }
+  /** Test hook: fail on purpose (an uncaught error), to exercise the page's recovery. */
+  | { id: number; type: 'crash' };
 export type InterimReply = { id: number; ok: true; result?: ResponseResult } | { id: number; ok: false; message: string };
 
 // Written inline so that the bundler ships the module next to this worker.
@@ -24,6 +26,12 @@ addEventListener('message', (e: MessageEvent<InterimRequest>) => {
   const m = e.data;
   void (async () => {
     try {
+      if (m.type === 'crash') {
+        setTimeout(() => {
+          throw new Error('Burst.App: crash requested by the page (test hook)');
+        });
+        return;
+      }
       if (m.type === 'library') {
         if (!responder) {
           responder = createLocalResponder({ library: m.library, physicsSource: WASM_URL });

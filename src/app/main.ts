@@ -54,7 +54,7 @@ const hook: BurstHook = {
   library: [],
   errors: [],
   workerEvents: [],
-  facingRow: { filled: 0, size: ROW_FACINGS_DEG.length },
+  facingRow: { filled: 0, size: ROW_FACINGS_DEG.length, hashes: {} },
   render: null,
   importing: 0,
   playback: { time: 0, duration: 0, playing: true, drawnTime: -1 },
@@ -66,6 +66,13 @@ const hook: BurstHook = {
   pickCandidate: (i) => candidates.pick(i),
   exportJson: () => (shown?.result ? resultToJson(shown.result, controls, location.href) : null),
   exportBvh: (who = 'recipient') => (shown?.result ? resultToBvh(shown.result, who) : null),
+  crashWorker: (worker) => {
+    if (worker === 'render') {
+      renderClient.post({ type: 'crash' });
+      return true;
+    }
+    return session?.crash(worker) ?? false;
+  },
 };
 Object.defineProperty(hook, 'busy', { get: () => session?.busy ?? false, enumerable: true });
 window.__burst = hook;
@@ -210,6 +217,7 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
 function clearRow(): void {
   rowFilled = 0;
   hook.facingRow.filled = 0;
+  hook.facingRow.hashes = {};
   renderClient.post({ type: 'row-clear' });
 }
 
@@ -349,6 +357,7 @@ async function start(): Promise<void> {
         background: (tag, r) => {
           renderClient.post({ type: 'row-result', facingDeg: Number(tag), frames: framesOf(shownFromResult(HUMANOID, r)) });
           hook.facingRow.filled = ++rowFilled;
+          hook.facingRow.hashes[tag] = hashBytes(r.recipient.poses);
         },
         error: (message, kind) => {
           showError(kind === 'background' ? `Figure 2 row: ${message}` : message);

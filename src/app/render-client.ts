@@ -130,6 +130,7 @@ export class RenderClient {
   post(m: ToRender): void {
     if (m.type === 'row-result') this.rowResults.set(m.facingDeg, m);
     else if (m.type === 'row-clear') this.rowResults.clear();
+    else if (m.type === 'crash') { /* never replayed */ }
     else if (m.type === 'playback') {
       // settings survive a restart; one-off commands (toggle, seek, step) do not
       if (m.command.op === 'speed' || m.command.op === 'loop') this.replay.set(`playback-${m.command.op}`, m);

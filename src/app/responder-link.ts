@@ -65,6 +65,11 @@ class InterimResponder implements PageResponder {
     if (!r.ok) throw new Error(r.message);
   }
 
+  /** Test hook: makes the worker fail as if it had crashed. */
+  crash(): void {
+    this.worker?.postMessage({ id: 0, type: 'crash' } satisfies InterimRequest);
+  }
+
   free(): void {
     this.worker?.terminate();
     this.worker = null;

@@ -18,6 +18,8 @@ export interface PageResponder {
   respond(scenario: Scenario): Promise<ResponseResult>;
   setLibrary(library: MotionLibrary): Promise<void>;
   free(): void;
+  /** Test hook, where the responder offers one: make a worker fail as if it had crashed. */
+  crash?(worker?: string): void;
 }
 
 /** Quiet time (ms) after the last request before background jobs may start. */
@@ -172,6 +174,13 @@ export class ResponseSession {
         this.pendingMain = { ...job, tries: 1 };
       }
     }
+  }
+
+  /** Test hook: asks the responder to crash a worker; false if it cannot. */
+  crash(worker?: string): boolean {
+    if (!this.responder.crash) return false;
+    this.responder.crash(worker);
+    return true;
   }
 
   free(): void {

@@ -79,6 +79,8 @@ export type ToRender =
   | { type: 'row-place'; x: number; z: number }
   | { type: 'ghost'; ghost: GhostMessage | null }
   | { type: 'playback'; command: PlaybackCommand }
+  /** Test hook: the worker fails on purpose (an uncaught error), to exercise the page's recovery. */
+  | { type: 'crash' }
   | { type: 'camera'; camera: CameraMessage };
 
 export type FromRender =

@@ -130,6 +130,12 @@ export class RenderScene {
       case 'camera':
         stage.setCamera(m.camera);
         break;
+      case 'crash':
+        // thrown outside handle()'s try, so that it reaches the worker's error handler
+        setTimeout(() => {
+          throw new Error('Burst.Render: crash requested by the page (test hook)');
+        });
+        break;
     }
     this.dirty = true;
   }
