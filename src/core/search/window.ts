@@ -159,7 +159,7 @@ export function firstFrameCost(
 
 /**
  * Adds frames 1 .. L-1 of D between localised windows A and B to `sum` (the first-frame term),
- * stopping once the total exceeds `threshold`.
+ * bodies heaviest first, stopping as soon as the running total exceeds `threshold`.
  */
 export function restCost(
   A: Float64Array,
@@ -175,8 +175,10 @@ export function restCost(
 ): number {
   for (let i = 1; i < L; i++) {
     const fo = i * FS;
+    const wi = win[i]!;
     let fs = 0;
-    for (let b = 0; b < NB; b++) {
+    for (let k = 0; k < NB; k++) {
+      const b = FIRST_FRAME_ORDER[k]!;
       const a = ao + fo + b * BS;
       const c = bo + fo + b * BS;
       const dx = A[a]! - B[c]!;
@@ -186,9 +188,9 @@ export function restCost(
       if (d < 0) d = -d;
       const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
       fs += table[to + b]! * Math.sqrt(dx * dx + dy * dy + dz * dz) + table[to + NB + b]! * ang;
+      if (sum + wi * fs > threshold) return sum + wi * fs;
     }
-    sum += win[i]! * fs;
-    if (sum > threshold) return sum;
+    sum += wi * fs;
   }
   return sum;
 }
@@ -226,8 +228,10 @@ export function restCostLocalizing(
       localizeWindow(frames, start + i, 1, align, alo, B, fo);
       state.have = i + 1;
     }
+    const wi = win[i]!;
     let fs = 0;
-    for (let b = 0; b < NB; b++) {
+    for (let k = 0; k < NB; k++) {
+      const b = FIRST_FRAME_ORDER[k]!;
       const a = ao + fo + b * BS;
       const c = fo + b * BS;
       const dx = A[a]! - B[c]!;
@@ -237,9 +241,9 @@ export function restCostLocalizing(
       if (d < 0) d = -d;
       const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
       fs += table[to + b]! * Math.sqrt(dx * dx + dy * dy + dz * dz) + table[to + NB + b]! * ang;
+      if (sum + wi * fs > threshold) return sum + wi * fs;
     }
-    sum += win[i]! * fs;
-    if (sum > threshold) return sum;
+    sum += wi * fs;
   }
   return sum;
 }
