@@ -27,13 +27,14 @@ export interface ResultSummary {
 export interface BurstHook {
   /** True once the library is loaded and the first picture (preview or response) is up. */
   ready: boolean;
-  /** 'missing': this build has no responder; 'starting'; 'ready'; 'failed' (see errors). */
-  responder: 'missing' | 'starting' | 'ready' | 'failed';
+  /** 'starting'; 'ready'; 'failed' (the responder could not start; see errors). */
+  responder: 'starting' | 'ready' | 'failed';
   /** Results shown so far (each one a completed recompute). */
   recomputeCount: number;
   /** A response is pending or computing. */
   busy: boolean;
-  counts: { requested: number; shown: number; stale: number; failed: number; background: number };
+  /** Requests made, results shown, stale results dropped, failures, background results, worker deaths. */
+  counts: { requested: number; shown: number; stale: number; failed: number; background: number; workerDeaths: number };
   lastResult: ResultSummary | null;
   controls: Controls;
   /** Clip names in the library, shipped and dropped. */
@@ -59,8 +60,8 @@ export interface BurstHook {
   pickCandidate(index: number): void;
   exportJson(): string | null;
   /**
-   * Test hook: makes a worker fail as if it had crashed ('render', or a responder worker such as
-   * 'responder' or 'physics'); false when that worker offers no way to.
+   * Test hook: makes a worker fail as if it had crashed: 'render', or any worker whose script URL
+   * contains the name ('physics', 'search'); false when there is none.
    */
   crashWorker(worker: string): boolean;
   /** The current result's recipient (default) or attacker as BVH text; null before a result. */

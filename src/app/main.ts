@@ -28,6 +28,10 @@ import { ROW_FACINGS_DEG, rowExtent } from './row-layout.ts';
 import { ResponseSession } from './session.ts';
 import { shownFromPreview, shownFromResult, type Shown } from './shown.ts';
 import { Timeline } from './timeline.ts';
+import { crashWorker, trackWorkers } from './worker-registry.ts';
+
+// before any worker starts, so that the crash hook and diagnostics can find them
+trackWorkers();
 
 const $ = (id: string): HTMLElement => document.getElementById(id)!;
 const statusLine = $('status');
@@ -48,7 +52,7 @@ const hook: BurstHook = {
   responder: 'starting',
   recomputeCount: 0,
   busy: false,
-  counts: { requested: 0, shown: 0, stale: 0, failed: 0, background: 0 },
+  counts: { requested: 0, shown: 0, stale: 0, failed: 0, background: 0, workerDeaths: 0 },
   lastResult: null,
   controls,
   library: [],
@@ -71,7 +75,7 @@ const hook: BurstHook = {
       renderClient.post({ type: 'crash' });
       return true;
     }
-    return session?.crash(worker) ?? false;
+    return crashWorker(worker);
   },
 };
 Object.defineProperty(hook, 'busy', { get: () => session?.busy ?? false, enumerable: true });
@@ -175,7 +179,7 @@ function showPreview(): void {
   const a = clipByName.get(controls.attackerClip), r = clipByName.get(controls.recipientClip);
   if (!a || !r) return;
   show(shownFromPreview(a, r, controls));
-  candidates.setCandidates([], hook.responder === 'ready' ? 'computing\u2026' : 'no responder: clips play as captured');
+  candidates.setCandidates([], hook.responder === 'failed' ? 'no responder: the clips play as captured' : 'computing\u2026');
 }
 
 function summarise(key: string, r: ResponseResult, ms: number): void {
@@ -342,32 +346,28 @@ async function start(): Promise<void> {
   try {
     const responder = await startResponder(library, HUMANOID, (t) => {
       const text = `the ${t.worker} worker stopped (${t.message}); a new one was started`;
+      hook.counts.workerDeaths++;
       hook.workerEvents.push(text);
       setBanner(text);
       setTimeout(() => banner.textContent === text && setBanner(''), 8000);
     });
-    if (!responder) {
-      hook.responder = 'missing';
-      setBanner('this build has no responder: the clips play as captured, without physics');
-      statusLine.textContent = 'kinematic preview';
-    } else {
-      hook.responder = 'ready';
-      session = new ResponseSession(responder, {
-        result: onResult,
-        background: (tag, r) => {
-          renderClient.post({ type: 'row-result', facingDeg: Number(tag), frames: framesOf(shownFromResult(HUMANOID, r)) });
-          hook.facingRow.filled = ++rowFilled;
-          hook.facingRow.hashes[tag] = hashBytes(r.recipient.poses);
-        },
-        error: (message, kind) => {
-          showError(kind === 'background' ? `Figure 2 row: ${message}` : message);
-          if (kind === 'main') statusLine.textContent = 'the response failed (see the message on the left)';
-        },
-        busy: () => undefined,
-      });
-      hook.counts = session.counts;
-      recompute(0);
-    }
+    hook.responder = 'ready';
+    session = new ResponseSession(responder, {
+      result: onResult,
+      background: (tag, r) => {
+        renderClient.post({ type: 'row-result', facingDeg: Number(tag), frames: framesOf(shownFromResult(HUMANOID, r)) });
+        hook.facingRow.filled = ++rowFilled;
+        hook.facingRow.hashes[tag] = hashBytes(r.recipient.poses);
+      },
+      error: (message, kind) => {
+        showError(kind === 'background' ? `Figure 2 row: ${message}` : message);
+        if (kind === 'main') statusLine.textContent = 'the response failed (see the message on the left)';
+      },
+      busy: () => undefined,
+    });
+    session.counts.workerDeaths = hook.counts.workerDeaths;
+    hook.counts = session.counts;
+    recompute(0);
   } catch (err) {
     hook.responder = 'failed';
     showError(err instanceof Error ? err.message : String(err));

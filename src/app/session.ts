@@ -18,8 +18,6 @@ export interface PageResponder {
   respond(scenario: Scenario): Promise<ResponseResult>;
   setLibrary(library: MotionLibrary): Promise<void>;
   free(): void;
-  /** Test hook, where the responder offers one: make a worker fail as if it had crashed. */
-  crash?(worker?: string): void;
 }
 
 /** Quiet time (ms) after the last request before background jobs may start. */
@@ -57,7 +55,7 @@ export class ResponseSession {
   private lastRequest = 0;
   private idleTimer: ReturnType<typeof setTimeout> | undefined;
   /** Results shown, results dropped as stale, failures: for the page's test hook. */
-  readonly counts = { requested: 0, shown: 0, stale: 0, failed: 0, background: 0 };
+  readonly counts = { requested: 0, shown: 0, stale: 0, failed: 0, background: 0, workerDeaths: 0 };
 
   constructor(private readonly responder: PageResponder, private readonly events: SessionEvents) {}
 
@@ -174,13 +172,6 @@ export class ResponseSession {
         this.pendingMain = { ...job, tries: 1 };
       }
     }
-  }
-
-  /** Test hook: asks the responder to crash a worker; false if it cannot. */
-  crash(worker?: string): boolean {
-    if (!this.responder.crash) return false;
-    this.responder.crash(worker);
-    return true;
   }
 
   free(): void {
