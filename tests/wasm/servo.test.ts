@@ -101,4 +101,32 @@ describe('the inertia-scaled PD servo', () => {
     c.readState(pose);
     expect(worstJointError(pose, bentPose(1.2))).toBeLessThan(0.01);
   });
+
+  it('the root servo tracks a moving, turning target and leaves the joints to the joint servo', async () => {
+    const p = await physics();
+    world = p.createWorld({ ground: false });
+    const c = world.addCharacter(HUMANOID, { kp: 1000, kv: 60 });
+    const pose = bentPose(1);
+    c.setState(pose);
+    c.setTargets(pose, POSE_JOINT_ROT);
+    // Target: moving along +X at 1 m/s while turning about +Y at 1 rad/s.
+    const target = new Float64Array(13);
+    target.set([0, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0, 1, 0]);
+    c.setRootTarget(target, 25, 1);
+    world.step(2000); // 1 s, one call: the target moves on by itself
+    const out = new Float64Array(POSE_STRIDE);
+    c.readState(out);
+    // Gravity sags the root by about g / omega^2 = 1.6 cm.
+    expect(Math.abs(out[0]! - 1)).toBeLessThan(0.01);
+    expect(Math.abs(out[1]! - 1)).toBeLessThan(0.03);
+    const yaw = new Float64Array([0, Math.sin(0.5), 0, Math.cos(0.5)]);
+    expect(quatAngleBetween(out, 3, yaw, 0)).toBeLessThan(0.05);
+    expect(worstJointError(out, pose)).toBeLessThan(0.1);
+    // Off: the character falls.
+    c.clearRootTarget();
+    world.step(400);
+    c.readState(out);
+    expect(out[1]!).toBeLessThan(0.8);
+    expect(() => c.setRootTarget(target, -1)).toThrow(/omega: expected a finite number >= 0 rad\/s, got -1/);
+  });
 });

@@ -56,6 +56,7 @@ enum {
 	BW_W_RECORD_CONTACTS,    // 1 or 0, default 1
 	BW_W_TIME,               // read only: simulated seconds since creation or the last restore
 	BW_W_TANGENT_RATIO,      // ground friction springs: tangential stiffness and damping / normal, default 0.3
+	BW_W_MOMENTUM_PROJECTION,  // 1: exact momentum balance in flight (bw_momentum.cpp), 0: off; default 1
 	BW_W_PARAM_COUNT
 };
 
@@ -127,6 +128,11 @@ int bw_character_set_targets(int character, const double *quats);
 int bw_character_set_gain_scales(int character, const double *scales);
 // 3 * (bodyCount - 1) doubles: the torque each joint applied to its child in the last substep, child frame, N m.
 int bw_character_read_torques(int character, double *out);
+// The root servo (for a character that follows motion capture): target = root pivot position (3),
+// rotation (4), linear velocity (3), angular velocity (3), world; omega (rad/s, 0 turns it off) and
+// zeta set the gains. Applied every substep as a rigid acceleration field over all bodies; the
+// target moves on at its velocities until the next call. A setting: not in the snapshot.
+int bw_character_set_root_target(int character, const double *target, double omega, double zeta);
 // Loads on body `body` at a world point: pointAndVector = (px, py, pz, vx, vy, vz).
 // An impulse (N s) is applied during the first substep of the next step call; a force (N) during
 // every substep of the next step call. Both are then cleared.

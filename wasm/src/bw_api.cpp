@@ -467,6 +467,23 @@ BW_EXPORT int bw_character_read_torques(int h, double *out) {
 	return BW_OK;
 }
 
+BW_EXPORT int bw_character_set_root_target(int h, const double *t, double omega, double zeta) {
+	const char *fn = "bw_character_set_root_target";
+	Character *c = char_of(h, fn);
+	if (!c) return BW_ERROR;
+	if (!check_finite(t, 13, fn, "target") || !check_quats(t, 1, 3, fn, "target")) return BW_ERROR;
+	if (!(std::isfinite(omega) && omega >= 0)) {
+		set_error("%s: omega: expected a finite number >= 0 rad/s, got %g", fn, omega);
+		return BW_ERROR;
+	}
+	if (!(std::isfinite(zeta) && zeta >= 0)) {
+		set_error("%s: zeta: expected a finite number >= 0, got %g", fn, zeta);
+		return BW_ERROR;
+	}
+	character_set_root_target(c, t, omega, zeta);
+	return BW_OK;
+}
+
 static int apply_load(int h, int body, const double *pv, bool impulse) {
 	const char *fn = impulse ? "bw_character_apply_impulse" : "bw_character_apply_force";
 	Character *c = char_of(h, fn);

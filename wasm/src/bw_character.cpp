@@ -368,6 +368,7 @@ void character_add_forces(Character *c, bool firstSubstep, int substepIndex) {
 			c->jointVelBefore[j] = omega;
 		}
 	}
+	character_root_servo(c);
 	character_ground_contacts(c, substepIndex);
 }
 

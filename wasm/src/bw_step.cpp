@@ -37,6 +37,7 @@ void world_init(World *w) {
 	P[BW_W_MAX_ANGULAR_SPEED] = 500;
 	P[BW_W_RECORD_CONTACTS] = 1;
 	P[BW_W_TANGENT_RATIO] = 0.3;
+	P[BW_W_MOMENTUM_PROJECTION] = 1;
 	// Small pools: we run one narrowphase pair at a time (the defaults hold 4096 of each, ~3 MB).
 	btDefaultCollisionConstructionInfo info;
 	info.m_defaultMaxPersistentManifoldPoolSize = 16;
@@ -97,6 +98,7 @@ int world_step(World *w, int substeps) {
 	// The kinematics arrays are valid at the top of every substep (set_state, restore, build and
 	// the end of each substep keep them so).
 	btVector3 P0[kMaxCharacters], H0[kMaxCharacters];
+	const bool project = w->params[BW_W_MOMENTUM_PROJECTION] != 0;
 	for (int s = 0; s < substeps; s++) {
 		for (int i = 0; i < w->charCount; i++) {
 			Character *c = w->chars[i];
@@ -121,14 +123,14 @@ int world_step(World *w, int substeps) {
 			Character *c = w->chars[i];
 			// The momentum at the start of the substep, only where it will be projected (the
 			// kinematics arrays still hold the start of the substep).
-			if (!c->rootFixed && !c->inContact) character_momentum(c, P0[i], H0[i]);
+			if (project && !c->rootFixed && !c->inContact) character_momentum(c, P0[i], H0[i]);
 			character_flush_forces(c);
 			c->mb->computeAccelerationsArticulatedBodyAlgorithmMultiDof(dt, c->scratchR, c->scratchV, c->scratchM,
 			                                                            false, false, false);
 			character_finish_torques(c);
 			c->mb->stepPositionsMultiDof(dt);
 			character_kinematics(c);
-			if (!c->rootFixed && !c->inContact) character_project_momentum(c, P0[i] + c->sumForce * dt, H0[i] + c->sumTorque * dt);
+			if (project && !c->rootFixed && !c->inContact) character_project_momentum(c, P0[i] + c->sumForce * dt, H0[i] + c->sumTorque * dt);
 		}
 		w->time += dt;
 		w->substep += 1;

@@ -48,6 +48,14 @@ struct Anchor {
 	double active, x, y, z;
 };
 
+// The root servo's target (bw_root_servo.cpp): a setting, not part of the snapshot.
+struct RootServo {
+	bool active = false;
+	btVector3 pos, vel, omega;
+	btQuaternion rot;
+	double kp = 0, kv = 0, timeSet = 0;
+};
+
 struct Character {
 	BT_DECLARE_ALIGNED_ALLOCATOR();
 	World *world = nullptr;
@@ -82,6 +90,8 @@ struct Character {
 	// through the link's m_userPtr (see wasm/build.sh): the servo is integrated implicitly.
 	btScalar implicitD[kMaxBodies][9];  // btScalar: the hook reads it as btScalar
 	double implicitScale[kMaxBodies];
+
+	RootServo rootServo;
 
 	// Contacts.
 	int pointCount[kMaxBodies];
@@ -139,6 +149,9 @@ void character_momentum(const Character *c, btVector3 &linear, btVector3 &angula
 // Adds one rigid twist to the whole character so that its momentum becomes (linear, angular);
 // updates the kinematics arrays to match.
 void character_project_momentum(Character *c, const btVector3 &linear, const btVector3 &angular);
+// in: root pivot position (3), rotation (4), linear velocity (3), angular velocity (3); omega 0 = off.
+void character_set_root_target(Character *c, const double *in, double omega, double zeta);
+void character_root_servo(Character *c);
 // After the multibody's velocities were advanced: the torques the servo actually applied.
 void character_finish_torques(Character *c);
 void characters_collide(Character *a, Character *b, int substepIndex);

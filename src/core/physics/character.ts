@@ -178,6 +178,37 @@ export class Character {
     };
   }
 
+  /**
+   * Drives the root toward a moving target every substep (for a character that follows motion
+   * capture): `target` holds 13 numbers from `offset`: root pivot position (3), rotation (4, x y z
+   * w), linear velocity (3), angular velocity (3), world frame. The target moves on at those
+   * velocities until the next call. The servo (natural frequency omega rad/s, damping ratio zeta)
+   * acts as a rigid acceleration field over every body, so it moves the whole body as one and
+   * leaves the joints to the joint servo. omega 0 (or clearRootTarget) turns it off. A setting:
+   * snapshots do not hold it.
+   */
+  setRootTarget(target: ArrayLike<number>, omega: number, zeta = 1, offset = 0): void {
+    const heap = this.#live('setRootTarget');
+    this.#input(heap, 'setRootTarget', 'target', target, offset, 13, 0);
+    if (!(Number.isFinite(omega) && omega >= 0)) {
+      throw new Error(`Burst.Physics: Character.setRootTarget: omega: expected a finite number >= 0 rad/s, got ${omega}`);
+    }
+    if (!(Number.isFinite(zeta) && zeta >= 0)) {
+      throw new Error(`Burst.Physics: Character.setRootTarget: zeta: expected a finite number >= 0, got ${zeta}`);
+    }
+    heap.check(heap.raw.bw_character_set_root_target(this.handle, heap.scratch, omega, zeta), 'Character.setRootTarget');
+  }
+
+  /** Turns the root servo off. */
+  clearRootTarget(): void {
+    const heap = this.#live('clearRootTarget');
+    const f = heap.f64();
+    const base = heap.scratch / 8;
+    f.fill(0, base, base + 13);
+    f[base + 6] = 1;
+    heap.check(heap.raw.bw_character_set_root_target(this.handle, heap.scratch, 0, 0), 'Character.clearRootTarget');
+  }
+
   /** An impulse (N s, world) on `body` at a world point, applied during the first substep of the next step. */
   applyImpulse(body: number, point: ArrayLike<number>, impulse: ArrayLike<number>): void {
     this.#load('applyImpulse', body, point, impulse, true);

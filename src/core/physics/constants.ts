@@ -47,6 +47,7 @@ export const W = {
   recordContacts: 18,
   time: 19,
   tangentRatio: 20,
+  momentumProjection: 21,
 } as const;
 
 /** Character parameter ids (bw_character_set_param). */

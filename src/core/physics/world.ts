@@ -43,6 +43,11 @@ export interface WorldOptions {
    * fraction of the normal ones, in (0, 1]; default 0.3.
    */
   tangentRatio?: number;
+  /**
+   * true (default): in a substep without contacts, each character's momentum changes by exactly the
+   * external impulses (a rigid-twist correction of the integrator's first-order drift).
+   */
+  momentumProjection?: boolean;
   /** Divergence bounds: a body faster than these stops the step (defaults 100 m/s, 500 rad/s). */
   maxLinearSpeed?: number;
   maxAngularSpeed?: number;
@@ -134,6 +139,7 @@ export class World {
     set(W.characterDamping, o.character?.damping, 'character.damping');
     set(W.characterFriction, o.character?.friction, 'character.friction');
     set(W.tangentRatio, o.tangentRatio, 'tangentRatio');
+    set(W.momentumProjection, o.momentumProjection, 'momentumProjection');
     set(W.maxLinearSpeed, o.maxLinearSpeed, 'maxLinearSpeed');
     set(W.maxAngularSpeed, o.maxAngularSpeed, 'maxAngularSpeed');
     set(W.recordContacts, o.recordContacts, 'recordContacts');
