@@ -14,7 +14,7 @@ export interface GuiActions {
   frameFight(): void;
   frameRow(): void;
   exportJson(): void;
-  exportBvh(who: 'recipient' | 'attacker'): void;
+  exportBvh(): void;
 }
 
 export class ControlPanel {
@@ -52,8 +52,7 @@ export class ControlPanel {
 
     views.close();
     const exp = gui.addFolder('export current result');
-    exp.add({ f: () => actions.exportBvh('recipient') }, 'f').name('download BVH (recipient)');
-    exp.add({ f: () => actions.exportBvh('attacker') }, 'f').name('download BVH (attacker)');
+    exp.add({ f: () => actions.exportBvh() }, 'f').name('download BVH (both characters)');
     exp.add({ f: () => actions.exportJson() }, 'f').name('download JSON');
     exp.close();
   }

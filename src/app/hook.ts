@@ -64,8 +64,8 @@ export interface BurstHook {
    * contains the name ('physics', 'search'); false when there is none.
    */
   crashWorker(worker: string): boolean;
-  /** The current result's recipient (default) or attacker as BVH text; null before a result. */
-  exportBvh(who?: 'recipient' | 'attacker'): string | null;
+  /** The current result as BVH text (both characters); null before a result. */
+  exportBvh(): string | null;
 }
 
 declare global {

@@ -69,7 +69,7 @@ const hook: BurstHook = {
   pause: () => playbackCommand({ op: 'pause' }),
   pickCandidate: (i) => candidates.pick(i),
   exportJson: () => (shown?.result ? resultToJson(shown.result, controls, location.href) : null),
-  exportBvh: (who = 'recipient') => (shown?.result ? resultToBvh(shown.result, who) : null),
+  exportBvh: () => (shown?.result ? resultToBvh(shown.result) : null),
   crashWorker: (worker) => {
     if (worker === 'render') {
       renderClient.post({ type: 'crash' });
@@ -329,10 +329,10 @@ async function start(): Promise<void> {
       if (text) download(`${fileStem(controls)}.json`, text, 'application/json');
       else showError('Burst.App: export: no response to export yet');
     },
-    exportBvh: (who) => {
+    exportBvh: () => {
       try {
-        const text = hook.exportBvh(who);
-        if (text) download(`${fileStem(controls)}-${who}.bvh`, text, 'text/plain');
+        const text = hook.exportBvh();
+        if (text) download(`${fileStem(controls)}.bvh`, text, 'text/plain');
         else showError('Burst.App: export: no response to export yet');
       } catch (err) {
         showError(err instanceof Error ? err.message : String(err));

@@ -1,12 +1,12 @@
 /**
  * BVH in and out for the page: dropped files are read and retargeted onto the Burst character in
  * the import worker, with the chosen joint map (a preset, "auto", or a JSON map file dropped with
- * them); the current result is written as BVH with the motion module's writer.
+ * them); the current result is written as BVH by the library's result writer.
  */
-import { BODY_FRAME_STRIDE } from '../core/character/layout.ts';
+import { HUMANOID } from '../core/character/humanoid.ts';
 import { BVH_PRESETS, parseBvhMap, type BvhMap } from '../core/motion/bvh-maps.ts';
-import { writeBvh } from '../core/motion/bvh-write.ts';
 import type { Clip } from '../core/motion/clip.ts';
+import { writeResultBvh } from '../core/response/export.ts';
 import type { ResponseResult } from '../core/response/types.ts';
 import type { ImportReply, ImportRequest } from './import.worker.ts';
 
@@ -103,21 +103,10 @@ export async function importBvhFiles(files: File[], jointMap: string, taken: Set
   return out;
 }
 
-/** One character of the result as a clip (poses shared, no body frames), for the BVH writer. */
-function trackClip(r: ResponseResult, who: 'recipient' | 'attacker'): Clip {
-  const s = r.scenario;
-  return {
-    name: `${who} ${who === 'recipient' ? s.recipientClip : s.attackerClip}`,
-    fps: r.fps,
-    frameCount: r.frameCount,
-    mirrored: false,
-    source: `Burst response, facing ${s.facingDeg} deg`,
-    poses: r[who].poses,
-    bodies: new Float32Array(r.frameCount * BODY_FRAME_STRIDE),
-  };
-}
-
-/** The recipient's (or the attacker's) motion in the result as BVH text, centimetres, the "burst" rig. */
-export function resultToBvh(result: ResponseResult, who: 'recipient' | 'attacker' = 'recipient'): string {
-  return writeBvh(trackClip(result, who));
+/**
+ * The result as BVH text: both characters in one file (recipient_* and attacker_* joint chains
+ * under a still scene root), centimetres, at the result's frame rate (core/response/export.ts).
+ */
+export function resultToBvh(result: ResponseResult): string {
+  return writeResultBvh(result, HUMANOID);
 }

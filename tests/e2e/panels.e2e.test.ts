@@ -67,13 +67,19 @@ test('the current result downloads as JSON and as BVH', async () => {
   expect(doc.result.recipient.poses.length).toBe(r.frameCount * 67);
   expect(new URL(doc.link).searchParams.get('facing')).toBe('30');
 
-  const [bvh] = await Promise.all([page.waitForEvent('download'), page.getByText('download BVH (recipient)').click()]);
+  const [bvh] = await Promise.all([page.waitForEvent('download'), page.getByText('download BVH (both characters)').click()]);
+  expect(bvh.suggestedFilename()).toMatch(/facing30\.bvh$/);
   const text = readFileSync((await bvh.path())!, 'utf8');
   expect(text.startsWith('HIERARCHY')).toBe(true);
   expect(text).toContain(`Frames: ${r.frameCount}`);
-  const motion = text.slice(text.indexOf('MOTION'));
-  // one line per frame after the two header lines, 3 + 3 * 16 channels each
-  const rows = motion.trim().split('\n').slice(3);
+  // both characters, every body
+  expect(text).toContain('recipient_pelvis');
+  expect(text).toContain('attacker_leftFoot');
+  const hierarchy = text.slice(0, text.indexOf('MOTION'));
+  let channels = 0;
+  for (const m of hierarchy.matchAll(/CHANNELS (\d+)/g)) channels += Number(m[1]);
+  // one line per frame after the MOTION, Frames and Frame Time lines, one number per channel
+  const rows = text.slice(text.indexOf('MOTION')).trim().split('\n').slice(3);
   expect(rows.length).toBe(r.frameCount);
-  expect(rows[0]!.trim().split(/\s+/).length).toBe(51);
+  for (const row of [rows[0]!, rows[rows.length - 1]!]) expect(row.trim().split(/\s+/).length).toBe(channels);
 });
