@@ -31,7 +31,7 @@ export interface DatabaseOptions {
   windowFloor: number;
   /** Unique-frame tolerance, in units of D (weighted metres; default 0.5). 0 keeps every start. */
   uniqueTolerance: number;
-  /** Pivot windows for the search's lower bounds (pivots.ts; default 16). */
+  /** Pivot windows for the search's lower bounds (pivots.ts; default 8). */
   pivotCount: number;
 }
 
@@ -40,7 +40,7 @@ export const DEFAULT_DATABASE_OPTIONS: DatabaseOptions = {
   windowFrames: DEFAULT_WINDOW_FRAMES,
   windowFloor: DEFAULT_WINDOW_FLOOR,
   uniqueTolerance: 0.5,
-  pivotCount: 16,
+  pivotCount: 8,
 };
 
 export interface SearchDatabase {
