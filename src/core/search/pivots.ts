@@ -45,9 +45,9 @@ const PIVOT_QUANTILE = 0.7;
 
 /**
  * Chooses `count` pivots among the kept windows (a strided subset; each next pivot at the 70th
- * percentile of distance to the pivots so far, which prunes about half as many pairs again as
- * farthest-point order on the paper-size library) and fills the distance tables (one pass over
- * the clusters, localising each kept window once).
+ * percentile of distance to the pivots so far: on the paper-size library this left a third to a
+ * half fewer pairs to evaluate than farthest-point order) and fills the distance tables (one pass
+ * over the clusters, localising each kept window once).
  */
 export function buildPivots(db: Frames, count: number): PivotIndex {
   const K = db.clusterCount;
