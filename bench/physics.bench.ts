@@ -138,6 +138,9 @@ export default async function physicsBench(): Promise<Record<string, unknown>> {
   const input = nativeInput();
   const wasmUs: number[] = [], nativeUs: number[] = [], ratios: number[] = [];
   let agreement = 0;
+  // One untimed run each first: V8 compiles wasm in a baseline tier and optimizes hot code later.
+  wasmStanding(physics);
+  nativeStanding(exe, input);
   for (let r = 0; r < REPEATS; r++) {
     const w = wasmStanding(physics);
     const n = nativeStanding(exe, input);
@@ -148,6 +151,7 @@ export default async function physicsBench(): Promise<Record<string, unknown>> {
     process.stderr.write(`bench physics: repeat ${r + 1}/${REPEATS}: wasm ${w.us.toFixed(2)} us, native ${n.us.toFixed(2)} us per substep\n`);
   }
   const two: number[] = [], flight: number[] = [];
+  wasmTwo(physics);
   for (let r = 0; r < 3; r++) {
     two.push(wasmTwo(physics));
     flight.push(wasmFlight(physics));

@@ -9,6 +9,8 @@
  * a.setState(pose, vel);              // POSE_STRIDE + VEL_STRIDE numbers (layout.ts), e.g. a clip frame
  * a.setTargets(pose, POSE_JOINT_ROT); // 15 joint target quaternions
  * a.applyImpulse(2, [0, 1.3, 0.1], [0, 0, -40]);  // N s at a world point on the chest
+ * b.setRootTarget(rootTarget13, 25, 1);  // a mocap-following root: position, rotation, velocities
+ * a.readTorques(torques);             // 15 x 3, N m, child frame, as applied in the last substep
  * const snap = world.snapshot();      // bit-exact; world.restore(snap) to start pass two
  * const r = world.step(66);           // 66 substeps; r.ok false if it diverged (then restore)
  * world.contacts;                     // CONTACT_STRIDE records of those substeps (constants.ts)
@@ -22,7 +24,11 @@
  * angular velocity relative to its parent, and I the inertia about the pivot of the outboard
  * subtree in the rest pose ('subtree', default) or of the child body alone ('body').
  * Contacts are penalty forces (see WorldOptions): ground contacts analytic against the plane;
- * between characters Bullet's narrowphase on capsules and boxes, after bounding-box tests.
+ * between characters Bullet's narrowphase on capsules and boxes, after bounding-box tests. No
+ * contact between two bodies of one character. Each contact point is integrated implicitly
+ * against its body's effective mass, and the servo through a hook in Bullet's articulated-body
+ * algorithm (wasm/build.sh), so neither limits the stable gains or stiffnesses.
+ * physicsFingerprint(physics) hashes a fixed scenario: equal in Node, the page and a worker.
  */
 import { instantiate, Heap, type PhysicsSource } from './module.ts';
 import { World, type WorldOptions } from './world.ts';
