@@ -77,6 +77,16 @@ describe('fast search = brute force, shipped library', async () => {
     }
   });
 
+  it('changed body, support and window weights, and a late end of contact', () => {
+    const r = seededRandom(8);
+    const position = Array.from({ length: BODY_COUNT }, () => 0.2 + 4 * r());
+    const orientation = Array.from({ length: BODY_COUNT }, () => 2 * r());
+    const window = Array.from({ length: db.windowFrames }, () => r());
+    const q: SearchQuery = { bodies: noisyCut(db, r, 40, 0.02), rate: 30, contactEndTime: 0.4 };
+    const o = { weights: { position, orientation, window, supportPosition: 8, supportOrientation: 0 }, alternatives: 2 };
+    expectSameBest(s.search(q, o), s.bruteForce(q, o));
+  });
+
   it('new performances made from the shipped clips (not in the library)', () => {
     const fresh = paperSizeLibrary(shipped, { count: 4, minSeconds: 1.4, maxSeconds: 2, seed: 4242 });
     for (const clip of fresh.clips) {
