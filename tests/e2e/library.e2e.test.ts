@@ -18,17 +18,20 @@ afterAll(async () => {
   await session?.close();
 });
 
-/** A CMU-style hierarchy (cm), `frames` frames at 30 fps of a seeded sway, as BVH text. */
-function cmuStyleBvh(frames: number, seed: number): string {
+/**
+ * A CMU-style hierarchy (cm), `frames` frames at 30 fps of a seeded sway, as BVH text; `prefix`
+ * goes before every joint name (a rig no preset knows).
+ */
+function cmuStyleBvh(frames: number, seed: number, prefix = ''): string {
   const rand = seeded(seed);
   const joints: string[] = [];
-  const lines: string[] = ['HIERARCHY', 'ROOT Hips', '{', '  OFFSET 0 0 0', '  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation'];
+  const lines: string[] = ['HIERARCHY', `ROOT ${prefix}Hips`, '{', '  OFFSET 0 0 0', '  CHANNELS 6 Xposition Yposition Zposition Zrotation Yrotation Xrotation'];
   const chain = (names: [string, [number, number, number]][], end: [number, number, number], depth: number): void => {
     const pad = (d: number) => '  '.repeat(d);
     let d = depth;
     for (const [name, off] of names) {
       joints.push(name);
-      lines.push(`${pad(d)}JOINT ${name}`, `${pad(d)}{`, `${pad(d + 1)}OFFSET ${off.join(' ')}`, `${pad(d + 1)}CHANNELS 3 Zrotation Yrotation Xrotation`);
+      lines.push(`${pad(d)}JOINT ${prefix}${name}`, `${pad(d)}{`, `${pad(d + 1)}OFFSET ${off.join(' ')}`, `${pad(d + 1)}CHANNELS 3 Zrotation Yrotation Xrotation`);
       d++;
     }
     lines.push(`${'  '.repeat(d)}End Site`, `${'  '.repeat(d)}{`, `${'  '.repeat(d + 1)}OFFSET ${end.join(' ')}`, `${'  '.repeat(d)}}`);
@@ -39,9 +42,9 @@ function cmuStyleBvh(frames: number, seed: number): string {
   }
   // the spine with both arms off its top; CMU nests the arms under Spine1
   joints.push('LowerBack', 'Spine', 'Spine1');
-  lines.push('  JOINT LowerBack', '  {', '    OFFSET 0 4 0', '    CHANNELS 3 Zrotation Yrotation Xrotation');
-  lines.push('    JOINT Spine', '    {', '      OFFSET 0 12 0', '      CHANNELS 3 Zrotation Yrotation Xrotation');
-  lines.push('      JOINT Spine1', '      {', '        OFFSET 0 12 0', '        CHANNELS 3 Zrotation Yrotation Xrotation');
+  lines.push(`  JOINT ${prefix}LowerBack`, '  {', '    OFFSET 0 4 0', '    CHANNELS 3 Zrotation Yrotation Xrotation');
+  lines.push(`    JOINT ${prefix}Spine`, '    {', '      OFFSET 0 12 0', '      CHANNELS 3 Zrotation Yrotation Xrotation');
+  lines.push(`      JOINT ${prefix}Spine1`, '      {', '        OFFSET 0 12 0', '        CHANNELS 3 Zrotation Yrotation Xrotation');
   chain([['Neck', [0, 14, 0]], ['Head', [0, 8, 0]]], [0, 18, 0], 4);
   for (const [s, x] of [['Left', 1], ['Right', -1]] as const) {
     chain([[`${s}Shoulder`, [0, 10, 0]], [`${s}Arm`, [16 * x, 2, 0]], [`${s}ForeArm`, [0, -28, 0]], [`${s}Hand`, [0, -25, 0]]], [0, -15, 0], 4);
@@ -113,5 +116,55 @@ test('a dropped BVH file appears in the library, the clip choosers and the searc
   const r = await waitForResult(page, before);
   expect(JSON.parse(r.key)).toContain('cmu_fixture_sway');
   expect(r.frameCount).toBeGreaterThan(10);
+  expect(errors).toEqual([]);
+});
+
+test('BVH files can be picked too, a dropped JSON joint map joins the chooser and is used, and bad maps or files are reported', async () => {
+  const { page, errors } = session;
+  await page.goto(`${inject('burstUrl')}?row=0`, { waitUntil: 'load' });
+  const s0 = await waitReady(page);
+  const shipped = s0.library.length;
+  const presets = await page.locator('#joint-map option').allInnerTexts();
+  expect(presets).toEqual(expect.arrayContaining(['auto', 'cmu', 'mixamo']));
+
+  // picked through the file input, with the cmu preset chosen
+  await page.locator('#joint-map').selectOption('cmu');
+  await page.locator('#bvh-input').setInputFiles({ name: 'picked_sway.bvh', mimeType: 'application/octet-stream', buffer: Buffer.from(cmuStyleBvh(30, 7)) });
+  await page.waitForFunction(() => window.__burst?.library.includes('picked_sway'), null, { timeout: 30_000 });
+
+  // a rig no preset knows (every joint prefixed): without a map it is refused ...
+  const rig = cmuStyleBvh(30, 8, 'rig_');
+  await page.locator('#joint-map').selectOption('auto');
+  await dropFiles(page, [{ name: 'unmapped_sway.bvh', text: rig }]);
+  await page.waitForFunction(() => (window.__burst?.errors.length ?? 0) >= 1, null, { timeout: 30_000 });
+  expect(await page.locator('#library-errors').innerText()).toContain('unmapped_sway.bvh');
+  // ... and with a JSON map naming its joints, dropped with it, it loads
+  const j = (n: string) => `rig_${n}`;
+  const map = {
+    pelvis: j('Hips'), abdomen: j('Spine'), chest: j('Spine1'), head: j('Head'),
+    leftUpperArm: j('LeftArm'), leftForearm: j('LeftForeArm'), leftHand: j('LeftHand'),
+    rightUpperArm: j('RightArm'), rightForearm: j('RightForeArm'), rightHand: j('RightHand'),
+    leftThigh: j('LeftUpLeg'), leftShin: j('LeftLeg'), leftFoot: j('LeftFoot'),
+    rightThigh: j('RightUpLeg'), rightShin: j('RightLeg'), rightFoot: j('RightFoot'),
+  };
+  await dropFiles(page, [
+    { name: 'my_rig.json', text: JSON.stringify(map) },
+    { name: 'mapped_sway.bvh', text: rig },
+  ]);
+  await page.waitForFunction(() => window.__burst?.library.includes('mapped_sway'), null, { timeout: 30_000 });
+  expect(await page.locator('#joint-map').inputValue()).toBe('map: my_rig.json');
+
+  // a map with an unknown body, and a file that is not BVH: two messages, nothing lost
+  await dropFiles(page, [
+    { name: 'bad_map.json', text: JSON.stringify({ torso: 'Spine' }) },
+    { name: 'notes.txt', text: 'not motion' },
+  ]);
+  await page.waitForFunction(() => (window.__burst?.errors.length ?? 0) >= 3, null, { timeout: 30_000 });
+  const shown = await page.locator('#library-errors').innerText();
+  expect(shown).toContain('Burst.BVH: map bad_map.json: unknown body "torso"');
+  expect(shown).toContain('notes.txt: not a .bvh file');
+  const s1 = await hookState(page);
+  expect(s1.library.length).toBe(shipped + 2);
+  expect(s1.library).toEqual(expect.arrayContaining(['picked_sway', 'mapped_sway']));
   expect(errors).toEqual([]);
 });
