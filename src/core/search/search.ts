@@ -164,9 +164,16 @@ export class MotionSearcher {
     // Pivots in order of their distance to each hand-over window: the nearest bound best.
     const order = this.order(nq * np);
     for (let qi = 0; qi < nq; qi++) {
-      for (let j = 0; j < np; j++) order[qi * np + j] = j;
-      const sub = order.subarray(qi * np, (qi + 1) * np);
-      sub.sort((a, b) => QP[qi * np + a]! - QP[qi * np + b]!);
+      const o = qi * np;
+      // Insertion sort of a handful of pivots: no allocation, stable.
+      for (let j = 0; j < np; j++) {
+        let k = j;
+        while (k > 0 && QP[o + order[o + k - 1]!]! > QP[o + j]!) {
+          order[o + k] = order[o + k - 1]!;
+          k--;
+        }
+        order[o + k] = j;
+      }
     }
 
     // Seeds: the pairs with the lowest bounds among every SEED_STRIDE-th cluster, evaluated in
