@@ -72,7 +72,7 @@ describe('ground contact', () => {
     c.setState(pose);
     c.setTargets(pose, 7);
     c.setGainScales(Array.from({ length: 15 }, (_, j) => (j === 11 || j === 14 ? 60 : 1))); // stiff ankles
-    world.step(400); // settle 0.2 s
+    world.step(3000); // stand 1.5 s first: it does not topple
     let normal = 0;
     const touched = new Set<number>();
     for (let k = 0; k < 10; k++) {

@@ -42,12 +42,12 @@ enum {
 	BW_W_GROUND_Y,           // height of the ground plane (normal +Y), m, default 0
 	BW_W_GROUND_ENABLED,     // 1 or 0, default 1
 	BW_W_FRICTION,           // Coulomb coefficient against the ground, default 1.0
-	BW_W_FOOT_STIFFNESS,     // support bodies: N/m per contact point, default 1.5e5
-	BW_W_FOOT_DAMPING,       // support bodies: N s/m per contact point, default 400
+	BW_W_FOOT_STIFFNESS,     // support bodies: N/m per contact point, default 3e5
+	BW_W_FOOT_DAMPING,       // support bodies: N s/m per contact point, default 600
 	BW_W_FOOT_SPIN_DAMPING,  // support bodies: N m s/rad against spin about the normal, default 2
 	BW_W_FOOT_SPIN_RADIUS,   // m: spin friction is capped at friction * normal force * radius, default 0.05
-	BW_W_BODY_STIFFNESS,     // other bodies on the ground: N/m per point, default 5e5
-	BW_W_BODY_DAMPING,       // other bodies on the ground: N s/m per point, default 600
+	BW_W_BODY_STIFFNESS,     // other bodies on the ground: N/m per point, default 1e7 (capped per body, see bw_contact.cpp)
+	BW_W_BODY_DAMPING,       // other bodies on the ground: N s/m per point, default 3000
 	BW_W_CHAR_STIFFNESS,     // character against character: N/m per point, default 5e4
 	BW_W_CHAR_DAMPING,       // character against character: N s/m per point, default 300
 	BW_W_CHAR_FRICTION,      // character against character Coulomb coefficient, default 0.5

@@ -88,13 +88,14 @@ void character_ground_contacts(Character *c, int substepIndex) {
 			btVector3 cp(world[i].x(), groundY, world[i].z());
 			btVector3 r = world[i] - c->pos[b];
 			btVector3 v = c->vel[b] + c->omega[b].cross(r);
-			// Each point is integrated implicitly against its share of the body's effective mass
-			// (single body, along the normal): stable for light bodies at any stiffness.
-			double invm = active * inv_effective_mass(c, b, r, btVector3(0, 1, 0));
-			double denom = 1 + (damp * dt + k * dt * dt) * invm;
-			double denomT = 1 + (damp * dt + k * dt * dt) * tr * invm;
-			double cv = damp + k * dt;
-			double fn = (k * depth - cv * v.y()) / denom;
+			// Each point against its share s of the body's inverse effective mass (single body,
+			// along the normal): the stiffness is capped where dt^2 k s would reach 1, so that
+			// omega dt stays below 1 for any setting, and the velocity terms are implicit. A
+			// static load still sees the (capped) stiffness: the feet stay stiff under the body.
+			double sh = active * inv_effective_mass(c, b, r, btVector3(0, 1, 0));
+			double ke = k / (1 + k * dt * dt * sh);
+			double cv = damp + ke * dt;
+			double fn = ke * depth - cv * v.y() / (1 + cv * dt * sh);
 			if (fn < 0) fn = 0;
 			Anchor &a = anchors[i];
 			if (a.active == 0) {
@@ -103,9 +104,9 @@ void character_ground_contacts(Character *c, int substepIndex) {
 				a.y = groundY;
 				a.z = cp.z();
 			}
-			const double kt = k * tr, cvt = cv * tr;
-			double fx = (-kt * (cp.x() - a.x) - cvt * v.x()) / denomT;
-			double fz = (-kt * (cp.z() - a.z) - cvt * v.z()) / denomT;
+			const double kt = ke * tr, cvt = cv * tr, dv = 1 + cvt * dt * sh;
+			double fx = -kt * (cp.x() - a.x) - cvt * v.x() / dv;
+			double fz = -kt * (cp.z() - a.z) - cvt * v.z() / dv;
 			double ft = std::sqrt(fx * fx + fz * fz);
 			double cap = mu * fn;
 			if (ft > cap) {
@@ -113,8 +114,8 @@ void character_ground_contacts(Character *c, int substepIndex) {
 				fx *= s;
 				fz *= s;
 				// Slide the anchor so that the spring gives the capped force.
-				a.x = cp.x() + (fx * denomT + cvt * v.x()) / kt;
-				a.z = cp.z() + (fz * denomT + cvt * v.z()) / kt;
+				a.x = cp.x() + (fx + cvt * v.x() / dv) / kt;
+				a.z = cp.z() + (fz + cvt * v.z() / dv) / kt;
 			}
 			btVector3 f(fx, fn, fz);
 			add_force_at(c, b, world[i], f);
@@ -198,8 +199,12 @@ void characters_collide(Character *a, Character *b, int substepIndex) {
 				btVector3 vr = va - vb;
 				double vn = vr.dot(nrm);
 				double invm = inv_effective_mass(a, i, p - a->pos[i], nrm) + inv_effective_mass(b, j, p - b->pos[j], nrm);
-				double denom = 1 + (damp * dt + k * dt * dt) * res.count * invm;
-				double fn = (k * (-res.depth[n]) - (damp + k * dt) * vn) / denom;
+				// As on the ground: stiffness capped by the pair's effective mass, velocity terms implicit.
+				double sh = res.count * invm;
+				double ke = k / (1 + k * dt * dt * sh);
+				double cv = damp + ke * dt;
+				double denom = 1 + cv * dt * sh;
+				double fn = ke * (-res.depth[n]) - cv * vn / denom;
 				if (fn <= 0) continue;
 				btVector3 vt = vr - nrm * vn;
 				double speed = vt.length();

@@ -29,12 +29,16 @@ export interface WorldOptions {
   /** Coulomb friction against the ground, default 1.0 (the paper: 1.0 in pass one, 0.5 in pass two). */
   friction?: number;
   /**
-   * The feet (support bodies): penalty springs at the box corners (default 1.5e5 N/m, 400 N s/m per
+   * The feet (support bodies): penalty springs at the box corners (default 3e5 N/m, 600 N s/m per
    * point), plus friction against spinning about the normal: a torque -spinDamping * omega_y
    * (default 2 N m s/rad), capped at friction * normal force * spinRadius (default 0.05 m).
    */
   foot?: ContactOptions & { spinDamping?: number; spinRadius?: number };
-  /** Other bodies on the ground, per point (default 5e5 N/m, 600 N s/m). */
+  /**
+   * Other bodies on the ground, per point (default 1e7 N/m, 3000 N s/m). Every stiffness is capped
+   * per point at k / (1 + k dt^2 s), s the point's share of its body's inverse effective mass, so
+   * that no setting can make a light body unstable; damping is integrated implicitly.
+   */
   body?: ContactOptions;
   /** Character against character, per point (default 5e4 N/m, 300 N s/m, friction 0.5). */
   character?: ContactOptions & { friction?: number };
