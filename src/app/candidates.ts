@@ -32,10 +32,13 @@ export class CandidatesPanel {
   setCandidates(list: MatchCandidate[], note = ''): void {
     this.candidates = list;
     this.picked = -1;
-    const rows: string[] = ['<tr><th>#</th><th>clip</th><th>at (s)</th><th>hand-over (s)</th><th>cost</th></tr>'];
+    const rows: string[] = [
+      '<tr><th>#</th><th>clip</th><th title="clip time where the motion re-enters motion capture, seconds">at s</th>' +
+        '<th title="transition length after the impact, seconds">hand-over</th><th title="window distance D">cost</th></tr>',
+    ];
     list.forEach((c, i) => {
       rows.push(
-        `<tr data-index="${i}" class="${i === 0 ? 'chosen' : ''}"><td>${i + 1}</td><td>${esc(c.clip)}</td>` +
+        `<tr data-index="${i}" class="${i === 0 ? 'chosen' : ''}"><td>${i + 1}</td><td title="${esc(c.clip)}">${esc(shortClipName(c.clip))}</td>` +
           `<td>${c.clipTime.toFixed(2)}</td><td>${c.handoverTime.toFixed(2)}</td><td>${fmt(c.distance)}</td></tr>`,
       );
     });
@@ -76,8 +79,14 @@ export class CandidatesPanel {
       )
       .join('');
     this.breakdown.innerHTML =
-      `<div class="muted">${esc(label)}: cost by group, <span class="key pos"></span>position / <span class="key ori"></span>orientation</div>${bars}`;
+      `<div class="muted">${esc(label)}: cost by group</div>` +
+      `<div class="muted"><span class="key pos"></span>position <span class="key ori"></span>orientation</div>${bars}`;
   }
+}
+
+/** A clip name without the shipped library's common "humanoid3d_" prefix, for narrow columns. */
+export function shortClipName(name: string): string {
+  return name.replace(/^humanoid3d_/, '');
 }
 
 function fmt(v: number): string {
