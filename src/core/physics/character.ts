@@ -91,7 +91,9 @@ export class Character {
       throw new Error(`Burst.Physics: Character.${what}: ${field} holds ${dst.length} numbers, need ${count} from offset ${offset}`);
     }
     const base = heap.scratch / 8 + at;
-    dst.set(heap.f64().subarray(base, base + count), offset);
+    const f = heap.f64();
+    // A loop rather than set(subarray(...)): no view object per call.
+    for (let i = 0; i < count; i++) dst[offset + i] = f[base + i]!;
   }
 
   /**
