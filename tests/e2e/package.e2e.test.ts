@@ -1,0 +1,194 @@
+/**
+ * Burst as a package for games: `npm pack` (which runs the library build), a fresh vite project in
+ * a temporary folder that installs the tarball and imports 'burst', built with vite and served with
+ * the cross-origin isolation headers, then opened in Chromium; and the same package imported by
+ * plain Node from that project. Both must compute a response from the shipped library, using the
+ * wasm module and the workers that came inside the package, and agree with each other.
+ */
+import { execFileSync, spawnSync } from 'node:child_process';
+import { existsSync, mkdtempSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { createServer, type Server } from 'node:http';
+import { tmpdir } from 'node:os';
+import { extname, join, normalize, resolve } from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { afterAll, beforeAll, expect, test } from 'vitest';
+import { openBrowser, type BrowserSession } from './browser.ts';
+
+const repo = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+const SCENARIO = { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 45 };
+
+/** What both consumers report: the parts of the result that must agree between Node and the page. */
+const SUMMARY_JS = `(r) => ({
+  contact: r.contact,
+  clip: r.match ? r.match.clip : null,
+  clipTime: r.match ? r.match.clipTime : null,
+  distance: r.match ? r.match.distance : null,
+  frameCount: r.frameCount,
+  fps: r.fps,
+  transition: r.transition,
+  segments: [0, 1, 2].map((s) => r.recipient.segment.filter((x) => x === s).length),
+  finitePoses: r.recipient.poses.every(Number.isFinite) && r.attacker.poses.every(Number.isFinite),
+  quality: r.quality,
+  totalMs: r.timings.totalMs,
+})`;
+
+const MAIN_JS = `import { createResponder, POSE_STRIDE } from 'burst';
+import { fetchShippedLibrary, SHIPPED_LIBRARY_ASSET_URL } from 'burst/shipped-library';
+
+const summarize = ${SUMMARY_JS};
+try {
+  const library = await fetchShippedLibrary();
+  const responder = createResponder({ library });
+  const result = await responder.respond(${JSON.stringify(SCENARIO)});
+  responder.free();
+  window.__burst = { ok: true, poseStride: POSE_STRIDE, libraryUrl: SHIPPED_LIBRARY_ASSET_URL, isolated: crossOriginIsolated, ...summarize(result) };
+} catch (e) {
+  window.__burst = { ok: false, error: String((e && e.stack) || e) };
+}
+`;
+
+const NODE_JS = `import { createResponder } from 'burst';
+import { loadShippedLibrary } from 'burst/node';
+const summarize = ${SUMMARY_JS};
+const responder = createResponder({ library: await loadShippedLibrary() });
+const result = await responder.respond(${JSON.stringify(SCENARIO)});
+responder.free();
+process.stdout.write(JSON.stringify(summarize(result)));
+`;
+
+const MIME: Record<string, string> = {
+  '.html': 'text/html', '.js': 'text/javascript', '.wasm': 'application/wasm', '.css': 'text/css', '.json': 'application/json',
+};
+
+let work: string;
+let site: string;
+let server: Server | undefined;
+let origin = '';
+const served: string[] = [];
+const missing: string[] = [];
+let session: BrowserSession | undefined;
+
+function run(cmd: string, args: string[], cwd: string): string {
+  const r = spawnSync(cmd, args, { cwd, encoding: 'utf8', maxBuffer: 64 << 20 });
+  if (r.status !== 0) throw new Error(`package e2e: ${cmd} ${args.join(' ')} (in ${cwd}) failed with ${r.status}:\n${r.stdout}\n${r.stderr}`);
+  return r.stdout;
+}
+
+/** A static server for the consumer's build, with the headers that make the page cross-origin isolated. */
+function serve(dir: string): Promise<string> {
+  server = createServer((req, res) => {
+    const path = decodeURIComponent(new URL(req.url ?? '/', 'http://x').pathname);
+    const file = normalize(join(dir, path === '/' ? 'index.html' : path));
+    served.push(path);
+    if (!file.startsWith(dir) || !existsSync(file) || !statSync(file).isFile()) {
+      missing.push(path);
+      res.writeHead(404).end();
+      return;
+    }
+    res.writeHead(200, {
+      'Content-Type': MIME[extname(file)] ?? 'application/octet-stream',
+      'Cross-Origin-Opener-Policy': 'same-origin',
+      'Cross-Origin-Embedder-Policy': 'require-corp',
+    });
+    res.end(readFileSync(file));
+  });
+  return new Promise((ok) => server!.listen(0, '127.0.0.1', () => ok(`http://127.0.0.1:${(server!.address() as { port: number }).port}`)));
+}
+
+beforeAll(async () => {
+  work = mkdtempSync(join(tmpdir(), 'burst-package-'));
+  // npm pack runs prepack: set-up (already done) and the library build.
+  run('npm', ['pack', '--pack-destination', work, '--loglevel=error'], repo);
+  const tarball = readdirSync(work).find((f) => /^burst-.*\.tgz$/.test(f));
+  if (!tarball) throw new Error(`package e2e: npm pack left no burst-*.tgz in ${work}`);
+
+  writeFileSync(join(work, 'package.json'), JSON.stringify({ name: 'burst-consumer', private: true, type: 'module' }, null, 2));
+  writeFileSync(join(work, 'index.html'), '<!doctype html><html><head><link rel="icon" href="data:,"></head><body><script type="module" src="./main.js"></script></body></html>\n');
+  writeFileSync(join(work, 'main.js'), MAIN_JS);
+  // The two things a game's vite config needs (README): module workers, and a relative base here
+  // only because the test serves the build from the root of a bare server.
+  writeFileSync(join(work, 'vite.config.js'), "export default { base: './', worker: { format: 'es' }, logLevel: 'warn' };\n");
+  run('npm', ['install', '--no-audit', '--no-fund', '--loglevel=error', `./${tarball}`], work);
+  run(join(repo, 'node_modules/.bin/vite'), ['build', work], work);
+  site = join(work, 'dist');
+  origin = await serve(site);
+}, 170_000);
+
+afterAll(async () => {
+  await session?.close();
+  await new Promise((ok) => (server ? server.close(ok) : ok(undefined)));
+  if (work) rmSync(work, { recursive: true, force: true });
+});
+
+test('the tarball holds the library build, its workers and wasm, the shipped library, and only tsx as a dependency', () => {
+  const pkg = join(work, 'node_modules/burst');
+  for (const f of ['dist/lib/burst.js', 'dist/lib/node.js', 'dist/lib/index.d.ts', 'dist/lib/physics.worker.js', 'dist/lib/search.worker.js', 'dist/lib/burst_physics.wasm', 'public/motions/deepmimic.burstlib', 'bin/burst.js']) {
+    expect(existsSync(join(pkg, f)), f).toBe(true);
+  }
+  expect(existsSync(join(pkg, 'src/app'))).toBe(false);
+  const wasm = readFileSync(join(pkg, 'dist/lib/burst_physics.wasm'));
+  expect([...wasm.subarray(0, 4)]).toEqual([0x00, 0x61, 0x73, 0x6d]);
+  const meta = JSON.parse(readFileSync(join(pkg, 'package.json'), 'utf8')) as { dependencies?: Record<string, string> };
+  expect(Object.keys(meta.dependencies ?? {})).toEqual(['tsx']);
+  // Nothing the demo page uses came along.
+  expect(existsSync(join(work, 'node_modules/three'))).toBe(false);
+  expect(existsSync(join(work, 'node_modules/lil-gui'))).toBe(false);
+});
+
+test('a fresh vite project bundles the package and responds in Chromium, through the workers', async () => {
+  // The consumer's build holds the two workers and the wasm module as files of its own.
+  const assets = readdirSync(join(site, 'assets'));
+  expect(assets.filter((f) => f.endsWith('.wasm')).length).toBeGreaterThanOrEqual(1);
+  expect(assets.some((f) => /^physics\.worker-.*\.js$/.test(f))).toBe(true);
+  expect(assets.some((f) => /^search\.worker-.*\.js$/.test(f))).toBe(true);
+  expect(assets.some((f) => f.endsWith('.burstlib'))).toBe(true);
+
+  session = await openBrowser();
+  const { page, errors } = session;
+  await page.goto(`${origin}/`, { waitUntil: 'load' });
+  await page.waitForFunction(() => (window as unknown as { __burst?: unknown }).__burst !== undefined, undefined, { timeout: 90_000 });
+  const got = await page.evaluate(() => (window as unknown as { __burst: Record<string, unknown> }).__burst);
+  expect(got.error).toBeUndefined();
+  expect(got.ok).toBe(true);
+  expect(got.isolated).toBe(true);
+  expect(got.poseStride).toBe(67);
+  expect(got.contact).toBe(true);
+  expect(typeof got.clip).toBe('string');
+  expect(String(got.clip).length).toBeGreaterThan(0);
+  for (const k of ['clipTime', 'distance', 'totalMs'] as const) expect(Number.isFinite(got[k]), k).toBe(true);
+  expect(got.finitePoses).toBe(true);
+  const segments = got.segments as number[];
+  expect(segments.every((n) => n > 0)).toBe(true);
+  const q = got.quality as { spliceOut: { poseDeg: number }; comShift: number[] };
+  expect(q.spliceOut.poseDeg).toBeLessThan(0.01);
+  expect(q.comShift.every(Number.isFinite)).toBe(true);
+  // The page fetched the library, and its workers fetched their scripts and the wasm, from the build.
+  expect(served.some((p) => p.endsWith('.burstlib'))).toBe(true);
+  expect(served.some((p) => /physics\.worker-.*\.js$/.test(p))).toBe(true);
+  expect(served.some((p) => /search\.worker-.*\.js$/.test(p))).toBe(true);
+  expect(served.some((p) => p.endsWith('.wasm'))).toBe(true);
+  expect(missing).toEqual([]);
+  expect(errors).toEqual([]);
+
+  // Node, from the same installed package: in-process, reading the wasm next to the bundle.
+  const out = execFileSync(process.execPath, ['--input-type=module', '-e', NODE_JS], { cwd: work, encoding: 'utf8' });
+  const node = JSON.parse(out) as Record<string, unknown>;
+  expect(node.contact).toBe(true);
+  expect(node.finitePoses).toBe(true);
+  expect(Number.isFinite(node.clipTime)).toBe(true);
+  // Same inputs, same outputs: the page (two workers) and Node (in-process) agree.
+  // Everything is bit-identical except the search's window distance, which differs between the
+  // browser's and Node's engines in its last bits (seen: 9e-16 of 3.99); the clip and time agree.
+  for (const k of Object.keys(node)) {
+    if (k === 'totalMs') continue;
+    if (k === 'distance') expect(Math.abs((got.distance as number) - (node.distance as number))).toBeLessThan(1e-12 * Math.abs(node.distance as number));
+    else expect(got[k], k).toEqual(node[k]);
+  }
+});
+
+test('the installed CLI runs from the package and finds the shipped library', () => {
+  const out = run(join(work, 'node_modules/.bin/burst'), ['library', '--json'], work);
+  const names = (JSON.parse(out) as { name: string }[]).map((c) => c.name);
+  expect(names).toContain('humanoid3d_kick');
+  expect(names).toContain('humanoid3d_walk');
+});
