@@ -24,6 +24,11 @@ export interface PivotIndex {
   windows: Float64Array;
   unit: Float64Array;
   defaults: Float64Array;
+  /**
+   * Like `defaults`, but over window frames 1 .. L-1 only (D minus its first-frame term), for the
+   * search's bound on the rest of a window once its first frame is known exactly.
+   */
+  restDefaults: Float64Array;
 }
 
 interface Frames {
@@ -93,14 +98,32 @@ export function buildPivots(db: Frames, count: number): PivotIndex {
     next = sub[Math.floor(PIVOT_QUANTILE * (live - 1))]!;
   }
   const unit = new Float64Array(K * n * B2);
+  const restDefaults = new Float64Array(2 * K * n);
+  const restWin = db.window.subarray(1);
   const U = new Float64Array(W);
   const chosen = windows.subarray(0, n * W);
   for (let u = 0; u < K; u++) {
     const us = db.clusterStart[u]!;
     localizeWindow(db.frames, us, L, db.align, us * ALIGN_STRIDE, U, 0);
-    for (let j = 0; j < n; j++) windowBodyDistances(chosen, j * W, U, 0, L, db.window, unit, (u * n + j) * B2);
+    for (let j = 0; j < n; j++) {
+      windowBodyDistances(chosen, j * W, U, 0, L, db.window, unit, (u * n + j) * B2);
+      // The same over frames 1 .. L-1 only, weighted by the default lower-bound tables.
+      windowBodyDistances(chosen, j * W + BODY_FRAME_STRIDE, U, BODY_FRAME_STRIDE, L - 1, restWin, dist, 0);
+      for (let s = 0; s < 2; s++) {
+        let d = 0;
+        for (let b = 0; b < B2; b++) d += tables.body[3 * s * B2 + b]! * dist[b]!;
+        restDefaults[(s * K + u) * n + j] = d;
+      }
+    }
   }
-  const index: PivotIndex = { count: n, start: start.slice(0, n), windows: chosen.slice(), unit, defaults: new Float64Array(2 * K * n) };
+  const index: PivotIndex = {
+    count: n,
+    start: start.slice(0, n),
+    windows: chosen.slice(),
+    unit,
+    defaults: new Float64Array(2 * K * n),
+    restDefaults,
+  };
   weightPivots(index, K, tables, index.defaults);
   return index;
 }

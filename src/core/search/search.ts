@@ -29,7 +29,7 @@ import type { BodyGroup, WeightTables } from './weights.ts';
 import { BLOCK, GROUP, boundSlack, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
 import { BestFew } from './best-few.ts';
 import { weightPivots, weightRadii } from './pivots.ts';
-import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
+import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCost, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
 import type { LocalizedFrames } from './window.ts';
 
 /** Cost of a match split by body group, position and orientation; the parts sum to the distance. */
@@ -111,7 +111,7 @@ export class MotionSearcher {
   private keptEvaluations = 0;
   private memberEvaluations = 0;
   private bounds = 0;
-  private buffers: Partial<Record<'qp' | 'pu' | 'iv' | 'rw' | 'gt', Float64Array>> = {};
+  private buffers: Partial<Record<'qp' | 'qr' | 'pu' | 'iv' | 'rw' | 'gt', Float64Array>> = {};
   private mark = new Uint8Array(0);
   private orderBuf = new Int32Array(0);
   private readonly seeds = new LowestFew();
@@ -147,11 +147,20 @@ export class MotionSearcher {
     const slack = boundSlack(T, p.ratio);
 
     // D from every hand-over window to every pivot, with the query foot's lower-bound table.
+    // Also the part over frames 1 .. L-1 (QR), for the rest bound below.
     const QP = this.scratch('qp', nq * np);
+    const QR = this.scratch('qr', nq * np);
     for (let qi = 0; qi < nq; qi++) {
       const to = 3 * qSup[qi]! * 32;
-      for (let j = 0; j < np; j++) QP[qi * np + j] = windowCost(qWin, qi * W, piv.windows, j * W, L, win, T, to, Infinity);
+      for (let j = 0; j < np; j++) {
+        const d0 = firstFrameCost(qWin, qi * W, piv.windows, j * W, win[0]!, T, to, Infinity);
+        const d = restCost(qWin, qi * W, piv.windows, j * W, L, win, T, to, d0, Infinity);
+        QP[qi * np + j] = d;
+        QR[qi * np + j] = d - d0;
+      }
     }
+    // The rest bound needs the default body weights (its pivot table is precomputed for them).
+    const PR = p.defaultBodyWeights ? piv.restDefaults : null;
     this.evaluations += nq * np;
     let PU = piv.defaults;
     if (!p.defaultBodyWeights) {
@@ -273,6 +282,8 @@ export class MotionSearcher {
         this.keptEvaluations++;
         let d = firstFrameCost(qWin, qi * W, FF, rep * 112, w0, T, 3 * s * 32, cut + r);
         if (d > cut + r) continue;
+        // The first frame is now exact; the pivots bound the rest of the window.
+        if (PR !== null && d + pivotBound(QR, qi * np, PR, (s * K + u) * np, np, order, rmax, rmin, cut + r - d) - slack > cut + r) continue;
         d = restCostLocalizing(qWin, qi * W, db.frames, rep, db.align, rep * ALIGN_STRIDE, this.repWin, repHave, L, win, T, 3 * s * 32, d, cut + r);
         if (d - r > cut) continue;
         if (s === repSup) {
@@ -326,7 +337,7 @@ export class MotionSearcher {
     return this.orderBuf;
   }
 
-  private scratch(name: 'qp' | 'pu' | 'iv' | 'rw' | 'gt', n: number): Float64Array {
+  private scratch(name: 'qp' | 'qr' | 'pu' | 'iv' | 'rw' | 'gt', n: number): Float64Array {
     let a = this.buffers[name];
     if (a === undefined || a.length < n) {
       a = new Float64Array(n);
