@@ -13,7 +13,10 @@
  *      starts at once (intervals of D(Q, P)), then per start, stopping once past the cut-off.
  *   2. D to the cluster's kept window minus its radius, computed frame by frame and stopped as
  *      soon as it passes the cut-off (the first frame, precomputed and taken heaviest bodies
- *      first, carries a quarter of the weight, so most stop there).
+ *      first, carries a quarter of the weight, so most stop there). Once the first frame is
+ *      exact, the pivots bound the rest of the window the same way (D over frames 1 .. L-1 is a
+ *      metric too) before it is localised and summed. Groups of 16 clusters are also skipped at
+ *      once when the pivot intervals allow.
  *   3. Only clusters that survive both have their windows evaluated, each again with early exit.
  * The cut-off is the worst of the best few kept (best-few.ts), at most alternativeBand times the
  * best; a seeding pass evaluates the most promising pairs first so that it is low early.
