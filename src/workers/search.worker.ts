@@ -31,10 +31,13 @@ if (typeof g.WorkerGlobalScope !== 'undefined' && typeof g.addEventListener === 
   const self = g as Required<Pick<typeof g, 'addEventListener' | 'postMessage'>>;
   self.addEventListener('message', (e) => serve({ postMessage: (m) => self.postMessage(m) }, e.data));
 } else {
-  // Node: the module name is not a literal, so the page's bundler leaves it alone.
+  // Node: the module name is not a literal, so the page's bundler leaves it alone. No top-level
+  // await, so that a game's bundler may emit this worker in any format (vite's default is iife).
+  // Messages that arrive before the listener is attached wait in the port's queue.
   const mod = 'node:worker_threads';
-  const { parentPort } = (await import(/* @vite-ignore */ mod)) as typeof import('node:worker_threads');
-  if (parentPort === null) throw new Error('Burst.Search: search.worker.ts must run as a worker, not as the main thread');
-  const port = parentPort;
-  port.on('message', (msg: SearchRequest) => serve(port, msg));
+  void (import(/* @vite-ignore */ mod) as Promise<typeof import('node:worker_threads')>).then(({ parentPort }) => {
+    if (parentPort === null) throw new Error('Burst.Search: search.worker.ts must run as a worker, not as the main thread');
+    const port = parentPort;
+    port.on('message', (msg: SearchRequest) => serve(port, msg));
+  });
 }

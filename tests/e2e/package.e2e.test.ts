@@ -105,9 +105,8 @@ beforeAll(async () => {
   writeFileSync(join(work, 'package.json'), JSON.stringify({ name: 'burst-consumer', private: true, type: 'module' }, null, 2));
   writeFileSync(join(work, 'index.html'), '<!doctype html><html><head><link rel="icon" href="data:,"></head><body><script type="module" src="./main.js"></script></body></html>\n');
   writeFileSync(join(work, 'main.js'), MAIN_JS);
-  // The two things a game's vite config needs (README): module workers, and a relative base here
-  // only because the test serves the build from the root of a bare server.
-  writeFileSync(join(work, 'vite.config.js'), "export default { base: './', worker: { format: 'es' }, logLevel: 'warn' };\n");
+  // A game's vite config needs nothing for Burst: the workers build in vite's default format.
+  writeFileSync(join(work, 'vite.config.js'), "export default { logLevel: 'error' };\n");
   run('npm', ['install', '--no-audit', '--no-fund', '--loglevel=error', `./${tarball}`], work);
   run(join(repo, 'node_modules/.bin/vite'), ['build', work], work);
   site = join(work, 'dist');
