@@ -6,7 +6,7 @@
 import type { CharacterDefinition } from '../core/character/types.ts';
 import type { PassRecord, PassSpec } from '../core/response/passes.ts';
 import type { PhysicsService } from '../core/response/pipeline.ts';
-import type { PhysicsReply, PhysicsRequest } from './physics-protocol.ts';
+import type { PhysicsReply, PhysicsRequest } from './protocol.ts';
 
 type Pending = { resolve: (v: PhysicsReply) => void; reject: (e: Error) => void };
 

@@ -5,7 +5,7 @@
 import type { CharacterDefinition } from '../core/character/types.ts';
 import { loadPhysics } from '../core/physics/index.ts';
 import { LocalPhysics } from '../core/response/local.ts';
-import type { PhysicsReply, PhysicsRequest } from './physics-protocol.ts';
+import type { PhysicsReply, PhysicsRequest } from './protocol.ts';
 
 // Written inline so that the bundler ships the module as an asset next to this worker.
 const WASM_URL = new URL('../../wasm/dist/burst_physics.wasm', import.meta.url);

@@ -3,13 +3,26 @@
  * request carries an id chosen by the sender; every reply answers one id, with the result or an
  * error message (the thrown Error's message, unchanged).
  *
- * Sections: the search worker (search.worker.ts). The physics worker's messages live in
- * physics-protocol.ts for now and belong in their own section here.
+ * Sections: the physics worker (physics.worker.ts), the search worker (search.worker.ts).
  */
 import type { CharacterDefinition } from '../core/character/types.ts';
+import type { PassRecord, PassSpec } from '../core/response/passes.ts';
 import type { DatabaseOptions } from '../core/search/database.ts';
 import type { SearchOptions, SearchQuery } from '../core/search/query.ts';
 import type { SearchResult } from '../core/search/search.ts';
+
+// ---------------------------------------------------------------------------------------------
+// Physics worker: whole simulation passes (core/response/passes.ts); records come back transferred.
+// ---------------------------------------------------------------------------------------------
+
+export type PhysicsRequest =
+  | { type: 'init'; id: number; character: CharacterDefinition }
+  | { type: 'run'; id: number; spec: PassSpec };
+
+export type PhysicsReply =
+  | { type: 'ready'; id: number }
+  | { type: 'ran'; id: number; record: PassRecord }
+  | { type: 'error'; id: number; message: string };
 
 // ---------------------------------------------------------------------------------------------
 // Search worker
