@@ -13,6 +13,7 @@ import {
   CONTACT_NORMAL,
   CONTACT_NORMAL_IMPULSE,
   CONTACT_POINT,
+  CONTACT_SELF,
   CONTACT_STRIDE,
   CONTACT_SUBSTEP,
   type World,
@@ -181,5 +182,35 @@ describe('character against character', () => {
     b.setState(restPose(1, 0, 1.5));
     world.step(200);
     expect(world.contactCount).toBe(0);
+  });
+
+  it('self-collision, when on, pushes apart two non-adjacent bodies that cross (the thighs)', async () => {
+    const p = await physics();
+    const crossed = (selfCollision: boolean) => {
+      const w = p.createWorld({ ground: false, gravity: [0, 0, 0] });
+      try {
+        const c = w.addCharacter(HUMANOID, { passive: true, selfCollision });
+        const pose = restPose(1);
+        quatFromAxisAngle(0, 0, 1, 0.45, pose, 7 + 4 * 9); // right hip: swing the thigh across the left one
+        c.setState(pose);
+        w.step(20);
+        const ct = w.contacts;
+        let pairs = 0, others = 0;
+        for (let i = 0; i < ct.length; i += CONTACT_STRIDE) {
+          if (ct[i + CONTACT_KIND] !== CONTACT_SELF) continue;
+          expect(ct[i + CONTACT_CHAR_A]).toBe(c.handle);
+          expect(ct[i + CONTACT_CHAR_B]).toBe(c.handle);
+          const pair = [ct[i + CONTACT_BODY_A], ct[i + CONTACT_BODY_B]].sort().join('-');
+          if (pair === '10-13' || pair === '11-14' || pair === '10-14' || pair === '11-13') pairs++;
+          else others++;
+        }
+        return { pairs, others };
+      } finally {
+        w.free();
+      }
+    };
+    const on = crossed(true), off = crossed(false);
+    expect(on.pairs).toBeGreaterThan(0);
+    expect(off.pairs + off.others).toBe(0);
   });
 });

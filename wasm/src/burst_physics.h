@@ -68,13 +68,15 @@ enum {
 	BW_C_INERTIA_MODE,  // 0: the child body's inertia about the pivot; 1: the whole outboard subtree (default)
 	BW_C_ROOT_FIXED,    // 1: the root is held where it is (velocity zeroed); default 0
 	BW_C_MAX_TORQUE,    // N m: each joint torque's magnitude is clamped to this, default 1e9
+	BW_C_SELF_COLLISION,  // 1: its bodies collide with each other (never with the parent, nor pairs
+	                      // within 1 cm in the rest pose), as character contacts; default 0
 	BW_C_PARAM_COUNT
 };
 
 // Contact records (bw_world_contacts): BW_CONTACT_STRIDE doubles each.
 enum {
 	BW_CT_SUBSTEP = 0,   // index of the substep within the last bw_world_step call
-	BW_CT_KIND,          // 0 ground, 1 character against character
+	BW_CT_KIND,          // 0 ground, 1 character against character, 2 self-collision
 	BW_CT_CHAR_A,        // handle of character A
 	BW_CT_BODY_A,        // body index in A
 	BW_CT_CHAR_B,        // handle of character B (0 for the ground)

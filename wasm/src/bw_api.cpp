@@ -353,6 +353,7 @@ BW_EXPORT int bw_character_set_param(int h, int param, double v) {
 			else c->maxTorque = v;
 			return BW_OK;
 		case BW_C_PASSIVE: c->passive = v != 0; return BW_OK;
+		case BW_C_SELF_COLLISION: c->selfCollision = v != 0; return BW_OK;
 		case BW_C_INERTIA_MODE:
 			if (v != 0 && v != 1) {
 				set_error("%s: inertiaMode: expected 0 (body) or 1 (subtree), got %g", fn, v);
@@ -383,6 +384,7 @@ BW_EXPORT double bw_character_get_param(int h, int param) {
 		case BW_C_INERTIA_MODE: return c->inertiaMode;
 		case BW_C_ROOT_FIXED: return c->rootFixed ? 1 : 0;
 		case BW_C_MAX_TORQUE: return c->maxTorque;
+		case BW_C_SELF_COLLISION: return c->selfCollision ? 1 : 0;
 		default: return NAN;
 	}
 }

@@ -127,6 +127,16 @@ bool character_build(Character *c, World *w, const BodyDef *defs, int count) {
 		c->colliders[b] = o;
 	}
 	character_kinematics(c);
+	// Rest-pose bounding boxes (the character was just built in its rest pose) decide the
+	// self-collision pairs.
+	for (int i = 0; i < count; i++)
+		for (int j = 0; j < count; j++) {
+			bool family = defs[j].parent == i || defs[i].parent == j;
+			bool near = true;
+			for (int k = 0; k < 3; k++)
+				if (c->aabbMin[i][k] - 0.01 > c->aabbMax[j][k] || c->aabbMin[j][k] - 0.01 > c->aabbMax[i][k]) near = false;
+			c->selfPairs[i][j] = i != j && !family && !near;
+		}
 	return true;
 }
 

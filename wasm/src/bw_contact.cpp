@@ -171,15 +171,17 @@ void place_collider(Character *c, int b) {
 }  // namespace
 
 void characters_collide(Character *a, Character *b, int substepIndex) {
-	if (!overlap(a->allMin, a->allMax, b->allMin, b->allMax)) return;
+	const bool self = a == b;
+	if (!self && !overlap(a->allMin, a->allMax, b->allMin, b->allMax)) return;
 	World *w = a->world;
 	const double *P = w->params;
 	const double k = P[BW_W_CHAR_STIFFNESS], damp = P[BW_W_CHAR_DAMPING], mu = P[BW_W_CHAR_FRICTION];
 	const double dt = P[BW_W_DT];
 	btDispatcherInfo info;
 	for (int i = 0; i < a->bodyCount; i++) {
-		if (!overlap(a->aabbMin[i], a->aabbMax[i], b->allMin, b->allMax)) continue;
-		for (int j = 0; j < b->bodyCount; j++) {
+		if (!self && !overlap(a->aabbMin[i], a->aabbMax[i], b->allMin, b->allMax)) continue;
+		for (int j = self ? i + 1 : 0; j < b->bodyCount; j++) {
+			if (self && !a->selfPairs[i][j]) continue;
 			if (!overlap(a->aabbMin[i], a->aabbMax[i], b->aabbMin[j], b->aabbMax[j])) continue;
 			place_collider(a, i);
 			place_collider(b, j);
@@ -216,7 +218,7 @@ void characters_collide(Character *a, Character *b, int substepIndex) {
 				}
 				add_force_at(a, i, p, f);
 				add_force_at(b, j, p, -f);
-				record(w, substepIndex, 1, a->handle, i, b->handle, j, p, nrm, fn * dt, f * dt);
+				record(w, substepIndex, self ? 2 : 1, a->handle, i, b->handle, j, p, nrm, fn * dt, f * dt);
 			}
 		}
 	}

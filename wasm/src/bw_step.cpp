@@ -117,8 +117,10 @@ int world_step(World *w, int substeps) {
 			c->sumTorque.setZero();
 		}
 		for (int i = 0; i < w->charCount; i++) character_add_forces(w->chars[i], s == 0, s);
-		for (int i = 0; i < w->charCount; i++)
+		for (int i = 0; i < w->charCount; i++) {
+			if (w->chars[i]->selfCollision) characters_collide(w->chars[i], w->chars[i], s);
 			for (int j = i + 1; j < w->charCount; j++) characters_collide(w->chars[i], w->chars[j], s);
+		}
 		for (int i = 0; i < w->charCount; i++) {
 			Character *c = w->chars[i];
 			// The momentum at the start of the substep, only where it will be projected (the

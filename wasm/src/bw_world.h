@@ -93,6 +93,11 @@ struct Character {
 
 	RootServo rootServo;
 
+	// Self-collision (off by default): allowed body pairs, i < j. Never a body with its parent,
+	// nor two bodies whose shapes come within 1 cm of each other in the rest pose.
+	bool selfCollision = false;
+	bool selfPairs[kMaxBodies][kMaxBodies];
+
 	// Contacts.
 	int pointCount[kMaxBodies];
 	GroundPoint points[kMaxBodies][kMaxPoints];

@@ -29,6 +29,11 @@ export interface CharacterOptions {
   rootFixed?: boolean;
   /** Each joint torque's magnitude is clamped to this, N m. Default 1e9 (no clamp). */
   maxTorque?: number;
+  /**
+   * true: its bodies collide with each other (never a body with its parent, nor two bodies whose
+   * shapes come within 1 cm in the rest pose), with the character-contact model. Default false.
+   */
+  selfCollision?: boolean;
 }
 
 /** Internal: what a Character needs from its world. */
@@ -158,6 +163,7 @@ export class Character {
     if (options.maxTorque !== undefined) set(C.maxTorque, options.maxTorque, 'maxTorque');
     if (options.passive !== undefined) set(C.passive, options.passive ? 1 : 0, 'passive');
     if (options.rootFixed !== undefined) set(C.rootFixed, options.rootFixed ? 1 : 0, 'rootFixed');
+    if (options.selfCollision !== undefined) set(C.selfCollision, options.selfCollision ? 1 : 0, 'selfCollision');
     if (options.inertia !== undefined) {
       if (options.inertia !== 'body' && options.inertia !== 'subtree') {
         throw new Error(`Burst.Physics: Character.set: inertia: expected 'body' or 'subtree', got ${String(options.inertia)}`);
@@ -177,6 +183,7 @@ export class Character {
       inertia: g(C.inertiaMode) === 0 ? 'body' : 'subtree',
       rootFixed: g(C.rootFixed) !== 0,
       maxTorque: g(C.maxTorque),
+      selfCollision: g(C.selfCollision) !== 0,
     };
   }
 

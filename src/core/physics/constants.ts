@@ -58,11 +58,12 @@ export const C = {
   inertiaMode: 3,
   rootFixed: 4,
   maxTorque: 5,
+  selfCollision: 6,
 } as const;
 
 /**
  * A contact record, CONTACT_STRIDE doubles (World.contacts): substep index within the last step
- * call; kind (CONTACT_GROUND or CONTACT_CHARACTER); character A's handle and body; character B's
+ * call; kind (CONTACT_GROUND, CONTACT_CHARACTER or CONTACT_SELF); character A's handle and body; character B's
  * handle and body (0 and -1 for the ground); the world point (m; for the ground, the centre of
  * pressure of the body's contact points); the unit normal from B (or the ground) into A; the
  * normal impulse (N s, >= 0); the total impulse on A (3, N s, world; B gets the opposite).
@@ -80,3 +81,5 @@ export const CONTACT_IMPULSE = 13;
 export const CONTACT_STRIDE = 16;
 export const CONTACT_GROUND = 0;
 export const CONTACT_CHARACTER = 1;
+/** A self-collision: character A and B are the same character. */
+export const CONTACT_SELF = 2;
