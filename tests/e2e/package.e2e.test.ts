@@ -191,3 +191,41 @@ test('the installed CLI runs from the package and finds the shipped library', ()
   expect(names).toContain('humanoid3d_kick');
   expect(names).toContain('humanoid3d_walk');
 });
+
+/** The TypeScript block of the README's "Use it in a game" section. */
+function readmeExample(): string {
+  const text = readFileSync(join(repo, 'README.md'), 'utf8');
+  const at = text.indexOf('## Use it in a game');
+  const block = at < 0 ? null : /```ts\n([\s\S]*?)```/.exec(text.slice(at));
+  if (!block) throw new Error('package e2e: README.md has no ```ts block under "## Use it in a game"');
+  return block[1]!;
+}
+
+test('the README example runs as written, in Node, from the installed package', () => {
+  const example = readmeExample();
+  expect(example.split('\n').length).toBeLessThan(40);
+  // The example leaves `pose` and `velocity` to the game: a frame of the walk, standing still.
+  const before = `import { loadShippedLibrary as __load } from 'burst/node';
+const __walk = (await __load()).clips.find((c) => c.name === 'humanoid3d_walk');
+const pose = __walk.poses.slice(12 * 67, 13 * 67);
+const velocity = new Float32Array(51);
+`;
+  const after = `
+process.stdout.write('\\nREADME ' + JSON.stringify({
+  contact: result.contact, clip: result.match?.clip ?? null, poses: result.recipient.poses.length / result.frameCount,
+  transition: result.recipient.segment.filter((s) => s === SEGMENT.Transition).length,
+  hitContact: hit.contact, hitClip: hit.match?.clip ?? null, hitFinite: hit.recipient.poses.every(Number.isFinite),
+}) + '\\n');
+`;
+  const out = execFileSync(process.execPath, ['--input-type=module', '-e', before + example + after], { cwd: work, encoding: 'utf8' });
+  const line = out.split('\n').find((l) => l.startsWith('README '));
+  expect(line, out).toBeDefined();
+  const r = JSON.parse(line!.slice('README '.length)) as Record<string, unknown>;
+  expect(r.contact).toBe(true);
+  expect(typeof r.clip).toBe('string');
+  expect(r.poses).toBe(67);
+  expect(r.transition).toBeGreaterThan(0);
+  expect(r.hitContact).toBe(true);
+  expect(typeof r.hitClip).toBe('string');
+  expect(r.hitFinite).toBe(true);
+});
