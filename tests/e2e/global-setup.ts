@@ -1,59 +1,29 @@
 /**
- * Builds the page and serves the build with `vite preview` on a free localhost port for the
- * browser suite; the URL reaches the tests as BURST_URL.
+ * Builds the page (vite build, into a fresh temporary folder so that concurrent runs never share
+ * one) and serves the build on a free localhost port for the browser suite; tests read the URL with
+ * inject('burstUrl').
  */
-import { spawn, spawnSync, type ChildProcess } from 'node:child_process';
-import { createServer } from 'node:net';
+import { spawnSync } from 'node:child_process';
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
 import type { TestProject } from 'vitest/node';
+import { serveStatic, type StaticServer } from './static-server.ts';
 
-function freePort(): Promise<number> {
-  return new Promise((resolve, reject) => {
-    const srv = createServer();
-    srv.once('error', reject);
-    srv.listen(0, '127.0.0.1', () => {
-      const port = (srv.address() as { port: number }).port;
-      srv.close(() => resolve(port));
-    });
-  });
-}
-
-async function waitFor(url: string, ms: number): Promise<void> {
-  const until = Date.now() + ms;
-  for (;;) {
-    try {
-      const r = await fetch(url);
-      if (r.ok) return;
-    } catch {
-      // not up yet
-    }
-    if (Date.now() > until) throw new Error(`e2e: the preview server did not answer at ${url} within ${ms} ms`);
-    await new Promise((r) => setTimeout(r, 200));
-  }
-}
-
-let server: ChildProcess | undefined;
+let server: StaticServer | undefined;
+let outDir: string | undefined;
 
 export async function setup(project: TestProject): Promise<void> {
-  const build = spawnSync('npx', ['vite', 'build', '--logLevel', 'warn'], { stdio: 'inherit' });
+  outDir = mkdtempSync(join(tmpdir(), 'burst-site-'));
+  const build = spawnSync('npx', ['vite', 'build', '--logLevel', 'warn', '--outDir', outDir, '--emptyOutDir'], { stdio: 'inherit' });
   if (build.status !== 0) throw new Error('e2e: vite build failed');
-  const port = await freePort();
-  server = spawn('npx', ['vite', 'preview', '--port', String(port), '--strictPort', '--host', '127.0.0.1'], {
-    stdio: ['ignore', 'ignore', 'inherit'],
-    detached: true,
-  });
-  const url = `http://127.0.0.1:${port}/`;
-  await waitFor(url, 30_000);
-  project.provide('burstUrl', url);
+  server = await serveStatic(outDir);
+  project.provide('burstUrl', server.url);
 }
 
 export async function teardown(): Promise<void> {
-  if (server?.pid !== undefined) {
-    try {
-      process.kill(-server.pid, 'SIGTERM');
-    } catch {
-      // already gone
-    }
-  }
+  await server?.close();
+  if (outDir) rmSync(outDir, { recursive: true, force: true });
 }
 
 declare module 'vitest' {
