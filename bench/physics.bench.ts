@@ -9,6 +9,7 @@
  */
 import { execFileSync, spawnSync } from 'node:child_process';
 import { readFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import { fileURLToPath } from 'node:url';
 import { HUMANOID } from '../src/core/character/humanoid.ts';
 import { POSE_JOINT_ROT, POSE_STRIDE, VEL_STRIDE } from '../src/core/character/layout.ts';
@@ -166,6 +167,10 @@ export default async function physicsBench(): Promise<Record<string, unknown>> {
     usPerStepNative: Number(nus.toFixed(3)),
     usPerStepTwoCharactersWasm: Number(median(two).toFixed(3)),
     usPerStepFreeFlightWasm: Number(median(flight).toFixed(3)),
+    // Best repeats, and the machine's load: the 2 cores are shared, so medians move with the load.
+    usPerStepWasmMin: Number(Math.min(...wasmUs).toFixed(3)),
+    usPerStepNativeMin: Number(Math.min(...nativeUs).toFixed(3)),
+    loadAverage1min: Number(loadavg()[0]!.toFixed(2)),
     wasmNativeMaxPoseDifference: agreement,
     flags: pinnedFlags(),
   };
