@@ -107,7 +107,7 @@ beforeAll(async () => {
   writeFileSync(join(work, 'main.js'), MAIN_JS);
   // A game's vite config needs nothing for Burst: the workers build in vite's default format.
   writeFileSync(join(work, 'vite.config.js'), "export default { logLevel: 'error' };\n");
-  run('npm', ['install', '--no-audit', '--no-fund', '--loglevel=error', `./${tarball}`], work);
+  run('npm', ['install', '--no-audit', '--no-fund', '--prefer-offline', '--loglevel=error', `./${tarball}`], work);
   run(join(repo, 'node_modules/.bin/vite'), ['build', work], work);
   site = join(work, 'dist');
   origin = await serve(site);
