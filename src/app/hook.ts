@@ -60,10 +60,11 @@ export interface BurstHook {
   pickCandidate(index: number): void;
   exportJson(): string | null;
   /**
-   * Test hook: makes a worker fail as if it had crashed: 'render', or any worker whose script URL
-   * contains the name ('physics', 'search'); false when there is none.
+   * Test hook: makes a worker fail as if it had crashed: 'render', 'responder' (the host of the
+   * responder), 'physics' or 'search' (the responder's own workers), 'import'; resolves false when
+   * there is no such worker.
    */
-  crashWorker(worker: string): boolean;
+  crashWorker(worker: string): Promise<boolean>;
   /** The current result as BVH text (both characters); null before a result. */
   exportBvh(): string | null;
 }

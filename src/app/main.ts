@@ -27,6 +27,7 @@ import { startResponder } from './responder-link.ts';
 import { ROW_FACINGS_DEG, rowExtent } from './row-layout.ts';
 import { ResponseSession } from './session.ts';
 import { shownFromPreview, shownFromResult, type Shown } from './shown.ts';
+import { inTasks, nextTask } from './tasks.ts';
 import { Timeline } from './timeline.ts';
 import { crashWorker, trackWorkers } from './worker-registry.ts';
 
@@ -45,6 +46,7 @@ let library: MotionLibrary = { clips: [] };
 const clipByName = new Map<string, Clip>();
 let shown: Shown | null = null;
 let session: ResponseSession | null = null;
+let responder: ReturnType<typeof startResponder> | null = null;
 let framedOnce = false;
 
 const hook: BurstHook = {
@@ -70,11 +72,12 @@ const hook: BurstHook = {
   pickCandidate: (i) => candidates.pick(i),
   exportJson: () => (shown?.result ? resultToJson(shown.result, controls, location.href) : null),
   exportBvh: () => (shown?.result ? resultToBvh(shown.result) : null),
-  crashWorker: (worker) => {
+  crashWorker: async (worker) => {
     if (worker === 'render') {
       renderClient.post({ type: 'crash' });
       return true;
     }
+    if (responder && worker !== 'import') return responder.crash(worker);
     return crashWorker(worker);
   },
 };
@@ -86,9 +89,28 @@ function showError(message: string): void {
   libraryPanel.showError(message);
 }
 
-function setBanner(text: string, kind: 'warn' | 'info' = 'warn'): void {
-  banner.textContent = text;
-  banner.className = text ? kind : '';
+/**
+ * The banner holds one line per kind of notice: 'worker' (a worker died and was replaced; warn) and
+ * 'result' (the current result's warnings; info). A notice with a lifetime (ms) clears itself.
+ */
+const notices = new Map<string, { text: string; title: string; kind: 'warn' | 'info'; timer?: ReturnType<typeof setTimeout> }>();
+function setNotice(key: 'worker' | 'result', text: string, kind: 'warn' | 'info', title = '', lifetimeMs = 0): void {
+  clearTimeout(notices.get(key)?.timer);
+  if (text) {
+    const timer = lifetimeMs > 0 ? setTimeout(() => setNotice(key, '', kind), lifetimeMs) : undefined;
+    notices.set(key, { text, title, kind, timer });
+  } else {
+    notices.delete(key);
+  }
+  banner.replaceChildren(
+    ...[...notices.values()].map((n) => {
+      const line = document.createElement('div');
+      line.className = n.kind;
+      line.textContent = n.text;
+      if (n.title) line.title = n.title;
+      return line;
+    }),
+  );
 }
 
 // --- panels ----------------------------------------------------------------------------------
@@ -117,7 +139,7 @@ renderClient.onCanvas = (c) => rig?.attach(c);
 renderClient.onRestart = (why) => {
   const text = `the render worker stopped (${why}); a new one was started`;
   hook.workerEvents.push(text);
-  setBanner(text);
+  setNotice('worker', text, 'warn', why, 15_000);
 };
 renderClient.onMessage = (m) => {
   if (m.type === 'error') showError(m.message);
@@ -199,26 +221,40 @@ function summarise(key: string, r: ResponseResult, ms: number): void {
   };
 }
 
+/** A current result: shown in a few short tasks (frames and 3D, then the panels, then the counts). */
 function onResult(key: string, r: ResponseResult, ms: number): void {
-  show(shownFromResult(HUMANOID, r));
-  const list = r.match ? [r.match, ...r.match.alternatives] : [];
-  candidates.setCandidates(list, r.contact ? 'no match' : 'no contact: the clips play through');
-  renderClient.post({ type: 'ghost', ghost: null });
-  summarise(key, r, ms);
-  hook.recomputeCount++;
-  const t = r.timings;
-  statusLine.textContent =
-    `response in ${ms.toFixed(0)} ms (sim 1 ${t.sim1Ms.toFixed(0)}, search ${t.searchMs.toFixed(0)}, ` +
-    `sim 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms)` +
-    (r.match ? `: lands on ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : r.contact ? '' : ': no contact');
-  const warnings = r.warnings ?? [];
-  setBanner(warnings.length ? `${warnings.length} warning${warnings.length > 1 ? 's' : ''}: ${warnings[0]!.slice(0, 90)}${warnings[0]!.length > 90 || warnings.length > 1 ? '\u2026' : ''}` : '', 'info');
-  banner.title = warnings.join('\n');
-  clearRow();
-  if (controls.showRow) queueRow();
+  inTasks([
+    () => {
+      show(shownFromResult(HUMANOID, r));
+      renderClient.post({ type: 'ghost', ghost: null });
+    },
+    () => {
+      const list = r.match ? [r.match, ...r.match.alternatives] : [];
+      candidates.setCandidates(list, r.contact ? 'no match' : 'no contact: the clips play through');
+    },
+    () => {
+      const t = r.timings;
+      statusLine.textContent =
+        `response in ${ms.toFixed(0)} ms (sim 1 ${t.sim1Ms.toFixed(0)}, search ${t.searchMs.toFixed(0)}, ` +
+        `sim 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms)` +
+        (r.match ? `: lands on ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : r.contact ? '' : ': no contact');
+      const warnings = r.warnings ?? [];
+      const first = warnings[0] ?? '';
+      const more = first.length > 90 || warnings.length > 1 ? '\u2026' : '';
+      setNotice('result', warnings.length ? `${warnings.length} warning${warnings.length > 1 ? 's' : ''}: ${first.slice(0, 90)}${more}` : '', 'info', warnings.join('\n'));
+      clearRow();
+      if (controls.showRow) queueRow();
+    },
+    () => {
+      summarise(key, r, ms);
+      hook.recomputeCount++;
+    },
+  ]);
 }
 
+let rowGeneration = 0;
 function clearRow(): void {
+  rowGeneration++;
   rowFilled = 0;
   hook.facingRow.filled = 0;
   hook.facingRow.hashes = {};
@@ -344,20 +380,23 @@ async function start(): Promise<void> {
   showPreview();
 
   try {
-    const responder = await startResponder(library, HUMANOID, (t) => {
+    responder = startResponder(library, (t) => {
       const text = `the ${t.worker} worker stopped (${t.message}); a new one was started`;
       hook.counts.workerDeaths++;
       hook.workerEvents.push(text);
-      setBanner(text);
-      setTimeout(() => banner.textContent === text && setBanner(''), 8000);
+      setNotice('worker', text, 'warn', t.message, 15_000);
     });
     hook.responder = 'ready';
     session = new ResponseSession(responder, {
       result: onResult,
       background: (tag, r) => {
-        renderClient.post({ type: 'row-result', facingDeg: Number(tag), frames: framesOf(shownFromResult(HUMANOID, r)) });
-        hook.facingRow.filled = ++rowFilled;
-        hook.facingRow.hashes[tag] = hashBytes(r.recipient.poses);
+        const gen = rowGeneration;
+        nextTask(() => {
+          if (gen !== rowGeneration) return; // the row was cleared meanwhile
+          renderClient.post({ type: 'row-result', facingDeg: Number(tag), frames: framesOf(shownFromResult(HUMANOID, r)) });
+          hook.facingRow.filled = ++rowFilled;
+          hook.facingRow.hashes[tag] = hashBytes(r.recipient.poses);
+        });
       },
       error: (message, kind) => {
         showError(kind === 'background' ? `Figure 2 row: ${message}` : message);

@@ -57,6 +57,29 @@ export async function typeControl(page: Page, name: string, value: number): Prom
   await input.press('Enter');
 }
 
+/**
+ * Drags a numeric control's lil-gui slider with the mouse from where it is to `fraction` of its
+ * width (0 = its minimum, 1 = its maximum), in a few steps, as a user does.
+ */
+export async function dragSlider(page: Page, name: string, fraction: number): Promise<void> {
+  const slider = page.locator(`[data-control="${name}"] .lil-slider`).first();
+  const box = await slider.boundingBox();
+  if (!box) throw new Error(`e2e: the slider of "${name}" is not visible`);
+  const y = box.y + box.height / 2;
+  const fill = await slider.evaluate((el) => {
+    const f = el.querySelector('.lil-fill') as HTMLElement | null;
+    return f ? f.getBoundingClientRect().width / Math.max(1, el.getBoundingClientRect().width) : 0.5;
+  });
+  await page.mouse.move(box.x + fill * box.width, y);
+  await page.mouse.down();
+  for (let k = 1; k <= 6; k++) {
+    const u = fill + ((fraction - fill) * k) / 6;
+    await page.mouse.move(box.x + u * box.width, y);
+    await page.waitForTimeout(30);
+  }
+  await page.mouse.up();
+}
+
 /** Pauses playback at scene time t (seconds) and waits until the renderer has drawn that moment. */
 export async function holdAt(page: Page, t: number): Promise<void> {
   await page.evaluate((time) => {

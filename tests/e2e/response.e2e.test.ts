@@ -7,7 +7,7 @@
 import { mkdirSync, readFileSync, statSync } from 'node:fs';
 import { afterAll, beforeAll, expect, inject, test } from 'vitest';
 import { canvasStats, openBrowser, type BrowserSession } from './browser.ts';
-import { holdAt, hookState, pixelChange, typeControl, viewPixels, waitForResult, waitReady } from './page-helpers.ts';
+import { dragSlider, holdAt, hookState, pixelChange, typeControl, viewPixels, waitForResult, waitReady } from './page-helpers.ts';
 
 let session: BrowserSession;
 
@@ -31,9 +31,13 @@ test('moving the facing slider recomputes in the workers: the match or motion ch
   await holdAt(page, t);
   const before = await viewPixels(page);
 
-  await typeControl(page, 'facingDeg', 135);
+  // drag the slider from 0 degrees (its middle) most of the way to +180
+  await dragSlider(page, 'facingDeg', 0.85);
   const r1 = await waitForResult(page, s0.recomputeCount);
-  expect(new URL(page.url()).searchParams.get('facing')).toBe('135');
+  const facing = Number(new URL(page.url()).searchParams.get('facing'));
+  expect(facing).toBeGreaterThan(90);
+  expect(facing).toBeLessThanOrEqual(180);
+  expect(JSON.parse(r1.key)[0]).toBe(facing);
   expect(r1.key).not.toBe(r0.key);
   const matchChanged = JSON.stringify(r1.match) !== JSON.stringify(r0.match);
   expect(matchChanged || r1.recipientHash !== r0.recipientHash).toBe(true);
@@ -41,7 +45,7 @@ test('moving the facing slider recomputes in the workers: the match or motion ch
 
   await holdAt(page, t);
   const after = await viewPixels(page);
-  // the recipient turned by 135 degrees: a visible share of the view changed
+  // the recipient turned by over 90 degrees: a visible share of the view changed
   expect(pixelChange(before, after)).toBeGreaterThan(0.003);
   expect(errors).toEqual([]);
 });

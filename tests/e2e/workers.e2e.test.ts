@@ -33,16 +33,21 @@ test('a render worker that dies is reported and replaced, and the picture comes 
   expect((await hookState(page)).playback.time).not.toBe(t0);
 });
 
-test("a responder worker that dies is reported and replaced, and the next response is computed", async () => {
-  const { page } = session;
-  await page.goto(`${inject('burstUrl')}?row=0&facing=0`, { waitUntil: 'load' });
-  const s0 = await waitReady(page, { responder: true });
-  expect(await page.evaluate(() => window.__burst!.crashWorker('physics'))).toBe(true);
-  await page.waitForFunction(() => window.__burst!.workerEvents.length > 0, null, { timeout: 30_000 });
-  const events = (await hookState(page)).workerEvents;
-  expect(events.join(' ')).toMatch(/worker stopped .*a new one was started/);
-  await typeControl(page, 'facingDeg', 70);
-  const r = await waitForResult(page, s0.recomputeCount);
-  expect(JSON.parse(r.key)[0]).toBe(70);
-  expect(r.frameCount).toBeGreaterThan(10);
-});
+for (const worker of ['physics', 'search', 'responder']) {
+  test(`a ${worker} worker that dies is reported and replaced, and the next response is computed`, async () => {
+    const { page } = session;
+    await page.goto(`${inject('burstUrl')}?row=0&facing=0`, { waitUntil: 'load' });
+    const s0 = await waitReady(page, { responder: true });
+    expect(await page.evaluate((w) => window.__burst!.crashWorker(w), worker)).toBe(true);
+    // the next response needs the worker: the page reports the death and the response is computed
+    // by its replacement (a physics or host death is reported at once, a search death when next used)
+    await typeControl(page, 'facingDeg', 70);
+    const r = await waitForResult(page, s0.recomputeCount);
+    expect(JSON.parse(r.key)[0]).toBe(70);
+    expect(r.frameCount).toBeGreaterThan(10);
+    const s = await hookState(page);
+    expect(s.workerEvents.join(' ')).toMatch(new RegExp(`the ${worker} worker stopped .*a new one was started`));
+    expect(s.counts.workerDeaths).toBe(1);
+    expect(await page.locator('#banner').innerText()).toContain(`${worker} worker stopped`);
+  });
+}
