@@ -25,9 +25,13 @@
  * subtree in the rest pose ('subtree', default) or of the child body alone ('body').
  * Contacts are penalty forces (see WorldOptions): ground contacts analytic against the plane;
  * between characters Bullet's narrowphase on capsules and boxes, after bounding-box tests. No
- * contact between two bodies of one character. Each contact point is integrated implicitly
- * against its body's effective mass, and the servo through a hook in Bullet's articulated-body
- * algorithm (wasm/build.sh), so neither limits the stable gains or stiffnesses.
+ * contact between two bodies of one character unless selfCollision is on (opt-in; never with the
+ * parent; at rest it can leave a faint jitter, kinetic energy up to ~1e-6 J). Each contact point's
+ * stiffness is capped by its body's effective mass and its damping is implicit; the servo is
+ * implicit through a hook in Bullet's articulated-body algorithm (the stiffness and damping terms
+ * join the joint inertia, wasm/build.sh): any gain is stable. The servo uses the rest-pose inertia,
+ * so distal joints sag about g / (kp d) under gravity (d: COM distance from the pivot); the ankles
+ * (the foot is light) need a gain scale of ~200 to hold a standing body.
  * physicsFingerprint(physics) hashes a fixed scenario: equal in Node, the page and a worker.
  */
 import { instantiate, Heap, type PhysicsSource } from './module.ts';
