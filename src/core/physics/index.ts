@@ -26,7 +26,7 @@
  * Contacts are penalty forces (see WorldOptions): ground contacts analytic against the plane;
  * between characters Bullet's narrowphase on capsules and boxes, after bounding-box tests. No
  * contact between two bodies of one character unless selfCollision is on (opt-in; never with the
- * parent; at rest it can leave a faint jitter, kinetic energy up to ~1e-6 J). Each contact point's
+ * parent; a ragdoll at rest with it can creep into a slow jitter, so it is off). Each contact point's
  * stiffness is capped by its body's effective mass and its damping is implicit; the servo is
  * implicit through a hook in Bullet's articulated-body algorithm (the stiffness and damping terms
  * join the joint inertia, wasm/build.sh): any gain is stable. The servo uses the rest-pose inertia,
