@@ -21,6 +21,8 @@ export class LibraryPanel {
   private readonly input = document.createElement('input');
   /** Called with the dropped or picked files and the chosen joint map. */
   onFiles: (files: File[], jointMap: string) => void = () => {};
+  /** Called when a clip in the list is clicked: as the recipient's clip, or (shift-click) the strike's. */
+  onChoose: (clip: string, as: 'recipient' | 'attacker') => void = () => {};
 
   constructor(jointMaps: string[]) {
     const el = this.element;
@@ -56,6 +58,11 @@ export class LibraryPanel {
     this.errors.id = 'library-errors';
     this.errors.setAttribute('role', 'alert');
     this.list.id = 'library-list';
+    this.list.title = 'click: play this clip as the recipient; shift-click: as the strike';
+    this.list.addEventListener('click', (e) => {
+      const li = (e.target as HTMLElement).closest('li[data-clip]') as HTMLElement | null;
+      if (li) this.onChoose(li.dataset.clip!, e.shiftKey ? 'attacker' : 'recipient');
+    });
     el.append(title, row, hint, this.errors, this.list);
 
     const overlay = document.createElement('div');
@@ -99,6 +106,15 @@ export class LibraryPanel {
     return this.mapSelect.value;
   }
 
+  /** Marks the clips in use. */
+  markChosen(recipient: string, attacker: string): void {
+    for (const li of this.list.querySelectorAll('li[data-clip]')) {
+      const name = (li as HTMLElement).dataset.clip;
+      li.classList.toggle('recipient', name === recipient);
+      li.classList.toggle('attacker', name === attacker);
+    }
+  }
+
   setEntries(entries: LibraryEntry[]): void {
     this.count.textContent = `(${entries.length} clips)`;
     this.list.innerHTML = '';
@@ -113,7 +129,7 @@ export class LibraryPanel {
       info.className = 'info';
       const secs = (e.clip.frameCount - 1) / e.clip.fps;
       info.textContent = `${secs.toFixed(1)} s, ${e.clip.frameCount} f` + (e.origin === 'shipped' ? '' : `, ${e.origin}`);
-      li.title = e.clip.source;
+      li.title = `${e.clip.source}\nclick: as the recipient; shift-click: as the strike`;
       li.append(name, info);
       this.list.appendChild(li);
     }

@@ -279,6 +279,7 @@ function recompute(debounceMs = 120): void {
 }
 
 function onControl(name: keyof Controls, responseChanged: boolean): void {
+  if (name === 'attackerClip' || name === 'recipientClip') libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
   if (name === 'speed') playbackCommand({ op: 'speed', value: controls.speed });
   if (name === 'loop') playbackCommand({ op: 'loop', value: controls.loop });
   if (name === 'showRow') {
@@ -298,8 +299,11 @@ function setLibrary(next: LibraryEntry[]): void {
   for (const c of merged.clips) clipByName.set(c.name, c);
   hook.library = merged.clips.map((c) => c.name);
   libraryPanel.setEntries(entries);
+  libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
   panel?.setClipNames(hook.library);
 }
+
+libraryPanel.onChoose = (clip, as) => panel?.setControl(as === 'attacker' ? 'attackerClip' : 'recipientClip', clip);
 
 const jointMaps = [...JOINT_MAPS];
 libraryPanel.onFiles = (files, jointMap) => {
@@ -351,6 +355,7 @@ async function start(): Promise<void> {
       controls[key] = got;
     }
   }
+  libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
   panel = new ControlPanel(controls, hook.library, {
     changed: onControl,
     playPause: () => playbackCommand({ op: 'toggle' }),
@@ -386,7 +391,6 @@ async function start(): Promise<void> {
       hook.workerEvents.push(text);
       setNotice('worker', text, 'warn', t.message, 15_000);
     });
-    hook.responder = 'ready';
     session = new ResponseSession(responder, {
       result: onResult,
       background: (tag, r) => {
@@ -407,6 +411,14 @@ async function start(): Promise<void> {
     session.counts.workerDeaths = hook.counts.workerDeaths;
     hook.counts = session.counts;
     recompute(0);
+    responder.whenReady().then(
+      () => { hook.responder = 'ready'; },
+      () => {
+        // the failed first request has shown why
+        hook.responder = 'failed';
+        statusLine.textContent = 'the responder could not start: the clips play as captured';
+      },
+    );
   } catch (err) {
     hook.responder = 'failed';
     showError(err instanceof Error ? err.message : String(err));

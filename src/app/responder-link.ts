@@ -79,6 +79,15 @@ class HostedResponder implements PageResponder {
     return a;
   }
 
+  /** Starts the host (if it is not running) and resolves when its physics and search are ready; rejects with why not. */
+  async whenReady(): Promise<void> {
+    const init = await this.start();
+    if (!init.ok) {
+      this.ready = null;
+      throw new Error(init.message);
+    }
+  }
+
   async respond(scenario: Scenario): Promise<ResponseResult> {
     return (await this.call({ type: 'respond', scenario })).result!;
   }

@@ -21,6 +21,7 @@ export async function waitReady(page: Page, opts: { responder?: boolean; timeout
   const timeout = opts.timeout ?? 90_000;
   await page.waitForFunction(() => window.__burst?.ready === true, null, { timeout });
   if (opts.responder) {
+    await page.waitForFunction(() => window.__burst?.responder !== 'starting', null, { timeout });
     const s = await hookState(page);
     // Fail loudly, not skip: the page must have a responder.
     if (s.responder !== 'ready') {

@@ -6,7 +6,7 @@
 import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, expect, inject, test } from 'vitest';
 import { openBrowser, type BrowserSession } from './browser.ts';
-import { holdAt, hookState, pixelChange, viewPixels, waitReady } from './page-helpers.ts';
+import { holdAt, hookState, pixelChange, viewPixels, waitForResult, waitReady } from './page-helpers.ts';
 
 let session: BrowserSession;
 
@@ -82,4 +82,20 @@ test('the current result downloads as JSON and as BVH', async () => {
   const rows = text.slice(text.indexOf('MOTION')).trim().split('\n').slice(3);
   expect(rows.length).toBe(r.frameCount);
   for (const row of [rows[0]!, rows[rows.length - 1]!]) expect(row.trim().split(/\s+/).length).toBe(channels);
+});
+
+test('clicking a clip in the library plays it as the recipient, shift-clicking as the strike', async () => {
+  const { page } = session;
+  await page.goto(`${inject('burstUrl')}?facing=0&row=0`, { waitUntil: 'load' });
+  const s = await waitReady(page, { responder: true });
+  await page.locator('#library-list li[data-clip="humanoid3d_run"]').click();
+  let r = await waitForResult(page, s.recomputeCount);
+  expect(JSON.parse(r.key)[4]).toBe('humanoid3d_run');
+  expect(new URL(page.url()).searchParams.get('recipient')).toBe('humanoid3d_run');
+  expect(await page.locator('#library-list li.recipient').getAttribute('data-clip')).toBe('humanoid3d_run');
+  const n = (await hookState(page)).recomputeCount;
+  await page.locator('#library-list li[data-clip="humanoid3d_punch"]').click({ modifiers: ['Shift'] });
+  r = await waitForResult(page, n);
+  expect(JSON.parse(r.key)[3]).toBe('humanoid3d_punch');
+  expect(await page.locator('[data-control="attackerClip"] select').inputValue()).toBe('humanoid3d_punch');
 });
