@@ -10,7 +10,7 @@
 import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Character } from '../physics/character.ts';
-import { CONTACT_CHARACTER, CONTACT_KIND, CONTACT_STRIDE, CONTACT_SUBSTEP } from '../physics/constants.ts';
+import { CONTACT_CHAR_A, CONTACT_CHARACTER, CONTACT_IMPULSE, CONTACT_KIND, CONTACT_STRIDE, CONTACT_SUBSTEP } from '../physics/constants.ts';
 import type { World } from '../physics/world.ts';
 
 /** The simulation's fixed step, seconds: the paper's 0.5 ms, as 1/2040 s so that 1/60 s is exactly 34 substeps. */
@@ -71,6 +71,8 @@ export interface PassRecord {
   contactEnd: number;
   /** Whether the characters touched at all during the pass. */
   touched: boolean;
+  /** Total impulse the attacker's contacts gave the recipient over the pass, N s, world (x, y, z). */
+  impulse: [number, number, number];
   /** Null, or the divergence message; frames after it repeat the last good frame. */
   diverged: string | null;
 }
@@ -161,6 +163,7 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
     attackerPoses: new Float32Array(frames * POSE_STRIDE).fill(NaN),
     contactEnd: 0,
     touched: false,
+    impulse: [0, 0, 0],
     diverged: null,
   };
   world.set({ friction: spec.friction });
@@ -202,12 +205,12 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
       }
       if (world.contactCount > 0) {
         const cs = world.contacts;
-        for (let i = cs.length - CONTACT_STRIDE; i >= 0; i -= CONTACT_STRIDE) {
-          if (cs[i + CONTACT_KIND] === CONTACT_CHARACTER) {
-            rec.touched = true;
-            rec.contactEnd = (tick * SUBSTEPS_PER_TICK + cs[i + CONTACT_SUBSTEP]! + 1) * SIM_DT;
-            break;
-          }
+        for (let i = 0; i < cs.length; i += CONTACT_STRIDE) {
+          if (cs[i + CONTACT_KIND] !== CONTACT_CHARACTER) continue;
+          rec.touched = true;
+          rec.contactEnd = Math.max(rec.contactEnd, (tick * SUBSTEPS_PER_TICK + cs[i + CONTACT_SUBSTEP]! + 1) * SIM_DT);
+          const sign = cs[i + CONTACT_CHAR_A] === rc.handle ? 1 : -1;
+          for (let a = 0; a < 3; a++) rec.impulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
         }
       }
       if ((tick + 1) % TICKS_PER_FRAME === 0) {

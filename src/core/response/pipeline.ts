@@ -7,7 +7,7 @@
 import { BODY_FRAME_STRIDE, BODY_STRIDE, JOINT_COUNT, POSE_ROOT_ROT, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Clip, MotionLibrary } from '../motion/clip.ts';
-import { computeBodyTransforms } from '../motion/fk.ts';
+import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { SearchOptions, SearchQuery } from '../search/query.ts';
 import type { SearchMatch, SearchResult } from '../search/search.ts';
@@ -15,7 +15,7 @@ import { blendAttacker, blendTransition } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassRecord, type PassSpec } from './passes.ts';
 import { headingOf, placementFor, placePose, type Placement } from './placement.ts';
-import { measureQuality } from './quality.ts';
+import { frameLowestY, measureQuality } from './quality.ts';
 import { placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
 import { SEGMENT, type MatchCandidate, type ResponseResult, type Scenario } from './types.ts';
 
@@ -59,11 +59,11 @@ export interface ResponseOptions {
 export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   kp: 600,
   kv: 50,
-  holdScale: 0.15,
-  legGainScale: 1,
+  holdScale: 0.5,
+  legGainScale: 5,
   attackerKp: 1500,
   attackerKv: 80,
-  attackerRootOmega: 25,
+  attackerRootOmega: 8,
   attackerRootZeta: 1,
   attackerSimTime: 0.5,
   attackerFollowTime: 4 / 30,
@@ -230,14 +230,22 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   });
   const tD = now();
 
-  // Final blend: the found clip placed on simulation 2's last frame (root position and heading).
+  // Final blend: the found clip placed on simulation 2's last frame, its horizontal centre of mass
+  // on simulation 2's and its heading on the pelvis's. (Lining up the centres of mass rather than
+  // the roots keeps the displacement the physics gave the body: the clip's pose may carry its
+  // pelvis several centimetres off its centre of mass.)
   const sim2 = rec2.recipientPoses;
   const lastS = K * POSE_STRIDE;
   const clipAt = new Float32Array(POSE_STRIDE);
   samplePose(mClip, m.clipTime, clipAt);
+  const clipBodies = new Float32Array(BODY_FRAME_STRIDE);
+  computeBodyTransforms(ctx.character, clipAt, 1, clipBodies);
+  const cClip = [0, 0, 0], cSim = [0, 0, 0];
+  centreOfMass(ctx.character, clipBodies, cClip);
+  centreOfMass(ctx.character, rec2.recipientBodies, cSim, K * BODY_FRAME_STRIDE);
   const placement: Placement = placementFor(
-    clipAt[0]!, clipAt[2]!, headingOf(clipAt, POSE_ROOT_ROT),
-    sim2[lastS]!, sim2[lastS + 2]!, headingOf(sim2, lastS + POSE_ROOT_ROT),
+    cClip[0]!, cClip[2]!, headingOf(clipAt, POSE_ROOT_ROT),
+    cSim[0]!, cSim[2]!, headingOf(sim2, lastS + POSE_ROOT_ROT),
   );
   const clipFrames = new Float32Array((K + 1) * POSE_STRIDE);
   for (let k = 0; k <= K; k++) {
@@ -246,11 +254,29 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   }
   const transition = new Float32Array((K + 1) * POSE_STRIDE);
   blendTransition(sim2, clipFrames, K + 1, transition);
+  liftAboveGround(ctx.character, transition, K);
 
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
   return { K, T, m, mClip, placement, transition, clipFrames, rec1, rec2, found, frames1, warnings, times: { tA, tB, tC, tD } };
+}
+
+/**
+ * The blend computes no collisions (as in the paper), so interpolated rotations can push a body
+ * into the ground. Lifts each transition frame k by what it sinks below the ground beyond k / K of
+ * the found clip's own sinking at the last frame, so the last frame stays exactly the clip's (the
+ * captured data itself goes a few centimetres below the ground in places).
+ */
+function liftAboveGround(def: CharacterDefinition, poses: Float32Array, K: number): void {
+  const bodies = new Float32Array((K + 1) * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, poses, K + 1, bodies);
+  const endSink = Math.max(0, -frameLowestY(def, bodies, K * BODY_FRAME_STRIDE));
+  for (let k = 0; k < K; k++) {
+    const sink = Math.max(0, -frameLowestY(def, bodies, k * BODY_FRAME_STRIDE));
+    const lift = sink - (k / K) * endSink;
+    if (lift > 0) poses[k * POSE_STRIDE + 1]! += lift;
+  }
 }
 
 /** Computes the response to a scenario. */

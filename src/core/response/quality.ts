@@ -119,9 +119,8 @@ export function measureQuality(
   clipStart: Float32Array,
   clipEnd: Float32Array,
 ): Quality {
-  const n = poses.length / POSE_STRIDE;
   let low = Infinity;
-  for (let k = 0; k < n; k++) low = Math.min(low, frameLowestY(def, bodies, k * BODY_FRAME_STRIDE));
+  for (let k = t0; k <= t1; k++) low = Math.min(low, frameLowestY(def, bodies, k * BODY_FRAME_STRIDE));
   const c0 = [0, 0, 0], c1 = [0, 0, 0];
   centreOfMass(def, bodies, c0, t0 * BODY_FRAME_STRIDE);
   centreOfMass(def, bodies, c1, t1 * BODY_FRAME_STRIDE);

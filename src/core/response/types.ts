@@ -86,7 +86,10 @@ export interface Quality {
   spliceOut: SpliceQuality;
   /** Largest horizontal slide of a planted foot during the transition, centimetres. */
   footSkateCm: number;
-  /** Deepest any body goes below the ground in the result, centimetres (0 if none). */
+  /**
+   * Deepest any body goes below the ground during the synthesized transition, centimetres (0 if
+   * none). The mocap before and after is as captured (the shipped clips dip up to 8 cm in places).
+   */
   maxPenetrationCm: number;
   /** The recipient's centre-of-mass displacement from the impact to the end of the transition, metres, world [x, y, z]. */
   comShift: [number, number, number];
