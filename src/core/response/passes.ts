@@ -7,7 +7,7 @@
  * The pass runs wherever the physics is: in the physics worker in the page, in-process in Node. Its
  * spec and record are plain typed arrays, so they cross a worker boundary as transfers.
  */
-import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
+import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Character } from '../physics/character.ts';
 import { CONTACT_CHAR_A, CONTACT_CHARACTER, CONTACT_IMPULSE, CONTACT_KIND, CONTACT_STRIDE, CONTACT_SUBSTEP } from '../physics/constants.ts';
@@ -25,7 +25,7 @@ export const CONTROL_RATE = RECORD_RATE * TICKS_PER_FRAME;
 export interface RootServo {
   /** Root targets: one pose (POSE layout; only the root is read) per control tick. */
   poses: Float32Array;
-  /** Linear servo: natural frequency (rad/s) and damping ratio, scaled by the body's total mass. */
+  /** The servo's natural frequency (rad/s) and damping ratio (Character.setRootTarget). */
   omega: number;
   zeta: number;
 }
@@ -77,70 +77,36 @@ export interface PassRecord {
   diverged: string | null;
 }
 
-const _vel = new Float64Array(VEL_STRIDE);
-const _pose = new Float64Array(POSE_STRIDE);
 const _torque = new Float64Array(3 * JOINT_COUNT);
-const _pt = new Float64Array(3);
-const _f = new Float64Array(3);
+const _target = new Float64Array(13);
 
-function rootServo(c: Character, servo: RootServo, tick: number, mass: number, inertia: number): void {
-  c.readState(_pose, _vel);
-  const t = Math.min(tick, servo.poses.length / POSE_STRIDE - 1) * POSE_STRIDE;
+/**
+ * Sets the attacker's root servo target for one control tick: the target root pose at the tick and
+ * its velocity by a forward difference. The module evaluates the servo at every substep, spread
+ * over all bodies, so it stays stable at stiff gains.
+ */
+function rootServo(c: Character, servo: RootServo, tick: number): void {
+  const last = servo.poses.length / POSE_STRIDE - 1;
+  const t = Math.min(tick, last) * POSE_STRIDE;
+  const tn = Math.min(tick + 1, last) * POSE_STRIDE;
   const p = servo.poses;
-  const kp = servo.omega * servo.omega, kv = 2 * servo.zeta * servo.omega;
-  // Target velocity by a forward difference of the targets.
-  const tn = Math.min(tick + 1, servo.poses.length / POSE_STRIDE - 1) * POSE_STRIDE;
-  for (let a = 0; a < 3; a++) {
-    const vt = (p[tn + a]! - p[t + a]!) * CONTROL_RATE;
-    _f[a] = mass * (kp * (p[t + a]! - _pose[a]!) + kv * (vt - _vel[a]!));
-  }
-  _pt[0] = _pose[0]!; _pt[1] = _pose[1]!; _pt[2] = _pose[2]!;
-  c.applyForce(0, _pt, _f);
-  // Orientation: torque = I (kp * axisAngle(q_t q^-1) - kv * omega), applied as a couple.
+  for (let a = 0; a < 7; a++) _target[a] = p[t + a]!;
+  for (let a = 0; a < 3; a++) _target[7 + a] = (p[tn + a]! - p[t + a]!) * CONTROL_RATE;
+  // Angular velocity (world) from q_next * conj(q): 2 * its vector part / dt, for small steps.
   const r = POSE_ROOT_ROT;
-  const qx = _pose[r]!, qy = _pose[r + 1]!, qz = _pose[r + 2]!, qw = _pose[r + 3]!;
-  const tx = p[t + r]!, ty = p[t + r + 1]!, tz = p[t + r + 2]!, tw = p[t + r + 3]!;
-  // e = q_t * conj(q)
-  let ex = -tw * qx + tx * qw - ty * qz + tz * qy;
-  let ey = -tw * qy + tx * qz + ty * qw - tz * qx;
-  let ez = -tw * qz - tx * qy + ty * qx + tz * qw;
-  let ew = tw * qw + tx * qx + ty * qy + tz * qz;
+  const qx = p[t + r]!, qy = p[t + r + 1]!, qz = p[t + r + 2]!, qw = p[t + r + 3]!;
+  const nx = p[tn + r]!, ny = p[tn + r + 1]!, nz = p[tn + r + 2]!, nw = p[tn + r + 3]!;
+  let ex = -nw * qx + nx * qw - ny * qz + nz * qy;
+  let ey = -nw * qy + nx * qz + ny * qw - nz * qx;
+  let ez = -nw * qz - nx * qy + ny * qx + nz * qw;
+  const ew = nw * qw + nx * qx + ny * qy + nz * qz;
   if (ew < 0) {
-    ex = -ex; ey = -ey; ez = -ez; ew = -ew;
+    ex = -ex; ey = -ey; ez = -ez;
   }
-  const s = Math.hypot(ex, ey, ez);
-  const k = s < 1e-9 ? 2 : (2 * Math.atan2(s, ew)) / s;
-  const taux = inertia * (kp * ex * k - kv * _vel[3]!);
-  const tauy = inertia * (kp * ey * k - kv * _vel[4]!);
-  const tauz = inertia * (kp * ez * k - kv * _vel[5]!);
-  applyTorque(c, _pt, taux, tauy, tauz);
-}
-
-const _a = new Float64Array(3);
-const _b = new Float64Array(3);
-
-/** Applies a pure torque (N m, world) to body 0 as two opposite forces 2 * ARM apart. */
-function applyTorque(c: Character, at: Float64Array, tx: number, ty: number, tz: number): void {
-  const n = Math.hypot(tx, ty, tz);
-  if (n < 1e-9) return;
-  // u: a unit vector perpendicular to the torque.
-  let ux: number, uy: number, uz: number;
-  if (Math.abs(tx) < 0.6 * n) {
-    ux = 0; uy = tz; uz = -ty;
-  } else {
-    ux = -tz; uy = 0; uz = tx;
-  }
-  const un = Math.hypot(ux, uy, uz);
-  ux /= un; uy /= un; uz /= un;
-  const ARM = 0.1;
-  // f = (tau x u) / (2 ARM): forces +f at at + ARM u and -f at at - ARM u give torque tau.
-  const fx = (ty * uz - tz * uy) / (2 * ARM), fy = (tz * ux - tx * uz) / (2 * ARM), fz = (tx * uy - ty * ux) / (2 * ARM);
-  _a[0] = at[0]! + ARM * ux; _a[1] = at[1]! + ARM * uy; _a[2] = at[2]! + ARM * uz;
-  _f[0] = fx; _f[1] = fy; _f[2] = fz;
-  c.applyForce(0, _a, _f);
-  _b[0] = at[0]! - ARM * ux; _b[1] = at[1]! - ARM * uy; _b[2] = at[2]! - ARM * uz;
-  _f[0] = -fx; _f[1] = -fy; _f[2] = -fz;
-  c.applyForce(0, _b, _f);
+  _target[10] = 2 * ex * CONTROL_RATE;
+  _target[11] = 2 * ey * CONTROL_RATE;
+  _target[12] = 2 * ez * CONTROL_RATE;
+  c.setRootTarget(_target, servo.omega, servo.zeta);
 }
 
 function setTick(c: Character, spec: PassCharacter, tick: number): void {
@@ -169,10 +135,6 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
   world.set({ friction: spec.friction });
   const rc = world.addCharacter(def, { kp: spec.recipient.kp, kv: spec.recipient.kv });
   let ac: Character | null = spec.attacker ? world.addCharacter(def, { kp: spec.attacker.kp, kv: spec.attacker.kv }) : null;
-  let mass = 0, inertia = 0;
-  for (const b of def.bodies) mass += b.mass;
-  // A rough whole-body moment for the root servo: m * (0.25 m)^2.
-  inertia = mass * 0.0625;
   try {
     if (spec.recipient.gainScales) rc.setGainScales(spec.recipient.gainScales);
     if (ac && spec.attacker?.gainScales) ac.setGainScales(spec.attacker.gainScales);
@@ -195,7 +157,7 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
           ac = null;
         } else {
           setTick(ac, spec.attacker, tick);
-          if (spec.attacker.rootServo) rootServo(ac, spec.attacker.rootServo, tick, mass, inertia);
+          if (spec.attacker.rootServo) rootServo(ac, spec.attacker.rootServo, tick);
         }
       }
       const r = world.step(SUBSTEPS_PER_TICK);

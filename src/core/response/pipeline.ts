@@ -63,7 +63,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   legGainScale: 5,
   attackerKp: 1500,
   attackerKv: 80,
-  attackerRootOmega: 8,
+  attackerRootOmega: 15,
   attackerRootZeta: 1,
   attackerSimTime: 0.5,
   attackerFollowTime: 4 / 30,
