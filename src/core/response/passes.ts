@@ -45,6 +45,8 @@ export interface PassCharacter {
   activeTicks?: number;
   /** A factor on each joint's gains (JOINT_COUNT floats); default all 1. */
   gainScales?: Float32Array;
+  /** The character leaves the world this long (s) after its last contact with the other one. */
+  leaveAfterContact?: number;
 }
 
 export interface PassSpec {
@@ -54,6 +56,11 @@ export interface PassSpec {
   friction: number;
   recipient: PassCharacter;
   attacker: PassCharacter | null;
+  /**
+   * Seconds after the last contact (and once the attacker has left, with the recipient's targets
+   * held) after which the pass steps at twice SIM_DT: pass one's long tail after the burst.
+   */
+  coarseAfter?: number;
   /** A game's hit: an impulse on a recipient body at the first substep. */
   impulse?: { body: number; point: [number, number, number]; impulse: [number, number, number] };
 }
@@ -149,10 +156,15 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
     record(0);
     const ticks = (frames - 1) * TICKS_PER_FRAME;
     let lastGood = 0;
-    for (let tick = 0; tick < ticks; tick++) {
+    let coarse = false;
+    const heldTargets = spec.recipient.targets.length === 4 * JOINT_COUNT;
+    for (let tick = 0; tick < ticks; ) {
+      const t = tick * SUBSTEPS_PER_TICK * SIM_DT;
       setTick(rc, spec.recipient, tick);
       if (ac && spec.attacker) {
-        if (spec.attacker.activeTicks !== undefined && tick >= spec.attacker.activeTicks) {
+        const leave = spec.attacker.activeTicks !== undefined && tick >= spec.attacker.activeTicks;
+        const done = spec.attacker.leaveAfterContact !== undefined && rec.touched && t - rec.contactEnd >= spec.attacker.leaveAfterContact;
+        if (leave || done) {
           ac.free();
           ac = null;
         } else {
@@ -160,9 +172,16 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
           if (spec.attacker.rootServo) rootServo(ac, spec.attacker.rootServo, tick);
         }
       }
+      // Once the contact is over, the attacker gone and the targets held, the rest of the pass
+      // needs no fine step: a frame becomes one tick of SUBSTEPS_PER_TICK steps of twice the length.
+      if (!coarse && spec.coarseAfter !== undefined && ac === null && heldTargets && tick % TICKS_PER_FRAME === 0 && t - rec.contactEnd >= spec.coarseAfter) {
+        coarse = true;
+        world.set({ dt: SIM_DT * TICKS_PER_FRAME });
+      }
+      const stepTicks = coarse ? TICKS_PER_FRAME : 1;
       const r = world.step(SUBSTEPS_PER_TICK);
       if (!r.ok) {
-        rec.diverged = `${r.message} (at ${((tick * SUBSTEPS_PER_TICK) * SIM_DT).toFixed(4)} s into the pass)`;
+        rec.diverged = `${r.message} (at ${t.toFixed(4)} s into the pass)`;
         break;
       }
       if (world.contactCount > 0) {
@@ -170,13 +189,14 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
         for (let i = 0; i < cs.length; i += CONTACT_STRIDE) {
           if (cs[i + CONTACT_KIND] !== CONTACT_CHARACTER) continue;
           rec.touched = true;
-          rec.contactEnd = Math.max(rec.contactEnd, (tick * SUBSTEPS_PER_TICK + cs[i + CONTACT_SUBSTEP]! + 1) * SIM_DT);
+          rec.contactEnd = Math.max(rec.contactEnd, t + (cs[i + CONTACT_SUBSTEP]! + 1) * SIM_DT * stepTicks);
           const sign = cs[i + CONTACT_CHAR_A] === rc.handle ? 1 : -1;
           for (let a = 0; a < 3; a++) rec.impulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
         }
       }
-      if ((tick + 1) % TICKS_PER_FRAME === 0) {
-        const f = (tick + 1) / TICKS_PER_FRAME;
+      tick += stepTicks;
+      if (tick % TICKS_PER_FRAME === 0) {
+        const f = tick / TICKS_PER_FRAME;
         record(f);
         rc.readTorques(_torque);
         let s = 0;
@@ -185,6 +205,7 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
         lastGood = f;
       }
     }
+    if (coarse) world.set({ dt: SIM_DT });
     // After a divergence, hold the last good frame so the record stays finite.
     for (let f = lastGood + 1; f < frames; f++) {
       rec.recipientPoses.copyWithin(f * POSE_STRIDE, lastGood * POSE_STRIDE, (lastGood + 1) * POSE_STRIDE);

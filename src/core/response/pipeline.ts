@@ -45,6 +45,13 @@ export interface ResponseOptions {
   attackerRootZeta: number;
   /** How long the attacker stays simulated after the impact, seconds. */
   attackerSimTime: number;
+  /** In simulation 1 the attacker leaves this long after the characters last touched, seconds. */
+  attackerLeaveAfterContact: number;
+  /**
+   * Simulation 1 steps at twice the small step from this long after the last contact (seconds;
+   * Infinity: never). The paper needs the small step for good contact, not for the tail.
+   */
+  coarseAfter: number;
   /** The attacker follows its simulation for this long after the impact, then blends back over attackerBlendTime. */
   attackerFollowTime: number;
   attackerBlendTime: number;
@@ -66,6 +73,8 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   attackerRootOmega: 15,
   attackerRootZeta: 1,
   attackerSimTime: 0.5,
+  attackerLeaveAfterContact: 0.05,
+  coarseAfter: 0.1,
   attackerFollowTime: 4 / 30,
   attackerBlendTime: 0.25,
   afterTime: 2,
@@ -197,12 +206,15 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const rState = args.recipient;
   const hold = jointTargetsOf(rState.pose, 1);
   const tA = now();
+  const attacker1 = attackerSpec();
+  if (attacker1) attacker1.leaveAfterContact = o.attackerLeaveAfterContact;
   const rec1 = await ctx.physics.run({
     frames: frames1,
     friction: o.sim1Friction,
     recipient: passCharacter(rState.pose, rState.vel, o.kp * o.holdScale, o.kv * o.holdScale, hold, 0, legs),
-    attacker: attackerSpec(),
+    attacker: attacker1,
     impulse: args.impulse,
+    coarseAfter: o.coarseAfter,
   });
   const tB = now();
 
