@@ -49,6 +49,11 @@ export class CameraRig {
     this.dirty = true;
   }
 
+  /** Distance (m) from the point the camera orbits to `p`. */
+  distanceToTarget(p: THREE.Vector3): number {
+    return this.controls.target.distanceTo(p);
+  }
+
   /** Steps the damping; returns the camera pose if it changed since the last call, else null. */
   update(): CameraMessage | null {
     this.controls.update();

@@ -3,6 +3,7 @@
  * errors) and the few actions they drive (set a control as a user would, seek, pick a candidate).
  * Read-only figures are refreshed by the page; nothing here changes what the page computes.
  */
+import type { ResponseResult } from '../core/response/types.ts';
 import type { Controls } from './controls-state.ts';
 
 export interface ResultSummary {
@@ -47,8 +48,11 @@ export interface BurstHook {
   facingRow: { filled: number; size: number; hashes: Record<string, string> };
   /** The renderer's figures: frames drawn, pixel ratio, mean render() time and frame cost (ms), and where it draws. */
   render: { frames: number; pixelRatio: number; frameMs: number; intervalMs: number; mode: 'worker' | 'page' } | null;
-  /** The renderer's clock (seconds): scene time, the result's length, and the time of the last 3D frame drawn. */
-  playback: { time: number; duration: number; playing: boolean; drawnTime: number };
+  /**
+   * The renderer's clock (seconds): scene time, the result's length, the time of the last 3D frame
+   * drawn; playback commands the page sent, and how many of them the last 3D frame shows.
+   */
+  playback: { time: number; duration: number; playing: boolean; drawnTime: number; sent: number; drawnCommands: number };
   /** BVH imports in progress. */
   importing: number;
   /** The page's URL query for the current controls. */
@@ -84,4 +88,22 @@ export function hashBytes(a: ArrayBufferView): string {
     h = Math.imul(h, 0x01000193);
   }
   return (h >>> 0).toString(16).padStart(8, '0');
+}
+
+/** The summary the hook keeps of a result that answers scenario `key`, shown `pageMs` after its request. */
+export function summariseResult(key: string, r: ResponseResult, pageMs: number): ResultSummary {
+  return {
+    key,
+    contact: r.contact,
+    impactTime: r.impactTime,
+    frameCount: r.frameCount,
+    fps: r.fps,
+    match: r.match ? { clip: r.match.clip, clipTime: r.match.clipTime, handoverTime: r.match.handoverTime, distance: r.match.distance } : null,
+    alternatives: r.match ? r.match.alternatives.length : 0,
+    transition: r.transition,
+    recipientHash: hashBytes(r.recipient.poses),
+    warnings: r.warnings ?? [],
+    pageMs,
+    totalMs: r.timings.totalMs,
+  };
 }

@@ -18,8 +18,9 @@ import {
 } from './controls-state.ts';
 import { download, fileStem, resultToJson } from './export.ts';
 import { ControlPanel } from './gui.ts';
-import { hashBytes, type BurstHook } from './hook.ts';
+import { hashBytes, summariseResult, type BurstHook } from './hook.ts';
 import { LibraryPanel, type LibraryEntry } from './library-panel.ts';
+import { Notices } from './notices.ts';
 import { importBvhFiles, JOINT_MAPS, resultToBvh } from './motion-io.ts';
 import type { FramesMessage, PlaybackCommand } from './render/protocol.ts';
 import { RenderClient } from './render-client.ts';
@@ -63,7 +64,7 @@ const hook: BurstHook = {
   facingRow: { filled: 0, size: ROW_FACINGS_DEG.length, hashes: {} },
   render: null,
   importing: 0,
-  playback: { time: 0, duration: 0, playing: true, drawnTime: -1 },
+  playback: { time: 0, duration: 0, playing: true, drawnTime: -1, sent: 0, drawnCommands: 0 },
   query: '',
   setControl: (name, value) => panel?.setControl(name, value),
   seek: (t) => playbackCommand({ op: 'seek', value: t }),
@@ -89,29 +90,8 @@ function showError(message: string): void {
   libraryPanel.showError(message);
 }
 
-/**
- * The banner holds one line per kind of notice: 'worker' (a worker died and was replaced; warn) and
- * 'result' (the current result's warnings; info). A notice with a lifetime (ms) clears itself.
- */
-const notices = new Map<string, { text: string; title: string; kind: 'warn' | 'info'; timer?: ReturnType<typeof setTimeout> }>();
-function setNotice(key: 'worker' | 'result', text: string, kind: 'warn' | 'info', title = '', lifetimeMs = 0): void {
-  clearTimeout(notices.get(key)?.timer);
-  if (text) {
-    const timer = lifetimeMs > 0 ? setTimeout(() => setNotice(key, '', kind), lifetimeMs) : undefined;
-    notices.set(key, { text, title, kind, timer });
-  } else {
-    notices.delete(key);
-  }
-  banner.replaceChildren(
-    ...[...notices.values()].map((n) => {
-      const line = document.createElement('div');
-      line.className = n.kind;
-      line.textContent = n.text;
-      if (n.title) line.title = n.title;
-      return line;
-    }),
-  );
-}
+const notices = new Notices(banner);
+const setNotice = notices.set.bind(notices);
 
 // --- panels ----------------------------------------------------------------------------------
 const timeline = new Timeline((c) => playbackCommand(c));
@@ -133,6 +113,7 @@ let rig: CameraRig | null = null;
 renderClient.onResize = (w, h) => rig?.setAspect(w / h);
 
 function playbackCommand(command: PlaybackCommand): void {
+  hook.playback.sent++;
   renderClient.post({ type: 'playback', command });
 }
 renderClient.onCanvas = (c) => rig?.attach(c);
@@ -149,6 +130,7 @@ renderClient.onMessage = (m) => {
     hook.playback.duration = m.duration;
     hook.playback.playing = m.playing;
     hook.playback.drawnTime = m.drawnTime;
+    hook.playback.drawnCommands = m.drawnCommands;
     if (hook.render) hook.render.frames = m.frames;
     timeline.setClock(m.time, m.duration, m.fps, m.playing);
   }
@@ -191,7 +173,8 @@ function show(next: Shown): void {
     plot: next.plot,
   });
   renderClient.post({ type: 'row-place', x: next.focus.x, z: next.focus.z });
-  if (!framedOnce && rig) {
+  // frame the fight the first time, and again when it moved out of the view's centre
+  if (rig && (!framedOnce || rig.distanceToTarget(focus) > 2)) {
     rig.frame(focus, next.focus.radius);
     framedOnce = true;
   }
@@ -204,22 +187,6 @@ function showPreview(): void {
   candidates.setCandidates([], hook.responder === 'failed' ? 'no responder: the clips play as captured' : 'computing\u2026');
 }
 
-function summarise(key: string, r: ResponseResult, ms: number): void {
-  hook.lastResult = {
-    key,
-    contact: r.contact,
-    impactTime: r.impactTime,
-    frameCount: r.frameCount,
-    fps: r.fps,
-    match: r.match ? { clip: r.match.clip, clipTime: r.match.clipTime, handoverTime: r.match.handoverTime, distance: r.match.distance } : null,
-    alternatives: r.match ? r.match.alternatives.length : 0,
-    transition: r.transition,
-    recipientHash: hashBytes(r.recipient.poses),
-    warnings: r.warnings ?? [],
-    pageMs: ms,
-    totalMs: r.timings.totalMs,
-  };
-}
 
 /** A current result: shown in a few short tasks (frames and 3D, then the panels, then the counts). */
 function onResult(key: string, r: ResponseResult, ms: number): void {
@@ -246,7 +213,7 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
       if (controls.showRow) queueRow();
     },
     () => {
-      summarise(key, r, ms);
+      hook.lastResult = summariseResult(key, r, ms);
       hook.recomputeCount++;
     },
   ]);

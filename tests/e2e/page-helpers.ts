@@ -81,21 +81,24 @@ export async function dragSlider(page: Page, name: string, fraction: number): Pr
   await page.mouse.up();
 }
 
-/** Pauses playback at scene time t (seconds) and waits until the renderer has drawn that moment. */
+/**
+ * Pauses playback at scene time t (seconds) and waits until the renderer has drawn a frame of that
+ * moment after this call (so the picture reflects every message sent before it).
+ */
 export async function holdAt(page: Page, t: number): Promise<void> {
-  await page.evaluate((time) => {
+  const sent = await page.evaluate((time) => {
     window.__burst!.pause();
     window.__burst!.seek(time);
+    return window.__burst!.playback.sent;
   }, t);
-  // the clock reports the seek, and a 3D frame of that moment drawn
+  // a 3D frame drawn after both commands arrived (and so after every message sent before them)
   await page.waitForFunction(
-    (time) => {
+    ({ time, sent }) => {
       const p = window.__burst!.playback;
-      const target = Math.min(time, p.duration);
-      return !p.playing && Math.abs(p.time - target) < 1e-6 && Math.abs(p.drawnTime - target) < 1e-6;
+      return p.drawnCommands >= sent && !p.playing && Math.abs(p.drawnTime - Math.min(time, p.duration)) < 1e-6;
     },
-    t,
-    { timeout: 20_000 },
+    { time: t, sent },
+    { timeout: 30_000 },
   );
   // and the picture has reached the canvas
   await page.waitForTimeout(400);

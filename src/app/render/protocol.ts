@@ -93,6 +93,7 @@ export type FromRender =
   | { type: 'stats'; frames: number; pixelRatio: number; frameMs: number; intervalMs: number }
   /**
    * The clock: scene time and the result's length (seconds), its display rate, playing or not; 3D
-   * frames drawn so far and the scene time of the last one (-1 before the first).
+   * frames drawn so far, the scene time of the last one (-1 before the first), and how many
+   * playback commands had been received when it was drawn (so the page knows a frame shows them).
    */
-  | { type: 'clock'; time: number; duration: number; fps: number; playing: boolean; frames: number; drawnTime: number };
+  | { type: 'clock'; time: number; duration: number; fps: number; playing: boolean; frames: number; drawnTime: number; drawnCommands: number };

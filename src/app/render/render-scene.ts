@@ -54,6 +54,10 @@ export class RenderScene {
   private notBefore = 0;
   private dirty = true;
   private drawnTime = -1;
+  private commands = 0;
+  private drawnCommands = 0;
+  /** The frame drawn last, until the next animation frame says it reached the screen. */
+  private presenting: { time: number; commands: number } | null = null;
 
   constructor(private readonly post: (m: FromRender) => void) {}
 
@@ -124,6 +128,7 @@ export class RenderScene {
         }
         break;
       case 'playback':
+        this.commands++;
         this.command(m.command);
         this.reportClock();
         break;
@@ -158,7 +163,7 @@ export class RenderScene {
 
   private reportClock(): void {
     const p = this.playback;
-    this.post({ type: 'clock', time: p.time, duration: p.duration, fps: p.fps, playing: p.playing, frames: this.frames, drawnTime: this.drawnTime });
+    this.post({ type: 'clock', time: p.time, duration: p.duration, fps: p.fps, playing: p.playing, frames: this.frames, drawnTime: this.drawnTime, drawnCommands: this.drawnCommands });
   }
 
   private start(): void {
@@ -173,6 +178,12 @@ export class RenderScene {
   }
 
   private tick(now: number): void {
+    // the worker's animation frames wait for the last one to be presented: it is on screen now
+    if (this.presenting) {
+      this.drawnTime = this.presenting.time;
+      this.drawnCommands = this.presenting.commands;
+      this.presenting = null;
+    }
     const dt = Math.min(0.1, Math.max(0, (now - this.lastTick) / 1000));
     this.lastTick = now;
     const before = this.playback.time;
@@ -210,7 +221,7 @@ export class RenderScene {
     const t0 = performance.now();
     stage.render();
     this.frames++;
-    this.drawnTime = t;
+    this.presenting = { time: t, commands: this.commands };
     if (this.frames === 1) {
       // Let the first picture reach the screen before the page shows the canvas.
       stage.renderer.getContext().finish();
