@@ -78,10 +78,14 @@ describe('a kick at every facing (the paper\'s Figure 2)', () => {
       computeBodyTransforms(HUMANOID, r.recipient.poses.subarray(end * POSE_STRIDE), 1, b);
       const clipSinkCm = Math.max(0, -frameLowestY(HUMANOID, b, 0)) * 100;
       expect(r.quality!.maxPenetrationCm).toBeLessThan(2 + clipSinkCm);
-      // The frames are labelled before, transition, after, in that order.
+      // The frames are labelled before, transition, after, in that order (a later hit adds a
+      // transition of its own after the first).
       const seg = Array.from(r.recipient.segment);
-      expect(seg).toEqual([...seg].sort());
-      expect(seg.filter((s) => s === 1).length).toBe(Math.round(r.match!.handoverTime * r.fps) + 1);
+      const first = seg.indexOf(1);
+      expect(first).toBe(Math.round(r.impactTime * r.fps));
+      expect(seg.slice(0, first).every((s) => s === 0)).toBe(true);
+      expect(seg.slice(first, first + Math.round(r.match!.handoverTime * r.fps) + 1).every((s) => s === 1)).toBe(true);
+      if (r.laterHits.length === 0) expect(seg).toEqual([...seg].sort());
     }
   });
 });
@@ -166,4 +170,31 @@ test('the BVH export holds both characters, every frame, and reads back as the s
     expect(worst, who).toBeLessThan(0.01);
     expect(rootErr, who).toBeLessThan(1e-4);
   }
+});
+
+describe('a second hit during the transition (a one-two; the paper handled only one)', () => {
+  // The spinning kick at 90 degrees meets the recipient twice: once on the way in, once more as it comes round.
+  const twice = (): Scenario => ({ attackerClip: 'humanoid3d_spinkick', ...STAND, facingDeg: 90 });
+
+  test('starts a new burst from the current state, which lands exactly on its own found clip', async () => {
+    const r = await computeResponse(ctx, twice());
+    expect(r.laterHits.length).toBeGreaterThanOrEqual(1);
+    const h = r.laterHits[0]!;
+    expect(h.impactTime).toBeGreaterThan(r.impactTime);
+    expect(h.quality.spliceOut.poseDeg).toBeLessThan(0.01);
+    // The new burst starts from the state the first one had reached: no seam at its start.
+    expect(h.quality.spliceIn.poseDeg).toBeLessThan(1e-3);
+    // Two separate runs of transition frames.
+    const seg = Array.from(r.recipient.segment);
+    const runs = seg.filter((v, i) => v === 1 && seg[i - 1] !== 1).length;
+    expect(runs).toBe(1 + r.laterHits.length);
+    expect(r.recipient.poses.every(Number.isFinite)).toBe(true);
+  });
+
+  test('with maxBursts 1 (the paper), the first found clip simply plays on', async () => {
+    const r = await computeResponse({ ...ctx, options: { maxBursts: 1 } }, twice());
+    expect(r.laterHits).toEqual([]);
+    const seg = Array.from(r.recipient.segment);
+    expect(seg.filter((v, i) => v === 1 && seg[i - 1] !== 1).length).toBe(1);
+  });
 });

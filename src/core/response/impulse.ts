@@ -82,6 +82,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     trajectories: out.trajectories,
     timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0 },
     quality: out.quality,
+    laterHits: [],
     warnings: b.warnings,
   };
 }

@@ -8,7 +8,7 @@ import { BODY_FRAME_STRIDE, BODY_STRIDE, JOINT_COUNT, POSE_ROOT_ROT, POSE_STRIDE
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Clip, MotionLibrary } from '../motion/clip.ts';
 import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
-import { clipDuration, samplePose } from '../motion/sample.ts';
+import { clipDuration, poseVelocity, samplePose } from '../motion/sample.ts';
 import type { SearchOptions, SearchQuery } from '../search/query.ts';
 import type { SearchMatch, SearchResult } from '../search/search.ts';
 import { blendAttacker, blendTransition } from './blend.ts';
@@ -16,7 +16,8 @@ import { desiredRotations } from './desired.ts';
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassRecord, type PassSpec } from './passes.ts';
 import { headingOf, placementFor, placePose, type Placement } from './placement.ts';
 import { frameLowestY, measureQuality } from './quality.ts';
-import { placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
+import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
+import { CONTACT_CHECK_RATE, placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
 import { SEGMENT, type MatchCandidate, type ResponseResult, type Scenario } from './types.ts';
 
 export interface PhysicsService {
@@ -61,6 +62,10 @@ export interface ResponseOptions {
   sim1Friction: number;
   /** Options passed to the search (hand-over range, weights, alternatives). */
   search: Partial<SearchOptions>;
+  /** At most this many bursts in one response: later hits each start a new one (1: the paper's single burst). */
+  maxBursts: number;
+  /** A new contact counts as another hit only this long after the last burst's contact ended, seconds. */
+  nextHitGap: number;
 }
 
 export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
@@ -80,6 +85,8 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   afterTime: 2,
   sim1Friction: 1.0,
   search: {},
+  maxBursts: 4,
+  nextHitGap: 0.1,
 };
 
 export interface ResponseContext {
@@ -329,6 +336,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
       trajectories: null,
       timings: { sim1Ms: 0, searchMs: 0, sim2Ms: 0, blendMs: 0, totalMs: now() - t0 },
       quality: null,
+      laterHits: [],
       warnings: [],
     };
   }
@@ -354,14 +362,53 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   const out = finishRecipient(def, o, b, before, rState.pose);
   const n = out.frameCount;
 
-  const ap = trackPoses(scene.attacker, 0, fps, n);
-  const follow = Math.min(Math.round(o.attackerFollowTime * fps), K);
-  const back = Math.max(1, Math.min(Math.round(o.attackerBlendTime * fps), K - follow));
-  const aSim = rec2.attackerPoses.subarray(0, (K + 1) * POSE_STRIDE);
-  const aClipPart = ap.slice(nBefore * POSE_STRIDE, (nBefore + K + 1) * POSE_STRIDE);
-  const aOut = new Float32Array((K + 1) * POSE_STRIDE);
-  blendAttacker(aSim, aClipPart, K + 1, follow, back, aOut);
-  ap.set(aOut, nBefore * POSE_STRIDE);
+  let ap = trackPoses(scene.attacker, 0, fps, n);
+  blendAttackerInto(o, ap, rec2, nBefore, K);
+
+  // Later hits (a one-two punch, which the paper could not handle): each starts a new burst from
+  // the current state.
+  let rp = out.poses, seg = out.segment;
+  const later: LaterBurst[] = [];
+  const warnings = [...b.warnings];
+  let from = nBefore + Math.round((rec2.contactEnd + o.nextHitGap) * fps);
+  while (later.length + 1 < o.maxBursts) {
+    const k = nextContact(def, rp, ap, from, Math.min(rp.length / POSE_STRIDE, Math.floor(trackDuration(scene.attacker) * fps)));
+    if (k < 0) break;
+    const t2 = k / fps;
+    const prevBurst = later.length ? later[later.length - 1]!.burst : b;
+    const prevStart = later.length ? later[later.length - 1]!.start : ts;
+    const state = (poses: Float32Array) => {
+      const pose = poses.slice(k * POSE_STRIDE, (k + 1) * POSE_STRIDE);
+      const vel = new Float32Array(VEL_STRIDE);
+      const k0 = Math.max(0, k - 1), k1 = Math.min(poses.length / POSE_STRIDE - 1, k + 1);
+      poseVelocity(poses, k0 * POSE_STRIDE, poses, k1 * POSE_STRIDE, (k1 - k0) / fps, vel);
+      return { pose, vel };
+    };
+    const r2 = state(rp);
+    // The previous motion: the clip the last burst was heading for, where it stands at t2.
+    const previous: Track = {
+      clip: prevBurst.mClip,
+      start: Math.max(0, prevBurst.m.clipTime - prevBurst.T + (t2 - prevStart)),
+      speed: 1,
+      placement: prevBurst.placement,
+    };
+    const bn = await runBurst(ctx, o, {
+      recipient: r2, previous, previousStart: 0, delay: s.delay, friction: s.friction,
+      attacker: { state: state(ap), track: scene.attacker, start: t2 },
+    });
+    const outN = finishRecipient(def, o, bn, rp.slice(0, k * POSE_STRIDE), r2.pose);
+    outN.segment.set(seg.subarray(0, k), 0);
+    rp = outN.poses;
+    seg = outN.segment;
+    const apN = trackPoses(scene.attacker, 0, fps, outN.frameCount);
+    apN.set(ap.subarray(0, k * POSE_STRIDE), 0);
+    blendAttackerInto(o, apN, bn.rec2, k, bn.K);
+    ap = apN;
+    warnings.push(...bn.warnings);
+    later.push({ burst: bn, start: t2, quality: outN.quality });
+    from = k + Math.round((bn.rec2.contactEnd + o.nextHitGap) * fps);
+  }
+  const nAll = rp.length / POSE_STRIDE;
   const tE = now();
   return {
     contact: true,
@@ -371,17 +418,63 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
       recipientRootAtImpact: [rState.pose[0]!, rState.pose[1]!, rState.pose[2]!],
     },
     fps,
-    frameCount: n,
+    frameCount: nAll,
     impactTime: ts,
-    recipient: { poses: out.poses, segment: out.segment },
+    recipient: { poses: rp, segment: seg },
     attacker: { poses: ap },
     match: { ...toCandidate(m), alternatives: found.alternatives.map(toCandidate) },
     transition: { start: ts, end: ts + T },
     trajectories: out.trajectories,
     timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0 },
     quality: out.quality,
-    warnings: b.warnings,
+    laterHits: later.map((l) => ({
+      impactTime: l.start,
+      match: { ...toCandidate(l.burst.m), alternatives: l.burst.found.alternatives.map(toCandidate) },
+      transition: { start: l.start, end: l.start + l.burst.T },
+      quality: l.quality,
+    })),
+    warnings,
   };
+}
+
+interface LaterBurst {
+  burst: Burst;
+  start: number;
+  quality: ReturnType<typeof finishRecipient>['quality'];
+}
+
+/** The attacker after a burst at frame `at`: its simulation for a few frames, then back to its clip. */
+function blendAttackerInto(o: ResponseOptions, ap: Float32Array, rec2: PassRecord, at: number, K: number): void {
+  const fps = RECORD_RATE;
+  const follow = Math.min(Math.round(o.attackerFollowTime * fps), K);
+  const back = Math.max(1, Math.min(Math.round(o.attackerBlendTime * fps), K - follow));
+  const aSim = rec2.attackerPoses.subarray(0, (K + 1) * POSE_STRIDE);
+  const aClipPart = ap.slice(at * POSE_STRIDE, (at + K + 1) * POSE_STRIDE);
+  const aOut = new Float32Array((K + 1) * POSE_STRIDE);
+  blendAttacker(aSim, aClipPart, K + 1, follow, back, aOut);
+  ap.set(aOut, at * POSE_STRIDE);
+}
+
+const _cA = new Float32Array(BODY_FRAME_STRIDE);
+const _cB = new Float32Array(BODY_FRAME_STRIDE);
+const _sA = new Float64Array(6 * 16);
+const _sB = new Float64Array(6 * 16);
+
+/**
+ * The first frame in [from, until) at which, checked at CONTACT_CHECK_RATE, the two tracks touch;
+ * returns the frame of the check before it (where the new burst starts), or -1.
+ */
+function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Float32Array, from: number, until: number): number {
+  const stride = Math.round(RECORD_RATE / CONTACT_CHECK_RATE);
+  const proxies = capsuleProxies(def);
+  for (let k = Math.max(from, stride); k < until; k += stride) {
+    computeBodyTransforms(def, rp.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE), 1, _cA);
+    computeBodyTransforms(def, ap.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE), 1, _cB);
+    worldSegments(proxies, _cA, 0, _sA);
+    worldSegments(proxies, _cB, 0, _sB);
+    if (deepestOverlap(proxies, _sB, _sA).depth > 0) return k - stride;
+  }
+  return -1;
 }
 
 /**

@@ -14,6 +14,7 @@ export function summarizeResult(r: ResponseResult) {
     transition: r.transition,
     timings: r.timings,
     quality: r.quality,
+    laterHits: r.laterHits,
     warnings: r.warnings,
   };
 }

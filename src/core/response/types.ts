@@ -143,6 +143,11 @@ export interface ResponseResult {
   } | null;
   timings: Timings;
   quality: Quality | null;
+  /**
+   * Later hits during or after the transition (a one-two punch): each started a new burst from the
+   * state at that moment; the tracks above already include them. Empty for a single hit.
+   */
+  laterHits: { impactTime: number; match: MatchCandidate & { alternatives: MatchCandidate[] }; transition: { start: number; end: number }; quality: Quality }[];
   /** Anything the caller should know, e.g. a simulation pass that diverged (it then holds its last good frame). */
   warnings: string[];
 }
