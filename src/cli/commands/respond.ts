@@ -9,7 +9,7 @@ import type { Command } from '../command.ts';
 import { CliError, numberFlag, parseArgs } from '../command.ts';
 
 const usage = `usage: burst respond --attacker CLIP --recipient CLIP [--facing DEG] [--delay S]
-                     [--friction MU] [--distance M] [--strength X] [--library DIR]
+                     [--friction MU] [--distance M] [--strength X] [--hold] [--library DIR]
                      [--json] [--out FILE.json|FILE.bvh]
 
 Computes the dynamic response to a strike: the attacker plays CLIP, the recipient plays its
@@ -20,6 +20,7 @@ starts after the reaction delay (seconds, 0 to 0.5; default 0.15), on ground fri
 
   --distance M   root-to-root distance at the strike (default: where it lands on the trunk)
   --strength X   the attacker's playback speed (default 1; faster hits harder)
+  --hold         the recipient holds its clip's first frame (a standing recipient)
   --library DIR  a library folder (default: the shipped library)
   --json         print the result summary as JSON (scenario, match, transition, timings, quality)
   --out FILE     also write the result: .json (summary with both characters' frames) or .bvh (both characters)`;
@@ -31,7 +32,7 @@ const command: Command = {
   async run(args) {
     const { flags, positional } = parseArgs(args, {
       attacker: 'string', recipient: 'string', facing: 'string', delay: 'string', friction: 'string',
-      distance: 'string', strength: 'string', library: 'string', json: 'boolean', out: 'string',
+      distance: 'string', strength: 'string', library: 'string', json: 'boolean', out: 'string', hold: 'boolean',
     });
     if (positional.length) throw new CliError(`unexpected argument "${positional[0]}"`);
     if (typeof flags.attacker !== 'string') throw new CliError('--attacker CLIP is required');
@@ -49,6 +50,7 @@ const command: Command = {
         friction: numberFlag(flags, 'friction', 0.5),
         distance: flags.distance === undefined ? undefined : numberFlag(flags, 'distance', 0),
         strength: numberFlag(flags, 'strength', 1),
+        recipientHold: flags.hold === true,
       });
       const summary = summarizeResult(result);
       if (out?.toLowerCase().endsWith('.json')) {
@@ -65,6 +67,10 @@ const command: Command = {
         const q = result.quality!;
         console.log(`impact at ${result.impactTime.toFixed(3)} s; returns to "${m.clip}" at ${m.clipTime.toFixed(2)} s after a ${m.handoverTime.toFixed(2)} s transition (distance ${m.distance.toFixed(3)})`);
         console.log(`centre of mass moved [${q.comShift.map((v) => v.toFixed(3)).join(', ')}] m; fell: ${q.fell}; seams ${q.spliceIn.poseDeg.toFixed(2)} / ${q.spliceOut.poseDeg.toFixed(4)} deg; foot skate ${q.footSkateCm.toFixed(1)} cm`);
+        for (const h of result.laterHits) {
+          console.log(`another hit at ${h.impactTime.toFixed(3)} s; returns to "${h.match.clip}" at ${h.match.clipTime.toFixed(2)} s after ${h.match.handoverTime.toFixed(2)} s`);
+        }
+        for (const w of result.warnings) console.log(`warning: ${w}`);
         console.log(`timings: ${Object.entries(result.timings).map(([k, v]) => `${k} ${v.toFixed(1)}`).join(', ')}`);
       }
       return 0;
