@@ -33,11 +33,12 @@ export default async function respondBench(): Promise<object> {
     await computeResponse(ctx, { attackerClip: strikes[0]!, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 0 });
     for (const strike of strikes) {
       const timings: Timings[] = [];
-      let diverged = 0;
+      let diverged = 0, withLaterHits = 0;
       for (let f = 0; f < 360; f += 45) {
         const r = await computeResponse(ctx, { attackerClip: strike, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: f });
         timings.push(r.timings);
         if (r.warnings.length) diverged++;
+        if (r.laterHits.length) withLaterHits++;
       }
       const stage = (k: keyof Timings) => ({ p50: round(quantile(timings.map((t) => t[k]), 0.5)), p95: round(quantile(timings.map((t) => t[k]), 0.95)) });
       all.push(...timings.map((t) => t.totalMs));
@@ -45,6 +46,7 @@ export default async function respondBench(): Promise<object> {
         p50Ms: stage('totalMs').p50,
         p95Ms: stage('totalMs').p95,
         responsesWithADivergedPass: diverged,
+        responsesWithLaterHits: withLaterHits,
         stages: { sim1Ms: stage('sim1Ms'), searchMs: stage('searchMs'), sim2Ms: stage('sim2Ms'), blendMs: stage('blendMs') },
       };
     }

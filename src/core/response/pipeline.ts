@@ -18,7 +18,7 @@ import { headingOf, placementFor, placePose, type Placement } from './placement.
 import { frameLowestY, measureQuality } from './quality.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
 import { CONTACT_CHECK_RATE, placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
-import { SEGMENT, type MatchCandidate, type ResponseResult, type Scenario } from './types.ts';
+import { SEGMENT, type MatchCandidate, type ResponseResult, type Scenario, type Timings } from './types.ts';
 
 export interface PhysicsService {
   run(spec: PassSpec): Promise<PassRecord>;
@@ -354,7 +354,6 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     attacker: { state: aState, track: scene.attacker, start: ts },
   });
   const { K, T, m, rec2, found } = b;
-  const { tA, tB, tC, tD } = b.times;
 
   // Assemble both tracks at the display rate: before, transition, after.
   const nBefore = Math.round(ts * fps);
@@ -425,7 +424,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     match: { ...toCandidate(m), alternatives: found.alternatives.map(toCandidate) },
     transition: { start: ts, end: ts + T },
     trajectories: out.trajectories,
-    timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0 },
+    timings: stageTimes(t0, tE, [b, ...later.map((l) => l.burst)]),
     quality: out.quality,
     laterHits: later.map((l) => ({
       impactTime: l.start,
@@ -435,6 +434,21 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     })),
     warnings,
   };
+}
+
+/**
+ * Stage times of a response, ms, summed over its bursts: the two passes and the search; blendMs is
+ * the rest (scene, blends, assembly, figures).
+ */
+function stageTimes(t0: number, tEnd: number, bursts: Burst[]): Timings {
+  let sim1Ms = 0, searchMs = 0, sim2Ms = 0;
+  for (const b of bursts) {
+    sim1Ms += b.times.tB - b.times.tA;
+    searchMs += b.times.tC - b.times.tB;
+    sim2Ms += b.times.tD - b.times.tC;
+  }
+  const totalMs = tEnd - t0;
+  return { sim1Ms, searchMs, sim2Ms, blendMs: totalMs - sim1Ms - searchMs - sim2Ms, totalMs };
 }
 
 interface LaterBurst {

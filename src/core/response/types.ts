@@ -97,6 +97,7 @@ export interface Quality {
   fell: boolean;
 }
 
+/** Wall time of each stage, ms, summed over every burst of the response (later hits included). */
 export interface Timings {
   sim1Ms: number;
   searchMs: number;
