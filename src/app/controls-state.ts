@@ -18,6 +18,8 @@ export interface Controls {
   distance: number;
   /** Strike strength: the attacker's playback speed multiplier. */
   strength: number;
+  /** The recipient holds its first pose (stands still) instead of playing its clip on. */
+  hold: boolean;
   /** Playback speed (1 = real time, below 1 = slow motion); display only. */
   speed: number;
   loop: boolean;
@@ -44,6 +46,7 @@ export const DEFAULT_CONTROLS: Controls = {
   recipientClip: 'humanoid3d_walk',
   distance: 0,
   strength: 1,
+  hold: false,
   speed: 1,
   loop: true,
   showRow: true,
@@ -51,7 +54,7 @@ export const DEFAULT_CONTROLS: Controls = {
 
 /** The controls that change the response (the others only change playback). */
 export const RESPONSE_KEYS: readonly (keyof Controls)[] = [
-  'facingDeg', 'delay', 'friction', 'attackerClip', 'recipientClip', 'distance', 'strength',
+  'facingDeg', 'delay', 'friction', 'attackerClip', 'recipientClip', 'distance', 'strength', 'hold',
 ];
 
 /** The scenario these controls describe. */
@@ -63,6 +66,7 @@ export function scenarioOf(c: Controls): Scenario {
     delay: c.delay,
     friction: c.friction,
     strength: c.strength,
+    recipientHold: c.hold,
   };
   if (c.distance > 0) s.distance = c.distance;
   return s;
@@ -79,6 +83,7 @@ export function controlsToQuery(c: Controls): string {
   for (const name of Object.keys(NUMERIC) as (keyof typeof NUMERIC)[]) q.set(NUMERIC[name].key, String(c[name]));
   q.set('attacker', c.attackerClip);
   q.set('recipient', c.recipientClip);
+  q.set('hold', c.hold ? '1' : '0');
   q.set('loop', c.loop ? '1' : '0');
   q.set('row', c.showRow ? '1' : '0');
   return q.toString();
@@ -109,6 +114,8 @@ export function controlsFromQuery(search: string, base: Controls): { controls: C
   if (attacker) c.attackerClip = attacker;
   const recipient = q.get('recipient');
   if (recipient) c.recipientClip = recipient;
+  const hold = q.get('hold');
+  if (hold !== null) c.hold = hold !== '0' && hold !== 'false';
   const loop = q.get('loop');
   if (loop !== null) c.loop = loop !== '0' && loop !== 'false';
   const row = q.get('row');

@@ -33,6 +33,9 @@ export class ControlPanel {
     this.addClip(response, 'recipientClip', 'recipient clip', clipNames);
     this.addNumber(response, 'distance');
     this.addNumber(response, 'strength');
+    const hold = response.add(controls, 'hold').name('recipient holds its pose').onChange(() => actions.changed('hold', true));
+    hold.domElement.dataset.control = 'hold';
+    this.controllers.set('hold', hold);
 
     const playback = gui.addFolder('playback');
     playback.add({ play: () => actions.playPause() }, 'play').name('play / pause (space)');

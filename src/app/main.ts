@@ -169,7 +169,7 @@ function show(next: Shown): void {
   renderClient.post({
     type: 'shown',
     frames: framesOf(next),
-    marks: { duration: next.duration, fps: next.fps, segment: next.segment, impactTime: next.impactTime, transition: next.transition },
+    marks: { duration: next.duration, fps: next.fps, segment: next.segment, impactTime: next.impactTime, transition: next.transition, later: next.later },
     plot: next.plot,
   });
   renderClient.post({ type: 'row-place', x: next.focus.x, z: next.focus.z });
@@ -204,7 +204,9 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
       statusLine.textContent =
         `response in ${ms.toFixed(0)} ms (sim 1 ${t.sim1Ms.toFixed(0)}, search ${t.searchMs.toFixed(0)}, ` +
         `sim 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms)` +
-        (r.match ? `: lands on ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : r.contact ? '' : ': no contact');
+        (r.match ? `: lands on ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : r.contact ? '' : ': no contact') +
+        ((r.laterHits ?? []).length ? `, then ${r.laterHits.length} later hit${r.laterHits.length > 1 ? 's' : ''}` : '') +
+        (r.quality ? `\n${qualityLine(r.quality)}` : '');
       const warnings = r.warnings ?? [];
       const first = warnings[0] ?? '';
       const more = first.length > 90 || warnings.length > 1 ? '\u2026' : '';
@@ -217,6 +219,13 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
       hook.recomputeCount++;
     },
   ]);
+}
+
+/** The result's quality figures in a line: seams (degrees, m/s), foot skate and penetration (cm), fall. */
+function qualityLine(q: NonNullable<ResponseResult['quality']>): string {
+  return `seam in ${q.spliceIn.poseDeg.toFixed(1)}\u00B0 ${q.spliceIn.rootVelocityJump.toFixed(2)} m/s, ` +
+    `out ${q.spliceOut.poseDeg.toFixed(1)}\u00B0 ${q.spliceOut.rootVelocityJump.toFixed(2)} m/s; ` +
+    `foot skate ${q.footSkateCm.toFixed(1)} cm; penetration ${q.maxPenetrationCm.toFixed(1)} cm` + (q.fell ? '; fell' : '');
 }
 
 let rowGeneration = 0;

@@ -28,6 +28,8 @@ export interface Shown {
   segment: Uint8Array | null;
   impactTime: number;
   transition: { start: number; end: number } | null;
+  /** Later hits (a one-two): impact and transition, scene seconds. */
+  later: { impactTime: number; transition: { start: number; end: number } }[];
   plot: PlotData;
   result: ResponseResult | null;
   /** Where to point the camera: the fight's centre on the ground (x, z, metres) and its radius. */
@@ -61,6 +63,7 @@ export function shownFromResult(def: CharacterDefinition, r: ResponseResult): Sh
   const attacker = bodyTransformsOf(def, r.attacker.poses, n);
   const tr = r.trajectories;
   const impactTime = r.contact ? r.impactTime : -1;
+  const later = (r.laterHits ?? []).map((h) => ({ impactTime: h.impactTime, transition: h.transition }));
   const plot: PlotData = {
     duration: (n - 1) / r.fps,
     fps: r.fps,
@@ -68,6 +71,7 @@ export function shownFromResult(def: CharacterDefinition, r: ResponseResult): Sh
     segment: r.recipient.segment,
     impactTime,
     transition: r.transition,
+    later,
     sim1: tr ? curve(tr.times, tr.sim1WaistY, impactTime) : null,
     sim2: tr ? curve(tr.times, tr.sim2WaistY, impactTime) : null,
     blend: tr ? curve(tr.times, tr.blendWaistY, impactTime) : null,
@@ -83,6 +87,7 @@ export function shownFromResult(def: CharacterDefinition, r: ResponseResult): Sh
     segment: r.recipient.segment,
     impactTime,
     transition: r.transition,
+    later,
     plot,
     result: r,
     focus: focusOf(recipient, attacker, impactFrame),
@@ -141,12 +146,13 @@ export function shownFromPreview(attackerClip: Clip, recipientClip: Clip, c: Con
     segment,
     impactTime: -1,
     transition: null,
+    later: [],
     sim1: null,
     sim2: null,
     blend: null,
   };
   return {
     kind: 'preview', fps, frameCount: n, duration: plot.duration, recipient, attacker, segment,
-    impactTime: -1, transition: null, plot, result: null, focus: focusOf(recipient, attacker, 0),
+    impactTime: -1, transition: null, later: [], plot, result: null, focus: focusOf(recipient, attacker, 0),
   };
 }

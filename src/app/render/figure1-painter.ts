@@ -22,6 +22,8 @@ export interface PlotData {
   segment: Uint8Array | null;
   impactTime: number;
   transition: { start: number; end: number } | null;
+  /** Later hits (a one-two): each one's impact and transition, scene seconds. */
+  later: { impactTime: number; transition: { start: number; end: number } }[];
   sim1: PlotCurve | null;
   sim2: PlotCurve | null;
   blend: PlotCurve | null;
@@ -135,14 +137,15 @@ export class Figure1Painter {
     if (!d || d.duration <= 0) return;
     ctx.fillStyle = '#7c8594';
     for (let s = 0; s <= d.duration + 1e-6; s += 1) ctx.fillText(String(s), this.x(s, w) - 3, h - 5);
-    if (d.transition) {
-      ctx.fillStyle = 'rgba(224, 70, 60, 0.16)';
-      const a = this.x(d.transition.start, w), b = this.x(d.transition.end, w);
-      ctx.fillRect(a, p.t, b - a, h - p.t - p.b);
-    }
-    if (d.impactTime >= 0) {
+    const hits = d.impactTime >= 0 ? [{ impactTime: d.impactTime, transition: d.transition }, ...d.later] : [];
+    for (const hit of hits) {
+      if (hit.transition) {
+        ctx.fillStyle = 'rgba(224, 70, 60, 0.16)';
+        const a = this.x(hit.transition.start, w), b = this.x(hit.transition.end, w);
+        ctx.fillRect(a, p.t, b - a, h - p.t - p.b);
+      }
       ctx.fillStyle = '#ffd34d';
-      ctx.fillRect(Math.round(this.x(d.impactTime, w)), p.t, 1, h - p.t - p.b);
+      ctx.fillRect(Math.round(this.x(hit.impactTime, w)), p.t, 1, h - p.t - p.b);
     }
     // the final motion, one colour per segment
     ctx.lineWidth = 2.5;

@@ -14,6 +14,8 @@ export interface TimelineMarks {
   /** Scene time of the impact, seconds; negative when there is none. */
   impactTime: number;
   transition: { start: number; end: number } | null;
+  /** Later hits (a one-two): each one's impact and transition, scene seconds. */
+  later: { impactTime: number; transition: { start: number; end: number } }[];
 }
 
 type Ctx2D = CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D;
@@ -21,7 +23,7 @@ type Ctx2D = CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D;
 export class TimelinePainter {
   private readonly ctx: Ctx2D;
   private readonly background: AnyCanvas = makeCanvas(1, 1);
-  private marks: TimelineMarks = { duration: 0, fps: 30, segment: null, impactTime: -1, transition: null };
+  private marks: TimelineMarks = { duration: 0, fps: 30, segment: null, impactTime: -1, transition: null, later: [] };
   private width = 1;
   private height = 1;
   private painted = false;
@@ -84,16 +86,16 @@ export class TimelinePainter {
         }
       }
     }
-    if (m.transition) {
+    const hits = m.impactTime >= 0 ? [{ impactTime: m.impactTime, transition: m.transition }, ...m.later] : [];
+    for (const hit of hits) {
+      if (!hit.transition) continue;
       ctx.fillStyle = 'rgba(224, 70, 60, 0.35)';
-      ctx.fillRect(xOf(m.transition.start), 0, xOf(m.transition.end) - xOf(m.transition.start), h * 0.55);
+      ctx.fillRect(xOf(hit.transition.start), 0, xOf(hit.transition.end) - xOf(hit.transition.start), h * 0.55);
     }
     // one tick a second
     ctx.fillStyle = '#6d7584';
     for (let s = 0; s <= m.duration; s += 1) ctx.fillRect(Math.round(xOf(s)), 0, 1, h * 0.25);
-    if (m.impactTime >= 0) {
-      ctx.fillStyle = '#ffd34d';
-      ctx.fillRect(Math.round(xOf(m.impactTime)) - 1, 0, 3, h);
-    }
+    ctx.fillStyle = '#ffd34d';
+    for (const hit of hits) ctx.fillRect(Math.round(xOf(hit.impactTime)) - 1, 0, 3, h);
   }
 }
