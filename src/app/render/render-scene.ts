@@ -56,8 +56,10 @@ export class RenderScene {
   private drawnTime = -1;
   private commands = 0;
   private drawnCommands = 0;
-  /** The frame drawn last, until the next animation frame says it reached the screen. */
-  private presenting: { time: number; commands: number } | null = null;
+  /** The frame drawn last (its time and commands), until the next animation frame says it reached the screen. */
+  private presenting = false;
+  private presentingTime = -1;
+  private presentingCommands = 0;
 
   constructor(private readonly post: (m: FromRender) => void) {}
 
@@ -180,9 +182,9 @@ export class RenderScene {
   private tick(now: number): void {
     // the worker's animation frames wait for the last one to be presented: it is on screen now
     if (this.presenting) {
-      this.drawnTime = this.presenting.time;
-      this.drawnCommands = this.presenting.commands;
-      this.presenting = null;
+      this.drawnTime = this.presentingTime;
+      this.drawnCommands = this.presentingCommands;
+      this.presenting = false;
     }
     const dt = Math.min(0.1, Math.max(0, (now - this.lastTick) / 1000));
     this.lastTick = now;
@@ -221,7 +223,9 @@ export class RenderScene {
     const t0 = performance.now();
     stage.render();
     this.frames++;
-    this.presenting = { time: t, commands: this.commands };
+    this.presenting = true;
+    this.presentingTime = t;
+    this.presentingCommands = this.commands;
     if (this.frames === 1) {
       // Let the first picture reach the screen before the page shows the canvas.
       stage.renderer.getContext().finish();
