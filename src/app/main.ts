@@ -382,7 +382,6 @@ async function start(): Promise<void> {
         showError(kind === 'background' ? `Figure 2 row: ${message}` : message);
         if (kind === 'main') statusLine.textContent = 'the response failed (see the message on the left)';
       },
-      busy: () => undefined,
     });
     session.counts.workerDeaths = hook.counts.workerDeaths;
     hook.counts = session.counts;

@@ -39,8 +39,6 @@ export interface SessionEvents {
   background(tag: string, result: ResponseResult): void;
   /** A failed job, with its message (a bad scenario, or a worker that died). */
   error(message: string, kind: Job['kind']): void;
-  /** The lane went busy or idle. */
-  busy(busy: boolean): void;
 }
 
 export class ResponseSession {
@@ -133,12 +131,8 @@ export class ResponseSession {
   private pump(): void {
     if (this.running) return;
     const job = this.next();
-    if (!job) {
-      this.events.busy(false);
-      return;
-    }
+    if (!job) return;
     this.running = job;
-    this.events.busy(true);
     void this.run(job).finally(() => {
       this.running = null;
       this.pump();
