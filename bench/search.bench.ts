@@ -8,7 +8,13 @@
  * from the library, turned, moved and made noisy (2 cm); half are new performances made from the
  * shipped clips by the same generator with another seed (not in the library). Figures are medians
  * over the queries of each query's median over REPS runs.
+ *
+ * simulatedQueries: the queries the response pipeline really sends (simulation 1 of a standing
+ * recipient hit by a kick, a punch or a spin kick from 8 facings, every burst; recorded by
+ * scripts/record-search-queries.ts into tests/fixtures/search-sim-queries.bin). They match no
+ * clip closely, so the cut-off stays high and the pruning works hardest there.
  */
+import { readFileSync } from 'node:fs';
 import { HUMANOID } from '../src/core/character/humanoid.ts';
 import { BODY_FRAME_STRIDE, BODY_STRIDE } from '../src/core/character/layout.ts';
 import type { MotionLibrary } from '../src/core/motion/clip.ts';
@@ -17,6 +23,8 @@ import { buildSearchDatabase } from '../src/core/search/database.ts';
 import type { SearchDatabase } from '../src/core/search/database.ts';
 import { paperSizeLibrary, seededRandom } from '../src/core/search/paper-library.ts';
 import type { SearchQuery } from '../src/core/search/query.ts';
+import { decodeQueries } from '../src/core/search/query-file.ts';
+import type { RecordedQuery } from '../src/core/search/query-file.ts';
 import { MotionSearcher } from '../src/core/search/search.ts';
 
 const REPS = 5;
@@ -81,6 +89,25 @@ function timeQueries(s: MotionSearcher, queries: SearchQuery[]): { median: numbe
   return { median: median(per), max: Math.max(...per), evaluations: median(evals) };
 }
 
+/** Median and 95th percentile over the recorded queries of each one's median over REPS runs. */
+function timeRecorded(s: MotionSearcher, recs: RecordedQuery[]): { queryMs: number; queryMsP95: number; queries: number; evaluationsMedian: number } {
+  const per: number[] = [];
+  const evals: number[] = [];
+  for (const r of recs) {
+    const runs: number[] = [];
+    for (let k = 0; k < REPS; k++) {
+      const t = performance.now();
+      const res = s.search(r.query, r.options);
+      runs.push(performance.now() - t);
+      if (k === 0) evals.push(res.stats.evaluations);
+    }
+    per.push(median(runs));
+  }
+  const sorted = [...per].sort((a, b) => a - b);
+  const p95 = sorted[Math.min(sorted.length - 1, Math.ceil(0.95 * sorted.length) - 1)]!;
+  return { queryMs: round(median(per)), queryMsP95: round(p95), queries: recs.length, evaluationsMedian: median(evals) };
+}
+
 function describeDb(db: SearchDatabase, buildMs: number) {
   return {
     clips: db.clipNames.length,
@@ -102,6 +129,8 @@ export default async function searchBench(): Promise<object> {
   const shippedQueries = [...cutQueries(shippedDb, 6, 1), ...fresh];
   timeQueries(shippedSearch, shippedQueries.slice(0, 2)); // warm-up
   const sq = timeQueries(shippedSearch, shippedQueries);
+  const recorded = decodeQueries(new Uint8Array(readFileSync(new URL('../tests/fixtures/search-sim-queries.bin', import.meta.url))));
+  const sSim = timeRecorded(shippedSearch, recorded);
 
   const paperLib = paperSizeLibrary(shipped);
   t = performance.now();
@@ -113,6 +142,7 @@ export default async function searchBench(): Promise<object> {
   const pq = timeQueries(paperSearch, paperQueries);
   const pqCut = timeQueries(paperSearch, cut);
   const pqFresh = timeQueries(paperSearch, fresh);
+  const pSim = timeRecorded(paperSearch, recorded);
 
   // Brute force against the fast search, same queries, side by side.
   const sideBySide = [cut[0]!, cut[1]!, fresh[0]!, fresh[1]!];
@@ -147,13 +177,20 @@ export default async function searchBench(): Promise<object> {
   }
 
   return {
-    shipped: { queryMs: round(sq.median), queryMsMax: round(sq.max), evaluationsMedian: sq.evaluations, ...describeDb(shippedDb, shippedBuild) },
+    shipped: {
+      queryMs: round(sq.median),
+      queryMsMax: round(sq.max),
+      evaluationsMedian: sq.evaluations,
+      simulatedQueries: sSim,
+      ...describeDb(shippedDb, shippedBuild),
+    },
     paperSize110: {
       queryMs: round(pq.median),
       queryMsMax: round(pq.max),
       queryMsCutQueries: round(pqCut.median),
       queryMsNewPerformances: round(pqFresh.median),
       evaluationsMedian: pq.evaluations,
+      simulatedQueries: pSim,
       pairsPerQuery: paperDb.windowCount * 28,
       targetMs: 10,
       ...describeDb(paperDb, paperBuild),
