@@ -34,8 +34,11 @@ export interface BurstHook {
   recomputeCount: number;
   /** A response is pending or computing. */
   busy: boolean;
-  /** Requests made, results shown, stale results dropped, failures, background results, worker deaths. */
-  counts: { requested: number; shown: number; stale: number; failed: number; background: number; workerDeaths: number };
+  /**
+   * Requests made (control changes), requests sent to the workers (after the debounce), results
+   * shown, stale results dropped, failures, background results, worker deaths.
+   */
+  counts: { requested: number; started: number; shown: number; stale: number; failed: number; background: number; workerDeaths: number };
   lastResult: ResultSummary | null;
   controls: Controls;
   /** Clip names in the library, shipped and dropped. */

@@ -55,7 +55,7 @@ const hook: BurstHook = {
   responder: 'starting',
   recomputeCount: 0,
   busy: false,
-  counts: { requested: 0, shown: 0, stale: 0, failed: 0, background: 0, workerDeaths: 0 },
+  counts: { requested: 0, started: 0, shown: 0, stale: 0, failed: 0, background: 0, workerDeaths: 0 },
   lastResult: null,
   controls,
   library: [],

@@ -53,7 +53,7 @@ export class ResponseSession {
   private lastRequest = 0;
   private idleTimer: ReturnType<typeof setTimeout> | undefined;
   /** Results shown, results dropped as stale, failures: for the page's test hook. */
-  readonly counts = { requested: 0, shown: 0, stale: 0, failed: 0, background: 0, workerDeaths: 0 };
+  readonly counts = { requested: 0, started: 0, shown: 0, stale: 0, failed: 0, background: 0, workerDeaths: 0 };
 
   constructor(private readonly responder: PageResponder, private readonly events: SessionEvents) {}
 
@@ -144,6 +144,7 @@ export class ResponseSession {
       if (job.kind === 'library') {
         await this.responder.setLibrary(job.library);
       } else if (job.kind === 'main') {
+        this.counts.started++;
         const result = await this.responder.respond(job.scenario);
         if (job.gen !== this.gen) {
           this.counts.stale++;

@@ -89,6 +89,31 @@ test('no task on the main thread takes over 50 ms during three recomputes in a r
   expect(errors).toEqual([]);
 });
 
+test('a change made while a response computes makes that response stale: it is dropped, and only the newest is shown', async () => {
+  const { page } = session;
+  await page.goto(`${inject('burstUrl')}?facing=0&row=0`, { waitUntil: 'load' });
+  const s0 = await waitReady(page, { responder: true });
+  // one change; as soon as its request is in the workers (before it can return), another
+  await page.evaluate(async (started) => {
+    const h = window.__burst!;
+    h.setControl('facingDeg', 50);
+    await new Promise<void>((resolve) => {
+      const check = (): void => {
+        if (h.counts.started > started) resolve();
+        else setTimeout(check, 0);
+      };
+      check();
+    });
+    h.setControl('facingDeg', -70);
+  }, s0.counts.started);
+  const r = await waitForResult(page, s0.recomputeCount);
+  const s1 = await hookState(page);
+  expect(JSON.parse(r.key)[0]).toBe(-70);
+  expect(s1.counts.stale).toBe(s0.counts.stale + 1);
+  expect(s1.counts.shown).toBe(s0.counts.shown + 1);
+  expect(s1.recomputeCount).toBe(s0.recomputeCount + 1);
+});
+
 test('a screenshot of the page lands in docs/screenshot.png', async () => {
   const { page, errors } = session;
   await page.goto(`${inject('burstUrl')}?facing=60`, { waitUntil: 'load' });
