@@ -26,7 +26,7 @@ export interface ResultSummary {
 }
 
 export interface BurstHook {
-  /** True once the library is loaded and the first picture (preview or response) is up. */
+  /** True once the library is loaded, the first response is requested and the view shows its first picture. */
   ready: boolean;
   /** 'starting'; 'ready'; 'failed' (the responder could not start; see errors). */
   responder: 'starting' | 'ready' | 'failed';

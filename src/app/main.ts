@@ -398,6 +398,8 @@ async function start(): Promise<void> {
     hook.responder = 'failed';
     showError(err instanceof Error ? err.message : String(err));
   }
+  // ready: the library is in and the view shows a picture
+  await renderClient.firstPicture;
   hook.ready = true;
 }
 

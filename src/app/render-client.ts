@@ -31,6 +31,9 @@ export class RenderClient {
   onCanvas: (c: HTMLCanvasElement) => void = () => {};
   /** Called when the view's size changes (CSS pixels). */
   onResize: (width: number, height: number) => void = () => {};
+  private pictured!: () => void;
+  /** Resolves when the view shows its first picture (its canvas is then on the page). */
+  readonly firstPicture = new Promise<void>((resolve) => (this.pictured = resolve));
 
   constructor(private readonly hosts: RenderHosts) {}
 
@@ -118,7 +121,10 @@ export class RenderClient {
   }
 
   private receive(m: FromRender): void {
-    if (m.type === 'drawn' && !this.canvases.view.isConnected) this.hosts.view.appendChild(this.canvases.view);
+    if (m.type === 'drawn' && !this.canvases.view.isConnected) {
+      this.hosts.view.appendChild(this.canvases.view);
+      this.pictured();
+    }
     this.onMessage(m);
   }
 
