@@ -3,6 +3,7 @@
  * window of the library (every frame with a whole window left) and every hand-over start. The fast
  * search must return the same best match, on the shipped library and on random queries.
  */
+import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE } from '../../src/core/character/layout.ts';
@@ -11,6 +12,7 @@ import { buildSearchDatabase } from '../../src/core/search/database.ts';
 import type { SearchDatabase } from '../../src/core/search/database.ts';
 import { paperSizeLibrary, seededRandom } from '../../src/core/search/paper-library.ts';
 import type { SearchOptions, SearchQuery } from '../../src/core/search/query.ts';
+import { decodeQueries } from '../../src/core/search/query-file.ts';
 import { MotionSearcher } from '../../src/core/search/search.ts';
 import type { SearchResult } from '../../src/core/search/search.ts';
 import { moveFrames, syntheticClip, syntheticLibrary } from './search.fixture.ts';
@@ -92,6 +94,38 @@ describe('fast search = brute force, shipped library', async () => {
     for (const clip of fresh.clips) {
       const q: SearchQuery = { bodies: clip.bodies, rate: clip.fps };
       expectSameBest(s.search(q), s.bruteForce(q));
+    }
+  });
+});
+
+describe('fast search = brute force, queries the response pipeline really sent', async () => {
+  // Simulation 1 of a standing recipient hit (scripts/record-search-queries.ts): far from every
+  // clip, so the cut-off is high and the bounds work hardest.
+  const recorded = decodeQueries(new Uint8Array(readFileSync(new URL('../fixtures/search-sim-queries.bin', import.meta.url))));
+  const shipped = await loadShippedLibrary();
+  const db = buildSearchDatabase(shipped, HUMANOID);
+  const s = new MotionSearcher(db);
+
+  it('the fixture holds kick, punch and spin-kick queries from 8 facings', () => {
+    expect(recorded.length).toBeGreaterThanOrEqual(24);
+    for (const a of ['kick', 'punch', 'spinkick']) expect(recorded.filter((r) => r.label.startsWith(`humanoid3d_${a} `)).length).toBeGreaterThanOrEqual(8);
+  });
+
+  it('same best match on a spread of them, skipping most of the work', () => {
+    for (let k = 0; k < recorded.length; k += 7) {
+      const { query, options } = recorded[k]!;
+      expectSameBest(s.search(query, options), s.bruteForce(query, options), true);
+    }
+  });
+
+  it('same best match with changed body weights and a narrow alternative band', () => {
+    const r = seededRandom(21);
+    const position = Array.from({ length: BODY_COUNT }, () => 0.2 + 3 * r());
+    const orientation = Array.from({ length: BODY_COUNT }, () => r());
+    for (const k of [3, 17]) {
+      const { query } = recorded[k]!;
+      const o = { weights: { position, orientation, supportPosition: 2 }, alternativeBand: 1.1, alternatives: 2 };
+      expectSameBest(s.search(query, o), s.bruteForce(query, o));
     }
   });
 });

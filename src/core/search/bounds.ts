@@ -215,3 +215,94 @@ export function groupBound(
   }
   return best;
 }
+
+/**
+ * The per-component pivot bound: D is a weighted sum of 2 * BODY_COUNT component distances (per
+ * body, position and orientation, each summed over the window with the database's window weights:
+ * pivots.ts `unit`), and each component is a metric of its own, so
+ *   D(Q, U) >= sum_c w_c max_j |d_c(Q, P_j) - d_c(P_j, U)|,
+ * far tighter than the bound on the sum (on the recorded pipeline queries it is ~0.8 of D and
+ * prunes ~97% of the pairs, against ~67% for pivotBound). QU holds the query window's unit
+ * component distances to every pivot at qo (32 * np float64s, component-major: the np pivots of
+ * component c at qo + c * np), unit the kept window's at uo, the same way (pivots.ts). Components go in `comp` order with weights `wc` (largest first), stopping once
+ * the sum passes `stop`. Shrunk by a relative 1e-9 for rounding; the caller takes off the slack.
+ */
+export function componentBound(
+  QU: Float64Array,
+  qo: number,
+  unit: Float64Array,
+  uo: number,
+  np: number,
+  comp: Int32Array,
+  wc: Float64Array,
+  stop: number,
+): number {
+  let sum = 0;
+  for (let k = 0; k < 32; k++) {
+    const c = comp[k]! * np;
+    const a = qo + c;
+    const b = uo + c;
+    let m = 0;
+    for (let j = 0; j < np; j++) {
+      const v = QU[a + j]! - unit[b + j]!;
+      if (v > m) m = v;
+      else if (-v > m) m = -v;
+    }
+    sum += wc[k]! * m;
+    if (sum * (1 - 1e-9) > stop) break;
+  }
+  return sum * (1 - 1e-9);
+}
+
+/**
+ * Fills the component order of a lower-bound table (weights.ts layout, at `to`): comp lists the
+ * 32 components by decreasing weight, wc their weights (ties by component index). Allocates nothing.
+ */
+export function fillComponentOrder(table: Float64Array, to: number, comp: Int32Array, wc: Float64Array): void {
+  for (let c = 0; c < 32; c++) {
+    const v = table[to + c]!;
+    let k = c;
+    while (k > 0 && wc[k - 1]! < v) {
+      wc[k] = wc[k - 1]!;
+      comp[k] = comp[k - 1]!;
+      k--;
+    }
+    wc[k] = v;
+    comp[k] = c;
+  }
+}
+
+/**
+ * componentBound for a block of hand-over starts at once: CI at o holds, per component and pivot,
+ * the lowest (at o + c * np + j) and highest (at o + 32 * np + c * np + j) unit component distance
+ * of the block's query windows to the pivot; the bound is sum_c w_c max_j (distance from
+ * d_c(P_j, U) to that interval), a lower bound for every start of the block. Shrunk like
+ * componentBound.
+ */
+export function componentBlockBound(
+  CI: Float64Array,
+  o: number,
+  unit: Float64Array,
+  uo: number,
+  np: number,
+  comp: Int32Array,
+  wc: Float64Array,
+  stop: number,
+): number {
+  let sum = 0;
+  const ho = o + 32 * np;
+  for (let k = 0; k < 32; k++) {
+    const c = comp[k]! * np;
+    let m = 0;
+    for (let j = 0; j < np; j++) {
+      const d = unit[uo + c + j]!;
+      const v1 = CI[o + c + j]! - d;
+      const v2 = d - CI[ho + c + j]!;
+      if (v1 > m) m = v1;
+      if (v2 > m) m = v2;
+    }
+    sum += wc[k]! * m;
+    if (sum * (1 - 1e-9) > stop) break;
+  }
+  return sum * (1 - 1e-9);
+}

@@ -19,6 +19,7 @@ import type { MotionLibrary } from '../motion/clip.ts';
 import { buildPivots, weightRadii } from './pivots.ts';
 import type { PivotIndex } from './pivots.ts';
 import { resampleBodies } from './resample.ts';
+import { buildTermScale } from './term-order.ts';
 import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowBodyDistances } from './window.ts';
 import { DEFAULT_WINDOW_FLOOR, DEFAULT_WINDOW_FRAMES, buildWeightTables, quadraticWindowWeights } from './weights.ts';
 
@@ -80,6 +81,12 @@ export interface SearchDatabase {
   /** 2 * clusterCount: the radii weighted by the default lower-bound tables (query foot 0, then 1). */
   clusterRadiusDefault: Float64Array;
   pivots: PivotIndex;
+  /**
+   * 2 * windowFrames * BODY_COUNT: mean unit position (m) then orientation (rad) distance of each
+   * (window frame, body) term between sampled kept windows, which orders the kernel's terms
+   * (term-order.ts).
+   */
+  termScale: Float64Array;
   /** Masses and centres of mass of the character, for the support-foot choice of queries. */
   bodyMass: Float64Array;
   /** BODY_COUNT * 3: centre of mass in each body frame, metres. */
@@ -257,6 +264,7 @@ export function buildSearchDatabase(
     ...index,
     clusterRadiusDefault,
     pivots,
+    termScale: buildTermScale(frames, align, index.clusterStart, index.clusterCount, L),
     bodyMass,
     bodyCom,
   };

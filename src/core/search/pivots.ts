@@ -6,9 +6,10 @@
  * and hand-over start, so bounding a (cluster, start) pair costs a few subtractions instead of
  * evaluating D.
  *
- * Layout: `unit` holds clusterCount * count * 2 * BODY_COUNT float64s: for cluster u and pivot j,
- * the BODY_COUNT position then BODY_COUNT orientation distances with unit body weights and the
- * database's window weights (window.ts windowBodyDistances). `defaults` holds the same weighted by
+ * Layout: `unit` holds clusterCount * 2 * BODY_COUNT * count float64s: for cluster u and
+ * component c (the BODY_COUNT position then BODY_COUNT orientation distances with unit body weights
+ * and the database's window weights, window.ts windowBodyDistances), the count pivots' values at
+ * (u * 2 * BODY_COUNT + c) * count, contiguous for the search's per-component bound. `defaults` holds the same weighted by
  * the two default lower-bound tables (query foot 0 or 1 raised): 2 * clusterCount * count.
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE } from '../character/layout.ts';
@@ -40,7 +41,7 @@ interface Frames {
   clusterCount: number;
 }
 
-const B2 = 2 * BODY_COUNT;
+export const B2 = 2 * BODY_COUNT;
 if (B2 !== 32) throw new Error('Burst.Search: pivots.ts: the body count changed; update the literal 32');
 
 /** Pivot selection runs over at most this many kept windows (evenly strided). */
@@ -106,7 +107,8 @@ export function buildPivots(db: Frames, count: number): PivotIndex {
     const us = db.clusterStart[u]!;
     localizeWindow(db.frames, us, L, db.align, us * ALIGN_STRIDE, U, 0);
     for (let j = 0; j < n; j++) {
-      windowBodyDistances(chosen, j * W, U, 0, L, db.window, unit, (u * n + j) * B2);
+      windowBodyDistances(chosen, j * W, U, 0, L, db.window, dist, 0);
+      for (let c = 0; c < B2; c++) unit[(u * B2 + c) * n + j] = dist[c]!;
       // The same over frames 1 .. L-1 only, weighted by the default lower-bound tables.
       windowBodyDistances(chosen, j * W + BODY_FRAME_STRIDE, U, BODY_FRAME_STRIDE, L - 1, restWin, dist, 0);
       for (let s = 0; s < 2; s++) {
@@ -139,11 +141,12 @@ export function weightPivots(index: PivotIndex, clusterCount: number, tables: We
   for (let s = 0; s < 2; s++) {
     const to = 3 * s * 32;
     const base = s * clusterCount * n;
-    for (let k = 0; k < clusterCount * n; k++) {
-      const o = k * 32;
-      let d = 0;
-      for (let b = 0; b < 32; b++) d += T[to + b]! * unit[o + b]!;
-      out[base + k] = d;
+    for (let u = 0; u < clusterCount; u++) {
+      for (let j = 0; j < n; j++) {
+        let d = 0;
+        for (let c = 0; c < 32; c++) d += T[to + c]! * unit[(u * 32 + c) * n + j]!;
+        out[base + u * n + j] = d;
+      }
     }
   }
 }

@@ -11,13 +11,16 @@
  *      of cluster U (triangle inequality: positions and geodesic angles are metrics, and raising
  *      the candidate's support foot only adds cost). Checked first for a whole block of hand-over
  *      starts at once (intervals of D(Q, P)), then per start, stopping once past the cut-off.
- *   2. D to the cluster's kept window minus its radius, computed frame by frame and stopped as
- *      soon as it passes the cut-off (the first frame, precomputed and taken heaviest bodies
- *      first, carries a quarter of the weight, so most stop there). Once the first frame is
- *      exact, the pivots bound the rest of the window the same way (D over frames 1 .. L-1 is a
- *      metric too) before it is localised and summed. Groups of 16 clusters are also skipped at
- *      once when the pivot intervals allow.
- *   3. Only clusters that survive both have their windows evaluated, each again with early exit.
+ *   2. The per-component pivot bound (bounds.ts componentBound): each of D's 32 components (per
+ *      body, position and orientation) is a metric, so the triangle inequality holds per
+ *      component and the bounds add up; about 0.8 of D on the queries the response pipeline
+ *      sends (simulated, far from every clip), where the bound on the sum is weak. Checked first
+ *      for each block of hand-over starts at once (intervals), then per start.
+ *   3. D to the cluster's kept window minus its radius, its terms taken largest expected
+ *      contribution first (term-order.ts, window.ts orderedCost) and stopped as soon as it
+ *      passes the cut-off; a candidate that gets through is ranked by the canonical sum.
+ *      Groups of 16 clusters are also skipped at once when the pivot intervals allow.
+ *   4. Only clusters that survive all of these have their windows evaluated, each again with early exit.
  * The cut-off is the worst of the best few kept (best-few.ts), at most alternativeBand times the
  * best; a seeding pass evaluates the most promising pairs first so that it is low early.
  * Allocation: the result objects and a few per-query scratch buffers (reused), nothing per window.
@@ -29,10 +32,12 @@ import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from './quer
 import type { SearchOptions, SearchQuery } from './query.ts';
 import { BODY_GROUPS, buildWeightTables } from './weights.ts';
 import type { BodyGroup, WeightTables } from './weights.ts';
-import { BLOCK, GROUP, boundSlack, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
+import { BLOCK, GROUP, boundSlack, componentBlockBound, componentBound, fillComponentOrder, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
 import { BestFew } from './best-few.ts';
 import { weightPivots, weightRadii } from './pivots.ts';
-import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCost, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
+import { createTermList, fillTermList } from './term-order.ts';
+import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, orderedCost, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
+import { B2 } from './pivots.ts';
 import type { LocalizedFrames } from './window.ts';
 
 /** Cost of a match split by body group, position and orientation; the parts sum to the distance. */
@@ -114,15 +119,21 @@ export class MotionSearcher {
   private keptEvaluations = 0;
   private memberEvaluations = 0;
   private bounds = 0;
-  private buffers: Partial<Record<'qp' | 'qr' | 'pu' | 'iv' | 'rw' | 'gt', Float64Array>> = {};
+  private buffers: Partial<Record<'qp' | 'qr' | 'qu' | 'ci' | 'pu' | 'iv' | 'rw' | 'gt', Float64Array>> = {};
+  /** Component orders and weights of the two lower-bound tables (componentBound). */
+  private readonly comp = [new Int32Array(32), new Int32Array(32)];
+  private readonly compW = [new Float64Array(32), new Float64Array(32)];
   private mark = new Uint8Array(0);
   private orderBuf = new Int32Array(0);
   private readonly seeds = new LowestFew();
+  /** The kernel's term orders for the two lower-bound tables (query foot 0 or 1 raised). */
+  private readonly terms: ReturnType<typeof createTermList>[];
 
   constructor(db: SearchDatabase) {
     this.db = db;
     this.repWin = new Float64Array(db.windowFrames * BODY_FRAME_STRIDE);
     this.memWin = new Float64Array(db.windowFrames * BODY_FRAME_STRIDE);
+    this.terms = [createTermList(db.windowFrames), createTermList(db.windowFrames)];
   }
 
   /** The exact fast search (see the file comment). */
@@ -149,21 +160,47 @@ export class MotionSearcher {
     const rscale = p.ratio * (1 + 1e-9);
     const slack = boundSlack(T, p.ratio);
 
-    // D from every hand-over window to every pivot, with the query foot's lower-bound table.
-    // Also the part over frames 1 .. L-1 (QR), for the rest bound below.
+    // Unit component distances (database window weights) from every hand-over window to every
+    // pivot, for the per-component bound; and D to every pivot with the query foot's lower-bound
+    // table (QP), their weighted sum when the window weights are the database's.
+    const QU = this.scratch('qu', nq * np * B2);
     const QP = this.scratch('qp', nq * np);
-    const QR = this.scratch('qr', nq * np);
+    const dist = this.dist;
     for (let qi = 0; qi < nq; qi++) {
-      const to = 3 * qSup[qi]! * 32;
+      const to = 3 * qSup[qi]! * B2;
       for (let j = 0; j < np; j++) {
-        const d0 = firstFrameCost(qWin, qi * W, piv.windows, j * W, win[0]!, T, to, Infinity);
-        const d = restCost(qWin, qi * W, piv.windows, j * W, L, win, T, to, d0, Infinity);
-        QP[qi * np + j] = d;
-        QR[qi * np + j] = d - d0;
+        windowBodyDistances(qWin, qi * W, piv.windows, j * W, L, db.window, dist, 0);
+        let d = 0;
+        for (let c = 0; c < B2; c++) {
+          QU[(qi * B2 + c) * np + j] = dist[c]!;
+          d += T[to + c]! * dist[c]!;
+        }
+        QP[qi * np + j] = win === db.window ? d : windowCost(qWin, qi * W, piv.windows, j * W, L, win, T, to, Infinity);
       }
     }
-    // The rest bound needs the default body weights (its pivot table is precomputed for them).
-    const PR = p.defaultBodyWeights ? piv.restDefaults : null;
+    // Their intervals over each block of starts, per query foot (componentBlockBound).
+    const nbk = Math.ceil(nq / BLOCK);
+    const CI = this.scratch('ci', nbk * 2 * 2 * B2 * np);
+    for (let g = 0; g < nbk; g++) {
+      for (let sft = 0; sft < 2; sft++) {
+        const o = (g * 2 + sft) * 2 * B2 * np;
+        CI.fill(Infinity, o, o + B2 * np);
+        CI.fill(-Infinity, o + B2 * np, o + 2 * B2 * np);
+      }
+    }
+    for (let qi = 0; qi < nq; qi++) {
+      const o = (((qi / BLOCK) | 0) * 2 + qSup[qi]!) * 2 * B2 * np;
+      for (let k = 0; k < B2 * np; k++) {
+        const a = QU[qi * B2 * np + k]!;
+        if (a < CI[o + k]!) CI[o + k] = a;
+        if (a > CI[o + B2 * np + k]!) CI[o + B2 * np + k] = a;
+      }
+    }
+    const comp = this.comp;
+    const compW = this.compW;
+    fillComponentOrder(T, 0, comp[0]!, compW[0]!);
+    fillComponentOrder(T, 3 * B2, comp[1]!, compW[1]!);
+    const unit = piv.unit;
     this.evaluations += nq * np;
     let PU = piv.defaults;
     if (!p.defaultBodyWeights) {
@@ -248,6 +285,10 @@ export class MotionSearcher {
     const memHave = this.memHave;
     const w0 = win[0]!;
     let expanded = 0;
+    const terms = this.terms;
+    fillTermList(db.termScale, T, 0, win, terms[0]!);
+    fillTermList(db.termScale, T, 3 * 32, win, terms[1]!);
+    const NT = L * BODY_COUNT;
     const GT = this.groupTables(PU, RW, K, np);
     for (let u = 0; u < K; u++) {
       if (u % GROUP === 0) {
@@ -264,12 +305,12 @@ export class MotionSearcher {
       const rep = db.clusterStart[u]!;
       const end = db.clusterEnd[u]!;
       const repSup = db.support[rep]!;
-      repHave.have = 1;
+      repHave.have = 0;
       let any = false;
       for (let qi = 0; qi < nq; qi++) {
         mark[qi] = 0;
         cut = this.top.cutoff();
-        if (qi % BLOCK === 0 && blockBound(IV, (qi / BLOCK) | 0, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut) {
+        if (qi % BLOCK === 0 && (blockBound(IV, (qi / BLOCK) | 0, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut || (this.blockComponents(CI, (qi / BLOCK) | 0, unit, u, np, r0, r1, rmin, cut) > cut))) {
           const stop = Math.min(nq, qi + BLOCK);
           for (let k = qi + 1; k < stop; k++) mark[k] = 0;
           qi = stop - 1;
@@ -280,18 +321,22 @@ export class MotionSearcher {
         const lb = pivotBound(QP, qi * np, PU, (s * K + u) * np, np, order, rmax, rmin, cut + r) - r;
         this.bounds++;
         if (lb > cut) continue;
-        // D to the kept window: its first frame is precomputed; the rest is localised only if needed.
+        if (rmin * componentBound(QU, qi * B2 * np, unit, u * B2 * np, np, comp[s]!, compW[s]!, (cut + r) / rmin) - r > cut) continue;
         this.evaluations++;
         this.keptEvaluations++;
-        let d = firstFrameCost(qWin, qi * W, FF, rep * 112, w0, T, 3 * s * 32, cut + r);
-        if (d > cut + r) continue;
-        // The first frame is now exact; the pivots bound the rest of the window.
-        if (PR !== null && d + pivotBound(QR, qi * np, PR, (s * K + u) * np, np, order, rmax, rmin, cut + r - d) - slack > cut + r) continue;
-        d = restCostLocalizing(qWin, qi * W, db.frames, rep, db.align, rep * ALIGN_STRIDE, this.repWin, repHave, L, win, T, 3 * s * 32, d, cut + r);
+        // D to the kept window, its terms largest expected contribution first, the window
+        // localised only as far as they go.
+        const tl = terms[s]!;
+        const d = orderedCost(qWin, qi * W, db.frames, rep, db.align, rep * ALIGN_STRIDE, this.repWin, repHave, tl.offset, tl.frame, tl.wPos, tl.wOri, NT, cut + r);
         if (d - r > cut) continue;
         if (s === repSup) {
-          // The bound's weights are the kept window's own: d is its exact cost.
-          if (d <= cut) this.top.offer(d, rep, qi);
+          // The bound's weights are the kept window's own, so d is its cost, up to the rounding
+          // of the term order: rank it by the canonical sum (the brute force's, bit for bit).
+          if (d <= cut * (1 + 1e-9) + 1e-12) {
+            localizeRest(db.frames, rep, db.align, rep * ALIGN_STRIDE, this.repWin, repHave, L);
+            const exact = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, 3 * s * 32, cut);
+            if (exact <= cut) this.top.offer(exact, rep, qi);
+          }
           if (end - rep === 1) continue;
         }
         mark[qi] = 1;
@@ -335,12 +380,29 @@ export class MotionSearcher {
     return G;
   }
 
+  /**
+   * The smaller over the query feet present in block g of the per-component block bound, minus
+   * the cluster's radius (r0, r1 per foot). May return early once it is known to be <= cut.
+   */
+  private blockComponents(CI: Float64Array, g: number, unit: Float64Array, u: number, np: number, r0: number, r1: number, rmin: number, cut: number): number {
+    let best = Infinity;
+    for (let s = 0; s < 2; s++) {
+      const o = (g * 2 + s) * 2 * B2 * np;
+      if (CI[o]! === Infinity) continue;
+      const r = s === 0 ? r0 : r1;
+      const lb = rmin * componentBlockBound(CI, o, unit, u * B2 * np, np, this.comp[s]!, this.compW[s]!, (cut + r) / rmin) - r;
+      if (lb < best) best = lb;
+      if (best <= cut) return best;
+    }
+    return best;
+  }
+
   private order(n: number): Int32Array {
     if (this.orderBuf.length < n) this.orderBuf = new Int32Array(n);
     return this.orderBuf;
   }
 
-  private scratch(name: 'qp' | 'qr' | 'pu' | 'iv' | 'rw' | 'gt', n: number): Float64Array {
+  private scratch(name: 'qp' | 'qr' | 'qu' | 'ci' | 'pu' | 'iv' | 'rw' | 'gt', n: number): Float64Array {
     let a = this.buffers[name];
     if (a === undefined || a.length < n) {
       a = new Float64Array(n);
@@ -467,6 +529,14 @@ export class MotionSearcher {
       breakdown,
       support: { query: SUPPORT_BODIES[qs]!, clip: SUPPORT_BODIES[cs]! },
     };
+  }
+}
+
+/** Localises frames state.have .. L-1 of the window starting at `start` into B (see orderedCost). */
+function localizeRest(frames: Float32Array, start: number, align: Float64Array, alo: number, B: Float64Array, state: LocalizedFrames, L: number): void {
+  while (state.have < L) {
+    localizeWindow(frames, start + state.have, 1, align, alo, B, state.have * BODY_FRAME_STRIDE);
+    state.have++;
   }
 }
 
