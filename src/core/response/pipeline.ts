@@ -205,12 +205,12 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const attackerSpec = (): PassCharacter | null =>
     a && attackerPoses
       ? {
-          ...passCharacter(a.state.pose, a.state.vel, o.attackerKp, o.attackerKv, jointTargetsOf(attackerPoses, ticks1), 0, attackerLegs),
+          ...passCharacter(liftOutOfGround(ctx.character, a.state.pose), a.state.vel, o.attackerKp, o.attackerKv, jointTargetsOf(attackerPoses, ticks1), 0, attackerLegs),
           rootServo: { poses: attackerPoses, omega: o.attackerRootOmega, zeta: o.attackerRootZeta },
           activeTicks: Math.round(o.attackerSimTime * CONTROL_RATE),
         }
       : null;
-  const rState = args.recipient;
+  const rState = { pose: liftOutOfGround(ctx.character, args.recipient.pose), vel: args.recipient.vel };
   const hold = jointTargetsOf(rState.pose, 1);
   const tA = now();
   const attacker1 = attackerSpec();
@@ -279,6 +279,19 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
   return { K, T, m, mClip, placement, transition, clipFrames, rec1, rec2, found, frames1, warnings, times: { tA, tB, tC, tD } };
+}
+
+/**
+ * A copy of `pose` raised, if need be, so that no body starts below the ground: captured frames
+ * dip a few centimetres in places, and a simulation must not start inside the ground.
+ */
+function liftOutOfGround(def: CharacterDefinition, pose: Float32Array): Float32Array {
+  const bodies = new Float32Array(BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, pose, 1, bodies);
+  const low = frameLowestY(def, bodies, 0);
+  const out = pose.slice();
+  if (low < 0) out[1]! -= low;
+  return out;
 }
 
 /**
@@ -464,6 +477,10 @@ function blendAttackerInto(o: ResponseOptions, ap: Float32Array, rec2: PassRecor
   const back = Math.max(1, Math.min(Math.round(o.attackerBlendTime * fps), K - follow));
   const aSim = rec2.attackerPoses.subarray(0, (K + 1) * POSE_STRIDE);
   const aClipPart = ap.slice(at * POSE_STRIDE, (at + K + 1) * POSE_STRIDE);
+  // Where the attacker's simulation has no frame (it diverged, or left the world), its clip stands in.
+  for (let i = 0; i < aSim.length; i += POSE_STRIDE) {
+    if (!Number.isFinite(aSim[i]!)) aSim.set(aClipPart.subarray(i, i + POSE_STRIDE), i);
+  }
   const aOut = new Float32Array((K + 1) * POSE_STRIDE);
   blendAttacker(aSim, aClipPart, K + 1, follow, back, aOut);
   ap.set(aOut, at * POSE_STRIDE);
