@@ -198,3 +198,22 @@ describe('a second hit during the transition (a one-two; the paper handled only 
     expect(seg.filter((v, i) => v === 1 && seg[i - 1] !== 1).length).toBe(1);
   });
 });
+
+test('every strike against a walking and a running recipient, at every facing, gives finite frames that land on their clips', async () => {
+  let diverged = 0;
+  for (const attackerClip of ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick']) {
+    for (const recipientClip of ['humanoid3d_walk', 'humanoid3d_run']) {
+      for (let facingDeg = 0; facingDeg < 360; facingDeg += 45) {
+        const r = await computeResponse(ctx, { attackerClip, recipientClip, facingDeg });
+        const where = `${attackerClip} on ${recipientClip} at ${facingDeg} deg`;
+        expect(r.recipient.poses.every(Number.isFinite), where).toBe(true);
+        expect(r.attacker.poses.every(Number.isFinite), where).toBe(true);
+        if (r.contact) expect(r.quality!.spliceOut.poseDeg, where).toBeLessThan(0.01);
+        for (const h of r.laterHits) expect(h.quality.spliceOut.poseDeg, where).toBeLessThan(0.01);
+        if (r.warnings.length) diverged++;
+      }
+    }
+  }
+  // A pass that diverges is reported and held at its last good frame; it must stay the exception.
+  expect(diverged).toBeLessThanOrEqual(3);
+});
