@@ -5,6 +5,7 @@
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE, SUPPORT_BODIES } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import { centreOfMass } from '../motion/fk.ts';
+import { quatAngleBetween, type Num } from '../motion/quat.ts';
 import { FELL_PELVIS_HEIGHT, type Quality, type SpliceQuality } from './types.ts';
 
 const RAD2DEG = 180 / Math.PI;
@@ -12,27 +13,12 @@ const RAD2DEG = 180 / Math.PI;
 /** A foot counts as planted while its sole is within this height of the ground, metres. */
 export const PLANTED_HEIGHT = 0.025;
 
-/**
- * The angle (radians, 0..pi) of the rotation between quaternions a and b, as 2 atan2(|v|, |w|) of
- * conj(a) b: well conditioned near zero, where 2 acos(a . b) loses half its digits (float32
- * quaternions that are equal would otherwise differ by about 0.02 degrees).
- */
-export function rotationAngle(a: ArrayLike<number>, ao: number, b: ArrayLike<number>, bo: number): number {
-  const ax = a[ao]!, ay = a[ao + 1]!, az = a[ao + 2]!, aw = a[ao + 3]!;
-  const bx = b[bo]!, by = b[bo + 1]!, bz = b[bo + 2]!, bw = b[bo + 3]!;
-  const x = aw * bx - ax * bw - ay * bz + az * by;
-  const y = aw * by + ax * bz - ay * bw - az * bx;
-  const z = aw * bz - ax * by + ay * bx - az * bw;
-  const w = aw * bw + ax * bx + ay * by + az * bz;
-  return 2 * Math.atan2(Math.sqrt(x * x + y * y + z * z), Math.abs(w));
-}
-
 /** Worst rotation difference (degrees) over the root and every joint between two poses. */
 export function poseErrorDeg(a: ArrayLike<number>, ao: number, b: ArrayLike<number>, bo: number): number {
-  let worst = rotationAngle(a, ao + POSE_ROOT_ROT, b, bo + POSE_ROOT_ROT);
+  let worst = quatAngleBetween(a as Num, ao + POSE_ROOT_ROT, b as Num, bo + POSE_ROOT_ROT);
   for (let j = 0; j < JOINT_COUNT; j++) {
     const q = POSE_JOINT_ROT + 4 * j;
-    worst = Math.max(worst, rotationAngle(a, ao + q, b, bo + q));
+    worst = Math.max(worst, quatAngleBetween(a as Num, ao + q, b as Num, bo + q));
   }
   return worst * RAD2DEG;
 }
