@@ -26,9 +26,13 @@ export function boundSlack(body: Float64Array, ratio: number): number {
   return BOUND_SLACK + 1e-6 * most * Math.max(1, ratio);
 }
 
-/** Seeding: every SEED_STRIDE-th cluster is bounded, and the SEED_COUNT lowest pairs evaluated. */
-export const SEED_STRIDE = 32;
-export const SEED_COUNT = 16;
+/**
+ * Seeding by the per-component block bound: every COMPONENT_SEED_STRIDE-th cluster is bounded per
+ * block of starts, and every start of the COMPONENT_SEED_COUNT lowest (cluster, block) pairs
+ * evaluated in full.
+ */
+export const COMPONENT_SEED_STRIDE = 8;
+export const COMPONENT_SEED_COUNT = 24;
 
 /**
  * max over pivots of the triangle-inequality bound |D(Q, P) - D(P, U)| (with the window-weight
@@ -134,6 +138,10 @@ export class LowestFew {
     this.item[this.worst] = item;
     this.findWorst();
   }
+  /** The value an offer must be below to enter: the worst kept once full, else Infinity. */
+  bar(): number {
+    return this.n < this.cap ? Infinity : this.value[this.worst]!;
+  }
   private findWorst(): void {
     let w = 0;
     for (let k = 1; k < this.n; k++) if (this.value[k]! > this.value[w]!) w = k;
@@ -226,6 +234,8 @@ export function groupBound(
  * component distances to every pivot at qo (32 * np float64s, component-major: the np pivots of
  * component c at qo + c * np), unit the kept window's at uo, the same way (pivots.ts). Components go in `comp` order with weights `wc` (largest first), stopping once
  * the sum passes `stop`. Shrunk by a relative 1e-9 for rounding; the caller takes off the slack.
+ * Each component's max_j |...| (unit, unweighted) goes to mOut[c]: all 32 when the bound stays
+ * at most `stop`, for the kernel's bound on the terms it has not summed yet (window.ts bodyMajorCost).
  */
 export function componentBound(
   QU: Float64Array,
@@ -236,10 +246,12 @@ export function componentBound(
   comp: Int32Array,
   wc: Float64Array,
   stop: number,
+  mOut: Float64Array,
 ): number {
   let sum = 0;
   for (let k = 0; k < 32; k++) {
-    const c = comp[k]! * np;
+    const cc = comp[k]!;
+    const c = cc * np;
     const a = qo + c;
     const b = uo + c;
     let m = 0;
@@ -248,6 +260,7 @@ export function componentBound(
       if (v > m) m = v;
       else if (-v > m) m = -v;
     }
+    mOut[cc] = m;
     sum += wc[k]! * m;
     if (sum * (1 - 1e-9) > stop) break;
   }
@@ -256,18 +269,23 @@ export function componentBound(
 
 /**
  * Fills the component order of a lower-bound table (weights.ts layout, at `to`): comp lists the
- * 32 components by decreasing weight, wc their weights (ties by component index). Allocates nothing.
+ * 32 components by decreasing expected contribution w_c * scale_c (scale: the mean unit distance
+ * of the component, term-order.ts componentScale), wc their weights (ties by component index), so
+ * the bounds pass the cut-off after few components. Allocates nothing.
  */
-export function fillComponentOrder(table: Float64Array, to: number, comp: Int32Array, wc: Float64Array): void {
+export function fillComponentOrder(table: Float64Array, to: number, scale: Float64Array, comp: Int32Array, wc: Float64Array, key: Float64Array): void {
   for (let c = 0; c < 32; c++) {
-    const v = table[to + c]!;
+    const w = table[to + c]!;
+    const v = w * scale[c]!;
     let k = c;
-    while (k > 0 && wc[k - 1]! < v) {
+    while (k > 0 && key[k - 1]! < v) {
+      key[k] = key[k - 1]!;
       wc[k] = wc[k - 1]!;
       comp[k] = comp[k - 1]!;
       k--;
     }
-    wc[k] = v;
+    key[k] = v;
+    wc[k] = w;
     comp[k] = c;
   }
 }

@@ -16,13 +16,15 @@
  *      component and the bounds add up; about 0.8 of D on the queries the response pipeline
  *      sends (simulated, far from every clip), where the bound on the sum is weak. Checked first
  *      for each block of hand-over starts at once (intervals), then per start.
- *   3. D to the cluster's kept window minus its radius, its terms taken largest expected
- *      contribution first (term-order.ts, window.ts orderedCost) and stopped as soon as it
- *      passes the cut-off; a candidate that gets through is ranked by the canonical sum.
+ *   3. D to the cluster's kept window minus its radius, body by body, largest expected
+ *      contribution first (term-order.ts, window.ts bodyMajorCost), stopped as soon as the exact
+ *      part plus the component bounds of the bodies left passes the cut-off; a candidate that gets
+ *      through is ranked by the canonical sum (the brute force's, bit for bit).
  *      Groups of 16 clusters are also skipped at once when the pivot intervals allow.
  *   4. Only clusters that survive all of these have their windows evaluated, each again with early exit.
  * The cut-off is the worst of the best few kept (best-few.ts), at most alternativeBand times the
- * best; a seeding pass evaluates the most promising pairs first so that it is low early.
+ * best; a seeding pass evaluates the most promising pairs (by the component block bound) first
+ * so that it is low early.
  * Allocation: the result objects and a few per-query scratch buffers (reused), nothing per window.
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE, SUPPORT_BODIES } from '../character/layout.ts';
@@ -32,11 +34,11 @@ import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from './quer
 import type { SearchOptions, SearchQuery } from './query.ts';
 import { BODY_GROUPS, buildWeightTables } from './weights.ts';
 import type { BodyGroup, WeightTables } from './weights.ts';
-import { BLOCK, GROUP, boundSlack, componentBlockBound, componentBound, fillComponentOrder, LowestFew, SEED_COUNT, SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
+import { BLOCK, GROUP, boundSlack, componentBlockBound, componentBound, fillComponentOrder, LowestFew, COMPONENT_SEED_COUNT, COMPONENT_SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
 import { BestFew } from './best-few.ts';
 import { weightPivots, weightRadii } from './pivots.ts';
-import { createTermList, fillTermList } from './term-order.ts';
-import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, orderedCost, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
+import { componentScale, fillBodyOrder } from './term-order.ts';
+import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, bodyMajorCost, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
 import { B2 } from './pivots.ts';
 import type { LocalizedFrames } from './window.ts';
 
@@ -123,17 +125,19 @@ export class MotionSearcher {
   /** Component orders and weights of the two lower-bound tables (componentBound). */
   private readonly comp = [new Int32Array(32), new Int32Array(32)];
   private readonly compW = [new Float64Array(32), new Float64Array(32)];
+  private readonly compScale = new Float64Array(32);
+  private readonly compKey = new Float64Array(32);
+  private readonly mc = new Float64Array(32);
+  private readonly bnd = new Float64Array(BODY_COUNT);
+  private readonly bodyOrder = [new Int32Array(BODY_COUNT), new Int32Array(BODY_COUNT)];
   private mark = new Uint8Array(0);
   private orderBuf = new Int32Array(0);
   private readonly seeds = new LowestFew();
-  /** The kernel's term orders for the two lower-bound tables (query foot 0 or 1 raised). */
-  private readonly terms: ReturnType<typeof createTermList>[];
 
   constructor(db: SearchDatabase) {
     this.db = db;
     this.repWin = new Float64Array(db.windowFrames * BODY_FRAME_STRIDE);
     this.memWin = new Float64Array(db.windowFrames * BODY_FRAME_STRIDE);
-    this.terms = [createTermList(db.windowFrames), createTermList(db.windowFrames)];
   }
 
   /** The exact fast search (see the file comment). */
@@ -198,8 +202,15 @@ export class MotionSearcher {
     }
     const comp = this.comp;
     const compW = this.compW;
-    fillComponentOrder(T, 0, comp[0]!, compW[0]!);
-    fillComponentOrder(T, 3 * B2, comp[1]!, compW[1]!);
+    const mc = this.mc;
+    const bnd = this.bnd;
+    const bodyOrder = this.bodyOrder;
+    const cscale = this.compScale;
+    componentScale(db.termScale, db.window, cscale);
+    fillComponentOrder(T, 0, cscale, comp[0]!, compW[0]!, this.compKey);
+    fillComponentOrder(T, 3 * B2, cscale, comp[1]!, compW[1]!, this.compKey);
+    fillBodyOrder(T, 0, cscale, bodyOrder[0]!, this.compKey);
+    fillBodyOrder(T, 3 * B2, cscale, bodyOrder[1]!, this.compKey);
     const unit = piv.unit;
     this.evaluations += nq * np;
     let PU = piv.defaults;
@@ -225,30 +236,26 @@ export class MotionSearcher {
       }
     }
 
-    // Seeds: the pairs with the lowest bounds among every SEED_STRIDE-th cluster, evaluated in
-    // full, so that the cut-off is low from the start.
+    // Seeds: every start of the (cluster, block of starts) pairs with the lowest per-component
+    // block bounds (among every COMPONENT_SEED_STRIDE-th cluster), evaluated in full, so that the
+    // cut-off is low from the start (on the pipeline's queries, a third fewer evaluations than
+    // seeding by the bound on the sum).
     const seeds = this.seeds;
-    seeds.reset(SEED_COUNT);
-    for (let u = 0; u < K; u += SEED_STRIDE) {
-      const r0 = RW[u]! * rscale + slack;
-      const r1 = RW[K + u]! * rscale + slack;
-      for (let qi = 0; qi < nq; qi++) {
-        const s = qSup[qi]!;
-        const lb = pivotBound(QP, qi * np, PU, (s * K + u) * np, np, order, rmax, rmin, Infinity) - (s === 0 ? r0 : r1);
-        seeds.offer(lb, u * nq + qi);
-      }
-    }
+    this.seedByComponents(CI, nbk, unit, RW, K, np, rscale, slack, rmin);
     for (let k = 0; k < seeds.n; k++) {
-      const pair = seeds.item[k]!;
-      const u = (pair / nq) | 0;
-      const qi = pair - u * nq;
+      const item = seeds.item[k]!;
+      const u = (item / nbk) | 0;
+      const g = item - u * nbk;
       const rep = db.clusterStart[u]!;
       localizeWindow(db.frames, rep, L, db.align, rep * ALIGN_STRIDE, this.repWin, 0);
-      const to = (2 * qSup[qi]! + db.support[rep]!) * 32;
-      const cut = this.top.cutoff();
-      const d = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, to, cut);
-      this.evaluations++;
-      if (d <= cut) this.top.offer(d, rep, qi);
+      const stop = Math.min(nq, (g + 1) * BLOCK);
+      for (let qi = g * BLOCK; qi < stop; qi++) {
+        const to = (2 * qSup[qi]! + db.support[rep]!) * 32;
+        const cut = this.top.cutoff();
+        const d = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, to, cut);
+        this.evaluations++;
+        if (d <= cut) this.top.offer(d, rep, qi);
+      }
     }
 
     // Intervals of D(Q, P) over blocks of hand-over starts (block nb is all of them), per query
@@ -285,10 +292,6 @@ export class MotionSearcher {
     const memHave = this.memHave;
     const w0 = win[0]!;
     let expanded = 0;
-    const terms = this.terms;
-    fillTermList(db.termScale, T, 0, win, terms[0]!);
-    fillTermList(db.termScale, T, 3 * 32, win, terms[1]!);
-    const NT = L * BODY_COUNT;
     const GT = this.groupTables(PU, RW, K, np);
     for (let u = 0; u < K; u++) {
       if (u % GROUP === 0) {
@@ -321,13 +324,23 @@ export class MotionSearcher {
         const lb = pivotBound(QP, qi * np, PU, (s * K + u) * np, np, order, rmax, rmin, cut + r) - r;
         this.bounds++;
         if (lb > cut) continue;
-        if (rmin * componentBound(QU, qi * B2 * np, unit, u * B2 * np, np, comp[s]!, compW[s]!, (cut + r) / rmin) - r > cut) continue;
+        if (rmin * componentBound(QU, qi * B2 * np, unit, u * B2 * np, np, comp[s]!, compW[s]!, (cut + r) / rmin, mc) - r > cut) continue;
         this.evaluations++;
         this.keptEvaluations++;
         // D to the kept window, its terms largest expected contribution first, the window
         // localised only as far as they go.
-        const tl = terms[s]!;
-        const d = orderedCost(qWin, qi * W, db.frames, rep, db.align, rep * ALIGN_STRIDE, this.repWin, repHave, tl.offset, tl.frame, tl.wPos, tl.wOri, NT, cut + r);
+        // D to the kept window body by body, the component bounds standing in for the bodies not
+        // summed yet, so a pair near the cut-off stops once the exact part tips the balance.
+        const to = 3 * s * B2;
+        const f = rmin * (1 - 1e-9);
+        let rest = 0;
+        for (let b = 0; b < BODY_COUNT; b++) {
+          const v = f * (T[to + b]! * mc[b]! + T[to + BODY_COUNT + b]! * mc[BODY_COUNT + b]!);
+          bnd[b] = v;
+          rest += v;
+        }
+        localizeRest(db.frames, rep, db.align, rep * ALIGN_STRIDE, this.repWin, repHave, L);
+        const d = bodyMajorCost(qWin, qi * W, this.repWin, L, win, T, to, bodyOrder[s]!, bnd, rest, cut + r);
         if (d - r > cut) continue;
         if (s === repSup) {
           // The bound's weights are the kept window's own, so d is its cost, up to the rounding
@@ -395,6 +408,24 @@ export class MotionSearcher {
       if (best <= cut) return best;
     }
     return best;
+  }
+
+  /**
+   * Seeds: the (cluster, block of starts) pairs with the lowest per-component block bounds among
+   * every COMPONENT_SEED_STRIDE-th cluster, into this.seeds (item u * nbk + g).
+   */
+  private seedByComponents(CI: Float64Array, nbk: number, unit: Float64Array, RW: Float64Array, K: number, np: number, rscale: number, slack: number, rmin: number): void {
+    const seeds = this.seeds;
+    seeds.reset(COMPONENT_SEED_COUNT);
+    for (let u = 0; u < K; u += COMPONENT_SEED_STRIDE) {
+      const r0 = RW[u]! * rscale + slack;
+      const r1 = RW[K + u]! * rscale + slack;
+      for (let g = 0; g < nbk; g++) {
+        const bar = seeds.bar();
+        const lb = this.blockComponents(CI, g, unit, u, np, r0, r1, rmin, bar);
+        if (lb < bar) seeds.offer(lb, u * nbk + g);
+      }
+    }
   }
 
   private order(n: number): Int32Array {

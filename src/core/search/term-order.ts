@@ -1,13 +1,9 @@
 /**
- * The order in which the search's early-exit kernel (window.ts orderedCost) takes the L * BODY_COUNT
- * terms of D: largest expected contribution first, so that a poor candidate passes the cut-off
- * after as few terms as possible. A term is one (window frame i, body b) pair, position and
- * orientation together; its expected contribution is w_i (wp_b mp_ib + wo_b mo_ib), where mp and
- * mo are the mean unit position (metres) and orientation (radians) distances of that term between
- * sampled pairs of the database's kept windows (termScale, built once per database). On the
- * recorded pipeline queries this takes about a third fewer terms than frame by frame, heaviest
- * bodies first (the chest and abdomen lead: the pelvis's first-frame position is 0 in every
- * localised window).
+ * Orders for the search's bounds and kernel: the 32 components of D (per body, position and
+ * orientation) and the bodies, by decreasing expected contribution w_c * scale_c, so that a poor
+ * candidate passes the cut-off after as few of them as possible. The scales are mean unit distances
+ * between sampled pairs of the database's kept windows (termScale: per window frame and body,
+ * built once per database; componentScale sums them over the window).
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE } from '../character/layout.ts';
 import { ALIGN_STRIDE, localizeWindow } from './window.ts';
@@ -61,54 +57,40 @@ export function buildTermScale(
 }
 
 /**
- * One kernel term list: for term k (largest expected contribution first), its offset into a
- * localised window (frame i * BODY_FRAME_STRIDE + body b * BODY_STRIDE), its frame i, and its
- * position and orientation weights with the window weight folded in (w_i wp_b, w_i wo_b).
+ * Mean unit distance of each of D's 32 components (body position, metres, then orientation,
+ * radians; summed over the window with weights `win`) from a termScale: out[c] for c < BODY_COUNT
+ * is sum_i win_i mp_ic, out[BODY_COUNT + b] sum_i win_i mo_ib. Allocates nothing.
  */
-export interface TermList {
-  offset: Int32Array;
-  frame: Int32Array;
-  wPos: Float64Array;
-  wOri: Float64Array;
-  /** Scratch: expected contributions, for the sort. */
-  key: Float64Array;
-}
-
-export function createTermList(L: number): TermList {
-  const n = L * BODY_COUNT;
-  return { offset: new Int32Array(n), frame: new Int32Array(n), wPos: new Float64Array(n), wOri: new Float64Array(n), key: new Float64Array(n) };
+export function componentScale(termScale: Float64Array, win: Float64Array, out: Float64Array): void {
+  const L = win.length;
+  const NT = L * BODY_COUNT;
+  for (let b = 0; b < BODY_COUNT; b++) {
+    let p = 0;
+    let o = 0;
+    for (let i = 0; i < L; i++) {
+      p += win[i]! * termScale[i * BODY_COUNT + b]!;
+      o += win[i]! * termScale[NT + i * BODY_COUNT + b]!;
+    }
+    out[b] = p;
+    out[BODY_COUNT + b] = o;
+  }
 }
 
 /**
- * Fills `out` for the body-weight table at `to` of `table` (weights.ts layout) and the window
- * weights `win`: every term, largest w_i (wp_b mp_ib + wo_b mo_ib) first (ties: earlier frame,
- * then lower body index). Allocates nothing.
+ * Fills `out` with the BODY_COUNT bodies by decreasing expected contribution to D under the table
+ * at `to` (wp_b scale_b + wo_b scale_{BODY_COUNT + b}, scale from componentScale; ties by body
+ * index), the order of window.ts bodyMajorCost. `key` is BODY_COUNT scratch floats.
  */
-export function fillTermList(termScale: Float64Array, table: Float64Array, to: number, win: Float64Array, out: TermList): void {
-  const L = win.length;
-  const NT = L * BODY_COUNT;
-  const { offset, frame, wPos, wOri, key } = out;
-  for (let i = 0; i < L; i++) {
-    for (let b = 0; b < BODY_COUNT; b++) {
-      const k = i * BODY_COUNT + b;
-      const wp = win[i]! * table[to + b]!;
-      const wo = win[i]! * table[to + BODY_COUNT + b]!;
-      const v = wp * termScale[k]! + wo * termScale[NT + k]!;
-      // Insertion sort, descending by expected contribution; stable, so ties keep (i, b) order.
-      let j = k;
-      while (j > 0 && key[j - 1]! < v) {
-        key[j] = key[j - 1]!;
-        offset[j] = offset[j - 1]!;
-        frame[j] = frame[j - 1]!;
-        wPos[j] = wPos[j - 1]!;
-        wOri[j] = wOri[j - 1]!;
-        j--;
-      }
-      key[j] = v;
-      offset[j] = i * BODY_FRAME_STRIDE + b * BODY_STRIDE;
-      frame[j] = i;
-      wPos[j] = wp;
-      wOri[j] = wo;
+export function fillBodyOrder(table: Float64Array, to: number, scale: Float64Array, out: Int32Array, key: Float64Array): void {
+  for (let b = 0; b < BODY_COUNT; b++) {
+    const v = table[to + b]! * scale[b]! + table[to + BODY_COUNT + b]! * scale[BODY_COUNT + b]!;
+    let k = b;
+    while (k > 0 && key[k - 1]! < v) {
+      key[k] = key[k - 1]!;
+      out[k] = out[k - 1]!;
+      k--;
     }
+    key[k] = v;
+    out[k] = b;
   }
 }

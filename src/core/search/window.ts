@@ -283,48 +283,46 @@ export function windowBodyDistances(
 }
 
 /**
- * D, or a partial sum above `threshold`, between the localised window A at `ao` and the window
- * B (at offset 0) that is localised only as far as needed: frames of B below `state.have` are
- * ready; a later frame is localised from `frames` (window start `start`, alignment `align` at
- * `alo`) just before its first term, with every frame before it. The terms come from a term list
- * (term-order.ts: `n` offsets, frames, and weights with the window weight folded in), largest
- * expected contribution first, so a poor candidate stops after few terms. The full sum equals
- * windowCost's up to rounding only (another order of the same terms): callers recompute with
- * windowCost before ranking a candidate.
+ * D between localised windows A at `ao` and B at 0 (all L frames ready), one body at a time (all
+ * frames, position and orientation) in `bodies` order, stopping as soon as the exact part summed
+ * so far plus lower bounds on the bodies not yet summed exceeds `threshold`: bound[b] is a lower
+ * bound on body b's part of D (its two components, e.g. from the per-component pivot bound), and
+ * `rest` their sum over all bodies. Returns a value above `threshold` when stopped, else the full
+ * sum (equal to windowCost's up to the rounding of another order: callers recompute with
+ * windowCost before ranking a candidate).
  */
-export function orderedCost(
+export function bodyMajorCost(
   A: Float64Array,
   ao: number,
-  frames: ArrayLike<number>,
-  start: number,
-  align: Float64Array,
-  alo: number,
   B: Float64Array,
-  state: LocalizedFrames,
-  offset: Int32Array,
-  frame: Int32Array,
-  wPos: Float64Array,
-  wOri: Float64Array,
-  n: number,
+  L: number,
+  win: Float64Array,
+  table: Float64Array,
+  to: number,
+  bodies: Int32Array,
+  bound: Float64Array,
+  rest: number,
   threshold: number,
 ): number {
   let sum = 0;
-  for (let k = 0; k < n; k++) {
-    const i = frame[k]!;
-    while (state.have <= i) {
-      localizeWindow(frames, start + state.have, 1, align, alo, B, state.have * FS);
-      state.have++;
+  for (let k = 0; k < NB; k++) {
+    const b = bodies[k]!;
+    const wp = table[to + b]!;
+    const wo = table[to + NB + b]!;
+    let s = 0;
+    for (let i = 0, c = b * BS; i < L; i++, c += FS) {
+      const a = ao + c;
+      const dx = A[a]! - B[c]!;
+      const dy = A[a + 1]! - B[c + 1]!;
+      const dz = A[a + 2]! - B[c + 2]!;
+      let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
+      if (d < 0) d = -d;
+      const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
+      s += win[i]! * (wp * Math.sqrt(dx * dx + dy * dy + dz * dz) + wo * ang);
     }
-    const c = offset[k]!;
-    const a = ao + c;
-    const dx = A[a]! - B[c]!;
-    const dy = A[a + 1]! - B[c + 1]!;
-    const dz = A[a + 2]! - B[c + 2]!;
-    let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
-    if (d < 0) d = -d;
-    const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
-    sum += wPos[k]! * Math.sqrt(dx * dx + dy * dy + dz * dz) + wOri[k]! * ang;
-    if (sum > threshold) return sum;
+    sum += s;
+    rest -= bound[b]!;
+    if (sum + rest > threshold) return sum + rest;
   }
   return sum;
 }
