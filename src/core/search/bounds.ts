@@ -33,6 +33,8 @@ export function boundSlack(body: Float64Array, ratio: number): number {
  */
 export const COMPONENT_SEED_STRIDE = 8;
 export const COMPONENT_SEED_COUNT = 24;
+/** At most about this many clusters are bounded for the seeds (a wider stride in a large library). */
+export const COMPONENT_SEED_CLUSTERS = 256;
 
 /**
  * max over pivots of the triangle-inequality bound |D(Q, P) - D(P, U)| (with the window-weight

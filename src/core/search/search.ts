@@ -34,7 +34,7 @@ import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from './quer
 import type { SearchOptions, SearchQuery } from './query.ts';
 import { BODY_GROUPS, buildWeightTables } from './weights.ts';
 import type { BodyGroup, WeightTables } from './weights.ts';
-import { BLOCK, GROUP, boundSlack, componentBlockBound, componentBound, fillComponentOrder, LowestFew, COMPONENT_SEED_COUNT, COMPONENT_SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
+import { BLOCK, GROUP, boundSlack, componentBlockBound, componentBound, fillComponentOrder, LowestFew, COMPONENT_SEED_CLUSTERS, COMPONENT_SEED_COUNT, COMPONENT_SEED_STRIDE, blockBound, buildGroupTables, groupBound, pivotBound } from './bounds.ts';
 import { BestFew } from './best-few.ts';
 import { weightPivots, weightRadii } from './pivots.ts';
 import { componentScale, fillBodyOrder } from './term-order.ts';
@@ -412,12 +412,16 @@ export class MotionSearcher {
 
   /**
    * Seeds: the (cluster, block of starts) pairs with the lowest per-component block bounds among
-   * every COMPONENT_SEED_STRIDE-th cluster, into this.seeds (item u * nbk + g).
+   * every COMPONENT_SEED_STRIDE-th cluster (or fewer: about COMPONENT_SEED_CLUSTERS in all), into
+   * this.seeds (item u * nbk + g).
    */
   private seedByComponents(CI: Float64Array, nbk: number, unit: Float64Array, RW: Float64Array, K: number, np: number, rscale: number, slack: number, rmin: number): void {
     const seeds = this.seeds;
     seeds.reset(COMPONENT_SEED_COUNT);
-    for (let u = 0; u < K; u += COMPONENT_SEED_STRIDE) {
+    // A budget of clusters, not a fixed stride: on the paper-size library a fixed stride of 8 cost
+    // more than half of a query near the library (measured side by side), and found no better seeds.
+    const stride = Math.max(COMPONENT_SEED_STRIDE, Math.ceil(K / COMPONENT_SEED_CLUSTERS));
+    for (let u = 0; u < K; u += stride) {
       const r0 = RW[u]! * rscale + slack;
       const r1 = RW[K + u]! * rscale + slack;
       for (let g = 0; g < nbk; g++) {
