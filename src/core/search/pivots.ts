@@ -25,11 +25,6 @@ export interface PivotIndex {
   windows: Float64Array;
   unit: Float64Array;
   defaults: Float64Array;
-  /**
-   * Like `defaults`, but over window frames 1 .. L-1 only (D minus its first-frame term), for the
-   * search's bound on the rest of a window once its first frame is known exactly.
-   */
-  restDefaults: Float64Array;
 }
 
 interface Frames {
@@ -99,8 +94,6 @@ export function buildPivots(db: Frames, count: number): PivotIndex {
     next = sub[Math.floor(PIVOT_QUANTILE * (live - 1))]!;
   }
   const unit = new Float64Array(K * n * B2);
-  const restDefaults = new Float64Array(2 * K * n);
-  const restWin = db.window.subarray(1);
   const U = new Float64Array(W);
   const chosen = windows.subarray(0, n * W);
   for (let u = 0; u < K; u++) {
@@ -109,13 +102,6 @@ export function buildPivots(db: Frames, count: number): PivotIndex {
     for (let j = 0; j < n; j++) {
       windowBodyDistances(chosen, j * W, U, 0, L, db.window, dist, 0);
       for (let c = 0; c < B2; c++) unit[(u * B2 + c) * n + j] = dist[c]!;
-      // The same over frames 1 .. L-1 only, weighted by the default lower-bound tables.
-      windowBodyDistances(chosen, j * W + BODY_FRAME_STRIDE, U, BODY_FRAME_STRIDE, L - 1, restWin, dist, 0);
-      for (let s = 0; s < 2; s++) {
-        let d = 0;
-        for (let b = 0; b < B2; b++) d += tables.body[3 * s * B2 + b]! * dist[b]!;
-        restDefaults[(s * K + u) * n + j] = d;
-      }
     }
   }
   const index: PivotIndex = {
@@ -124,7 +110,6 @@ export function buildPivots(db: Frames, count: number): PivotIndex {
     windows: chosen.slice(),
     unit,
     defaults: new Float64Array(2 * K * n),
-    restDefaults,
   };
   weightPivots(index, K, tables, index.defaults);
   return index;
