@@ -263,22 +263,26 @@ export function windowBodyDistances(
   out: Float64Array,
   oo: number,
 ): void {
-  for (let b = 0; b < 2 * NB; b++) out[oo + b] = 0;
-  for (let i = 0; i < L; i++) {
-    const fo = i * FS;
-    const wi = win[i]!;
-    for (let b = 0; b < NB; b++) {
-      const a = ao + fo + b * BS;
-      const c = bo + fo + b * BS;
-      const dx = A[a]! - B[c]!;
-      const dy = A[a + 1]! - B[c + 1]!;
-      const dz = A[a + 2]! - B[c + 2]!;
-      let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
+  // Body by body, summing in locals (frames in the same order as a frame-major pass, so the sums
+  // are the same bit for bit): a few per cent faster than accumulating in `out`.
+  for (let b = 0; b < NB; b++) {
+    let sp = 0;
+    let so = 0;
+    for (let i = 0, c = b * BS; i < L; i++, c += FS) {
+      const wi = win[i]!;
+      const a = ao + c;
+      const e = bo + c;
+      const dx = A[a]! - B[e]!;
+      const dy = A[a + 1]! - B[e + 1]!;
+      const dz = A[a + 2]! - B[e + 2]!;
+      let d = A[a + 3]! * B[e + 3]! + A[a + 4]! * B[e + 4]! + A[a + 5]! * B[e + 5]! + A[a + 6]! * B[e + 6]!;
       if (d < 0) d = -d;
       const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
-      out[oo + b]! += wi * Math.sqrt(dx * dx + dy * dy + dz * dz);
-      out[oo + NB + b]! += wi * ang;
+      sp += wi * Math.sqrt(dx * dx + dy * dy + dz * dz);
+      so += wi * ang;
     }
+    out[oo + b] = sp;
+    out[oo + NB + b] = so;
   }
 }
 
