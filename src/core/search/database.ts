@@ -32,7 +32,7 @@ export interface DatabaseOptions {
   windowFloor: number;
   /** Unique-frame tolerance, in units of D (weighted metres; default 0.5). 0 keeps every start. */
   uniqueTolerance: number;
-  /** Pivot windows for the search's lower bounds (pivots.ts; default 8). */
+  /** Pivot windows for the search's lower bounds (pivots.ts; default 6). */
   pivotCount: number;
 }
 
@@ -41,7 +41,9 @@ export const DEFAULT_DATABASE_OPTIONS: DatabaseOptions = {
   windowFrames: DEFAULT_WINDOW_FRAMES,
   windowFloor: DEFAULT_WINDOW_FLOOR,
   uniqueTolerance: 0.5,
-  pivotCount: 8,
+  // 6, not 8: with the per-component bound, fewer pivots cost less than they lose (measured side
+  // by side: 6-15% faster on queries cut from the library, 1-6% on the pipeline's queries).
+  pivotCount: 6,
 };
 
 export interface SearchDatabase {

@@ -6,7 +6,7 @@
  * (every library frame with a whole window left, every hand-over start); no heuristic can lose it.
  * It walks the unique-frame clusters (database.ts: intervals of window starts around a kept
  * frame, with per-body radii) and prunes with lower bounds only:
- *   1. Pivot bounds (pivots.ts, bounds.ts): D(Q, P) to eight fixed library windows P is computed
+ *   1. Pivot bounds (pivots.ts, bounds.ts): D(Q, P) to a few (6) fixed library windows P is computed
  *      once per hand-over start; |D(Q, P) - D(P, U)| - radius(U) bounds D from Q to every window
  *      of cluster U (triangle inequality: positions and geodesic angles are metrics, and raising
  *      the candidate's support foot only adds cost). Checked first for a whole block of hand-over
