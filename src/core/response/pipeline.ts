@@ -17,7 +17,7 @@ import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCh
 import { headingOf, placementFor, placePose, type Placement } from './placement.ts';
 import { frameLowestY, measureQuality } from './quality.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
-import { CONTACT_CHECK_RATE, placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
+import { CONTACT_CHECK_RATE, STRIKING_BODIES, placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
 import { SEGMENT, type MatchCandidate, type ResponseResult, type Scenario, type Timings } from './types.ts';
 
 export interface PhysicsService {
@@ -66,6 +66,8 @@ export interface ResponseOptions {
   maxBursts: number;
   /** A new contact counts as another hit only this long after the last burst's contact ended, seconds. */
   nextHitGap: number;
+  /** ... and only if the attacker's hand or foot arrives faster than this, m/s. */
+  nextHitSpeed: number;
 }
 
 export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
@@ -87,6 +89,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   search: {},
   maxBursts: 4,
   nextHitGap: 0.1,
+  nextHitSpeed: 1.5,
 };
 
 export interface ResponseContext {
@@ -384,7 +387,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   const warnings = [...b.warnings];
   let from = nBefore + Math.round((rec2.contactEnd + o.nextHitGap) * fps);
   while (later.length + 1 < o.maxBursts) {
-    const k = nextContact(def, rp, ap, from, Math.min(rp.length / POSE_STRIDE, Math.floor(trackDuration(scene.attacker) * fps)));
+    const k = nextContact(def, rp, ap, from, Math.min(rp.length / POSE_STRIDE, Math.floor(trackDuration(scene.attacker) * fps)), o.nextHitSpeed);
     if (k < 0) break;
     const t2 = k / fps;
     const prevBurst = later.length ? later[later.length - 1]!.burst : b;
@@ -492,10 +495,12 @@ const _sA = new Float64Array(6 * 16);
 const _sB = new Float64Array(6 * 16);
 
 /**
- * The first frame in [from, until) at which, checked at CONTACT_CHECK_RATE, the two tracks touch;
- * returns the frame of the check before it (where the new burst starts), or -1.
+ * The first frame in [from, until) at which, checked at CONTACT_CHECK_RATE, a strike lands: the
+ * attacker's hand or foot touches the recipient moving faster than minSpeed (m/s), so that a body
+ * merely resting against the other (the blend computes no collisions) is no new hit. Returns the
+ * frame of the check before it (where the new burst starts), or -1.
  */
-function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Float32Array, from: number, until: number): number {
+function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Float32Array, from: number, until: number, minSpeed: number): number {
   const stride = Math.round(RECORD_RATE / CONTACT_CHECK_RATE);
   const proxies = capsuleProxies(def);
   for (let k = Math.max(from, stride); k < until; k += stride) {
@@ -503,7 +508,12 @@ function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Float32Arra
     computeBodyTransforms(def, ap.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE), 1, _cB);
     worldSegments(proxies, _cA, 0, _sA);
     worldSegments(proxies, _cB, 0, _sB);
-    if (deepestOverlap(proxies, _sB, _sA).depth > 0) return k - stride;
+    const hit = deepestOverlap(proxies, _sB, _sA);
+    if (hit.depth <= 0 || !STRIKING_BODIES.includes(hit.a)) continue;
+    computeBodyTransforms(def, ap.subarray((k - stride) * POSE_STRIDE, (k - stride + 1) * POSE_STRIDE), 1, _cA);
+    const o = hit.a * BODY_STRIDE;
+    const speed = Math.hypot(_cB[o]! - _cA[o]!, _cB[o + 1]! - _cA[o + 1]!, _cB[o + 2]! - _cA[o + 2]!) * CONTACT_CHECK_RATE;
+    if (speed >= minSpeed) return k - stride;
   }
   return -1;
 }
