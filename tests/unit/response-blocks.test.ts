@@ -8,19 +8,9 @@ import { headingOf, placementFor, placePose, placePoint } from '../../src/core/r
 import { capsuleProxies, segmentDistanceSq } from '../../src/core/response/proxies.ts';
 import { bodyLowestY, poseErrorDeg } from '../../src/core/response/quality.ts';
 
-const EPS = 1e-6;
+import { rng } from './search.fixture.ts';
 
-// A deterministic pseudo-random generator (mulberry32).
-function rng(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+const EPS = 1e-6;
 
 function randomPose(r: () => number, out: Float32Array, o: number): void {
   out[o] = r() * 2 - 1;
