@@ -221,11 +221,17 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
   ]);
 }
 
-/** The result's quality figures in a line: seams (degrees, m/s), foot skate and penetration (cm), fall. */
+/**
+ * The result's quality figures in two lines: the seams (degrees, m/s), the transition's peak joint and
+ * root speeds, how deep the characters go into each other and into the ground, foot skate, fall.
+ */
 function qualityLine(q: NonNullable<ResponseResult['quality']>): string {
-  return `seam in ${q.spliceIn.poseDeg.toFixed(1)}\u00B0 ${q.spliceIn.rootVelocityJump.toFixed(2)} m/s, ` +
-    `out ${q.spliceOut.poseDeg.toFixed(1)}\u00B0 ${q.spliceOut.rootVelocityJump.toFixed(2)} m/s; ` +
-    `foot skate ${q.footSkateCm.toFixed(1)} cm; penetration ${q.maxPenetrationCm.toFixed(1)} cm` + (q.fell ? '; fell' : '');
+  const f = (v: number | null | undefined, digits: number) => (v === null || v === undefined || !Number.isFinite(v) ? 'n/a' : v.toFixed(digits));
+  return `seam in ${f(q.spliceIn.poseDeg, 1)}\u00B0 ${f(q.spliceIn.rootVelocityJump, 2)} m/s, ` +
+    `out ${f(q.spliceOut.poseDeg, 1)}\u00B0 ${f(q.spliceOut.rootVelocityJump, 2)} m/s; ` +
+    `fastest joint ${f(q.peakJointSpeed, 0)} rad/s, root ${f(q.peakRootSpeed, 2)} m/s\n` +
+    `into the attacker ${f(q.characterPenetrationCm, 1)} cm, into the ground ${f(q.groundPenetrationCm, 1)} cm; ` +
+    `foot skate ${f(q.footSkateCm, 1)} cm` + (q.fell ? '; fell' : '');
 }
 
 let rowGeneration = 0;

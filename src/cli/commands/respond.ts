@@ -66,7 +66,10 @@ const command: Command = {
         const m = result.match!;
         const q = result.quality!;
         console.log(`impact at ${result.impactTime.toFixed(3)} s; returns to "${m.clip}" at ${m.clipTime.toFixed(2)} s after a ${m.handoverTime.toFixed(2)} s transition (distance ${m.distance.toFixed(3)})`);
-        console.log(`centre of mass moved [${q.comShift.map((v) => v.toFixed(3)).join(', ')}] m; fell: ${q.fell}; seams ${q.spliceIn.poseDeg.toFixed(2)} / ${q.spliceOut.poseDeg.toFixed(4)} deg; foot skate ${q.footSkateCm.toFixed(1)} cm`);
+        const f = (v: number | null | undefined, digits: number) => (v === null || v === undefined || !Number.isFinite(v) ? 'n/a' : v.toFixed(digits));
+        console.log(`centre of mass moved [${q.comShift.map((v) => v.toFixed(3)).join(', ')}] m; fell: ${q.fell}; the controller acted for ${f(q.activeTime, 2)} s after the delay`);
+        console.log(`seams: in ${f(q.spliceIn.poseDeg, 1)} deg, root ${f(q.spliceIn.rootVelocityJump, 2)} m/s, joints ${f(q.spliceIn.jointSpeedJump, 1)} rad/s; out ${f(q.spliceOut.poseDeg, 1)} deg, root ${f(q.spliceOut.rootVelocityJump, 2)} m/s, joints ${f(q.spliceOut.jointSpeedJump, 1)} rad/s`);
+        console.log(`fastest in the transition: a joint at ${f(q.peakJointSpeed, 1)} rad/s, the root at ${f(q.peakRootSpeed, 2)} m/s; into the attacker ${f(q.characterPenetrationCm, 1)} cm, into the ground ${f(q.groundPenetrationCm, 1)} cm; foot skate ${f(q.footSkateCm, 1)} cm`);
         for (const h of result.laterHits) {
           console.log(`another hit at ${h.impactTime.toFixed(3)} s; returns to "${h.match.clip}" at ${h.match.clipTime.toFixed(2)} s after ${h.match.handoverTime.toFixed(2)} s`);
         }

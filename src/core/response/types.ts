@@ -74,27 +74,62 @@ export interface MatchCandidate {
   breakdown: CostBreakdown;
 }
 
+/**
+ * A seam between two frames of the recipient's track, the last of one segment and the first of the
+ * next (the splice-in: the last mocap frame before the impact and the transition's first; the
+ * splice-out: the transition's last frame and the found clip's next). A figure is null where a
+ * frame it needs is missing (no frame on one side of the seam, or no second frame beyond it).
+ */
 export interface SpliceQuality {
-  /** Worst joint rotation error across the seam, degrees. */
-  poseDeg: number;
-  /** Root velocity jump across the seam, m/s. */
-  rootVelocityJump: number;
+  /** Worst rotation change across the seam, root or any joint, degrees (the short arc, 0..180). */
+  poseDeg: number | null;
+  /**
+   * Largest change of the root's linear velocity, m/s, at either frame of the seam: the step into
+   * the frame against the step out of it (a pop across the seam shows at both).
+   */
+  rootVelocityJump: number | null;
+  /** Largest change of a joint's (or the root's) angular velocity at either frame of the seam, rad/s, the same way. */
+  jointSpeedJump: number | null;
 }
 
+/** Quality figures of a response, measured from its output frames (quality.ts, measureResponseQuality). */
 export interface Quality {
   spliceIn: SpliceQuality;
   spliceOut: SpliceQuality;
-  /** Largest horizontal slide of a planted foot during the transition, centimetres. */
+  /**
+   * Fastest rotation of the recipient's root or any joint between consecutive frames of the
+   * transition (frames t0 to t1 + 1, so the splice-out is included), rad/s: the short-arc angle of
+   * the step times fps. 40 rad/s is a fast strike; a flip by 170 degrees in one 60 fps frame reads 178.
+   */
+  peakJointSpeed: number;
+  /** Fastest the recipient's root moves between consecutive frames of the transition (as peakJointSpeed), m/s. */
+  peakRootSpeed: number;
+  /**
+   * Deepest interpenetration of any recipient body with any attacker body, their capsule proxies
+   * (proxies.ts), over every frame of the result, centimetres (0 if they never overlap).
+   */
+  characterPenetrationCm: number;
+  /** Deepest any body of either character goes below the ground (y = 0), exact shapes, over every frame of the result, centimetres. */
+  groundPenetrationCm: number;
+  /**
+   * Largest horizontal slide of a planted foot from the impact to the end of the transition,
+   * centimetres: how far its origin gets from where it was planted (quality.ts footSkate defines planted).
+   */
   footSkateCm: number;
   /**
-   * Deepest any body goes below the ground during the synthesized transition, centimetres (0 if
-   * none). The mocap before and after is as captured (the shipped clips dip up to 8 cm in places).
+   * Deepest any recipient body goes below the ground during the transition only, centimetres.
+   * @deprecated filled only by the old measureQuality; see groundPenetrationCm.
    */
-  maxPenetrationCm: number;
+  maxPenetrationCm?: number;
   /** The recipient's centre-of-mass displacement from the impact to the end of the transition, metres, world [x, y, z]. */
   comShift: [number, number, number];
-  /** The pelvis ends the transition below FELL_PELVIS_HEIGHT. */
+  /** The pelvis goes below FELL_PELVIS_HEIGHT at any frame from the impact on. */
   fell: boolean;
+  /**
+   * How long the active controller acts: the transition's length minus the reaction delay,
+   * seconds (negative: the hand-over came before the delay ran out).
+   */
+  activeTime: number;
 }
 
 /** Wall time of each stage, ms, summed over every burst of the response (later hits included). */
