@@ -1,0 +1,379 @@
+/**
+ * An audit of response results from their frames alone (result.recipient.poses and
+ * result.attacker.poses), with its own simple code: it never reads result.quality nor calls the
+ * library's quality functions, so the grid test (tests/wasm/quality-grid.test.ts) and the quality
+ * benchmark (quality.bench.ts) check the pipeline against what a viewer sees, not against the
+ * figures it reports about itself. The rules are issue 10's.
+ *
+ * Units: metres, seconds, m/s, rad/s; centimetres where a name ends in Cm. World Y up.
+ */
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, JOINT_COUNT, JOINT_NAMES, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE, SUPPORT_BODIES } from '../src/core/character/layout.ts';
+import type { CharacterDefinition } from '../src/core/character/types.ts';
+import type { Clip, MotionLibrary } from '../src/core/motion/clip.ts';
+import { centreOfMass, computeBodyTransforms } from '../src/core/motion/fk.ts';
+import { computeResponse, type ResponseContext } from '../src/core/response/pipeline.ts';
+import { capsuleProxies, deepestOverlap, worldSegments } from '../src/core/response/proxies.ts';
+import { PLANTED_HEIGHT, PLANTED_LOW_HEIGHT, PLANTED_SPEED } from '../src/core/response/quality.ts';
+import { placeScene, trackPoses } from '../src/core/response/scene.ts';
+import { SEGMENT, type ResponseResult, type Scenario } from '../src/core/response/types.ts';
+
+/** Issue 10's thresholds. */
+export const RULES = {
+  /** How long after the impact the push away is measured, seconds. */
+  pushTime: 0.5,
+  /** Over the first pushSpeedTime after the impact the centre of mass's speed away is measured, seconds. */
+  pushSpeedTime: 0.25,
+  /** No recipient joint faster than this between output frames of the transition (unless the found clip's own frames are), rad/s. */
+  maxJointSpeed: 40,
+  /** No recipient root faster than this inside the transition (unless the found clip's own frames are), m/s. */
+  maxRootSpeed: 5,
+  /** No body of either character deeper below the ground, anywhere in the result, cm. */
+  maxGroundPenetrationCm: 2,
+  /** The two characters' capsule proxies interpenetrate by no more, anywhere in the result, cm. */
+  maxCharacterPenetrationCm: 2,
+  /** Median over the grid of the planted-foot slide in the transition, cm. */
+  maxFootSkateMedianCm: 5,
+  /** Delay 0.1 vs 0.3 and friction 0.2 vs 1.0 differ by more than this in displacement or foot slip, cm. */
+  minVariantDifferenceCm: 5,
+} as const;
+
+/** What the audit finds in one result. Figures that need an impact are NaN for a miss. */
+export interface FrameAudit {
+  scenario: Required<Scenario>;
+  contact: boolean;
+  fps: number;
+  frameCount: number;
+  /** Transition frames [t0, t1] (the last is the found clip's first); -1 for a miss. */
+  t0: number;
+  t1: number;
+  /** Transition length and that minus the delay, seconds. */
+  transitionTime: number;
+  activeTime: number;
+  /**
+   * Horizontal distance from the attacker's root at the impact (its frame in the result) at
+   * pushTime after the impact, in the result minus in the no-hit counterfactual: root, and
+   * centre of mass, metres (> 0: pushed away).
+   */
+  pushAwayRoot: number;
+  pushAwayCom: number;
+  /** The centre of mass's push away over the first pushSpeedTime, divided by it, m/s. */
+  pushSpeedCom: number;
+  /** The recipient's root and centre of mass (x, z) at pushTime after the impact, for comparing variants. */
+  rootAtPush: [number, number];
+  comAtPush: [number, number];
+  /** Fastest recipient rotation (root or joint) between consecutive frames t0 .. t1 + 1, rad/s, and which. */
+  peakJointSpeed: number;
+  peakJoint: string;
+  /** Fastest recipient root between the same frames, m/s. */
+  peakRootSpeed: number;
+  /** The same two over the found clip's own consecutive frames (at its own rate); 0 for a miss. */
+  clipPeakJointSpeed: number;
+  clipPeakRootSpeed: number;
+  /** Deepest below y = 0 of any body, exact shapes, every frame: either character, and which one. */
+  groundPenetrationCm: number;
+  groundPenetrationWho: 'recipient' | 'attacker' | 'none';
+  /** Deepest overlap of the two characters' capsule proxies over every frame, cm, and the frame. */
+  characterPenetrationCm: number;
+  characterPenetrationFrame: number;
+  /** Largest slide of a planted recipient foot over frames [t0, t1], cm (planted as quality.ts defines it). */
+  footSkateCm: number;
+  /** Largest difference (any float) between the result's frames before the impact and the counterfactual's: 0 when they agree. */
+  beforeMismatch: { recipient: number; attacker: number };
+}
+
+/** Angle of the rotation between two quaternions (short arc), radians: 2 acos |a . b| of the normalised pair. */
+function angleBetween(p: ArrayLike<number>, a: number, b: number): number {
+  let d = 0, na = 0, nb = 0;
+  for (let c = 0; c < 4; c++) {
+    d += p[a + c]! * p[b + c]!;
+    na += p[a + c]! ** 2;
+    nb += p[b + c]! ** 2;
+  }
+  return 2 * Math.acos(Math.min(1, Math.abs(d) / Math.sqrt(na * nb)));
+}
+
+/** Fastest rotation and root over the frame steps k -> k + 1, k in [from, to), of poses at fps. */
+function stepSpeeds(poses: ArrayLike<number>, from: number, to: number, fps: number): { joint: number; which: string; root: number } {
+  let joint = 0, root = 0, which = 'none';
+  for (let k = from; k < to; k++) {
+    const a = k * POSE_STRIDE, b = a + POSE_STRIDE;
+    for (let q = 0; q <= JOINT_COUNT; q++) {
+      const o = q === 0 ? POSE_ROOT_ROT : POSE_JOINT_ROT + 4 * (q - 1);
+      const w = angleBetween(poses, a + o, b + o) * fps;
+      if (w > joint) {
+        joint = w;
+        which = `${q === 0 ? 'root' : JOINT_NAMES[q - 1]} at frame ${k}`;
+      }
+    }
+    root = Math.max(root, Math.hypot(poses[b]! - poses[a]!, poses[b + 1]! - poses[a + 1]!, poses[b + 2]! - poses[a + 2]!) * fps);
+  }
+  return { joint, which, root };
+}
+
+/** World position of body-frame point v of the body at offset t of a frame of body transforms. */
+function worldPoint(bodies: ArrayLike<number>, t: number, vx: number, vy: number, vz: number, out: number[]): void {
+  const qx = bodies[t + 3]!, qy = bodies[t + 4]!, qz = bodies[t + 5]!, qw = bodies[t + 6]!;
+  // R(q) v written out (row by row of the rotation matrix).
+  out[0] = bodies[t]! + (1 - 2 * (qy * qy + qz * qz)) * vx + 2 * (qx * qy - qw * qz) * vy + 2 * (qx * qz + qw * qy) * vz;
+  out[1] = bodies[t + 1]! + 2 * (qx * qy + qw * qz) * vx + (1 - 2 * (qx * qx + qz * qz)) * vy + 2 * (qy * qz - qw * qx) * vz;
+  out[2] = bodies[t + 2]! + 2 * (qx * qz - qw * qy) * vx + 2 * (qy * qz + qw * qx) * vy + (1 - 2 * (qx * qx + qy * qy)) * vz;
+}
+
+const _p = [0, 0, 0];
+
+/** Lowest world y of body b's exact shape: a capsule's segment ends less its radius, a box's lowest corner. */
+function lowestOf(def: CharacterDefinition, bodies: ArrayLike<number>, frameOffset: number, b: number): number {
+  const s = def.bodies[b]!.shape, t = frameOffset + b * BODY_STRIDE, c = s.center;
+  let low = Infinity;
+  if (s.kind === 'capsule') {
+    const ax = s.axis === 'x' ? 1 : 0, ay = s.axis === 'y' ? 1 : 0, az = s.axis === 'z' ? 1 : 0;
+    for (const e of [-1, 1]) {
+      worldPoint(bodies, t, c[0] + e * ax * s.halfLength, c[1] + e * ay * s.halfLength, c[2] + e * az * s.halfLength, _p);
+      low = Math.min(low, _p[1]! - s.radius);
+    }
+  } else {
+    const h = s.halfExtents;
+    for (let i = 0; i < 8; i++) {
+      worldPoint(bodies, t, c[0] + (i & 1 ? h[0] : -h[0]), c[1] + (i & 2 ? h[1] : -h[1]), c[2] + (i & 4 ? h[2] : -h[2]), _p);
+      low = Math.min(low, _p[1]!);
+    }
+  }
+  return low;
+}
+
+function deepestBelowGround(def: CharacterDefinition, bodies: Float32Array, frames: number): number {
+  let low = 0;
+  for (let k = 0; k < frames; k++) for (let b = 0; b < BODY_COUNT; b++) low = Math.min(low, lowestOf(def, bodies, k * BODY_FRAME_STRIDE, b));
+  return -low;
+}
+
+/** Largest distance a planted foot gets from where it was planted over frames [from, to], metres. */
+function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps: number): number {
+  let worst = 0;
+  for (const foot of SUPPORT_BODIES) {
+    let at: [number, number] | null = null;
+    for (let k = from + 1; k <= to; k++) {
+      const a = (k - 1) * BODY_FRAME_STRIDE, b = k * BODY_FRAME_STRIDE;
+      const ya = lowestOf(def, bodies, a, foot), yb = lowestOf(def, bodies, b, foot);
+      const pa = a + foot * BODY_STRIDE, pb = b + foot * BODY_STRIDE;
+      const speed = Math.hypot(bodies[pb]! - bodies[pa]!, bodies[pb + 2]! - bodies[pa + 2]!) * fps;
+      const planted = (ya < PLANTED_HEIGHT && yb < PLANTED_HEIGHT) || (ya < PLANTED_LOW_HEIGHT && yb < PLANTED_LOW_HEIGHT && speed < PLANTED_SPEED);
+      if (!planted) {
+        at = null;
+        continue;
+      }
+      at ??= [bodies[pa]!, bodies[pa + 2]!];
+      worst = Math.max(worst, Math.hypot(bodies[pb]! - at[0], bodies[pb + 2]! - at[1]));
+    }
+  }
+  return worst;
+}
+
+function clipNamed(library: MotionLibrary, name: string): Clip {
+  const c = library.clips.find((x) => x.name === name);
+  if (!c) throw new Error(`quality-audit: no clip "${name}" in the library`);
+  return c;
+}
+
+/**
+ * The no-hit counterfactual of a result: both clips as the scene places them (the resolved
+ * scenario: starts, distance, facing, strength, hold, and a lateral offset if the scenario has
+ * one), played or held for the result's frame count at its rate.
+ */
+export function counterfactual(def: CharacterDefinition, library: MotionLibrary, r: ResponseResult): { recipient: Float32Array; attacker: Float32Array } {
+  const s = r.scenario as ResponseResult['scenario'] & { lateral?: number };
+  // A variable, not a literal: the scene options may drop `strength` (it becomes a force) or gain `lateral`.
+  const opts = {
+    facing: (s.facingDeg * Math.PI) / 180,
+    distance: s.distance,
+    strength: s.strength,
+    attackerStart: s.attackerStart,
+    recipientStart: s.recipientStart,
+    recipientHold: s.recipientHold,
+    ...(s.lateral !== undefined ? { lateral: s.lateral } : {}),
+  };
+  const scene = placeScene(def, clipNamed(library, s.attackerClip), clipNamed(library, s.recipientClip), opts);
+  return {
+    recipient: trackPoses(scene.recipient, 0, r.fps, r.frameCount),
+    attacker: trackPoses(scene.attacker, 0, r.fps, r.frameCount),
+  };
+}
+
+function maxAbsDiff(a: Float32Array, b: Float32Array, floats: number): number {
+  let d = 0;
+  for (let i = 0; i < floats; i++) d = Math.max(d, Math.abs(a[i]! - b[i]!));
+  return d;
+}
+
+/** Horizontal distance from (x, z) to the point at offset o of a frame-major array, metres. */
+const hDist = (x: number, z: number, a: ArrayLike<number>, o: number) => Math.hypot(a[o]! - x, a[o + 2]! - z);
+
+/** Audits one result from its frames (and the no-hit counterfactual rebuilt from its resolved scenario). */
+export function auditResponse(def: CharacterDefinition, library: MotionLibrary, r: ResponseResult): FrameAudit {
+  const n = r.frameCount, fps = r.fps;
+  const rp = r.recipient.poses, ap = r.attacker.poses;
+  const rb = new Float32Array(n * BODY_FRAME_STRIDE), ab = new Float32Array(n * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, rp, n, rb);
+  computeBodyTransforms(def, ap, n, ab);
+  const cf = counterfactual(def, library, r);
+
+  const gR = deepestBelowGround(def, rb, n), gA = deepestBelowGround(def, ab, n);
+  const proxies = capsuleProxies(def);
+  const segR = new Float64Array(6 * BODY_COUNT), segA = new Float64Array(6 * BODY_COUNT);
+  let pen = 0, penFrame = -1;
+  for (let k = 0; k < n; k++) {
+    worldSegments(proxies, rb, k * BODY_FRAME_STRIDE, segR);
+    worldSegments(proxies, ab, k * BODY_FRAME_STRIDE, segA);
+    const d = deepestOverlap(proxies, segR, segA).depth;
+    if (d > pen) {
+      pen = d; penFrame = k;
+    }
+  }
+  const common = {
+    scenario: r.scenario,
+    contact: r.contact,
+    fps,
+    frameCount: n,
+    groundPenetrationCm: Math.max(gR, gA) * 100,
+    groundPenetrationWho: (gR === 0 && gA === 0 ? 'none' : gR >= gA ? 'recipient' : 'attacker') as FrameAudit['groundPenetrationWho'],
+    characterPenetrationCm: pen * 100,
+    characterPenetrationFrame: penFrame,
+  };
+  if (!r.contact || !r.transition) {
+    return {
+      ...common, t0: -1, t1: -1, transitionTime: 0, activeTime: 0, pushAwayRoot: NaN, pushAwayCom: NaN, pushSpeedCom: NaN,
+      rootAtPush: [NaN, NaN], comAtPush: [NaN, NaN], peakJointSpeed: 0, peakJoint: 'none', peakRootSpeed: 0,
+      clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSkateCm: 0,
+      beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, rp.length), attacker: maxAbsDiff(ap, cf.attacker, ap.length) },
+    };
+  }
+  const t0 = Math.round(r.transition.start * fps), t1 = Math.round(r.transition.end * fps);
+  let nBefore = 0;
+  while (nBefore < n && r.recipient.segment[nBefore] === SEGMENT.Before) nBefore++;
+
+  // The attacker's root at the impact, as the result shows it.
+  const ax = ap[t0 * POSE_STRIDE]!, az = ap[t0 * POSE_STRIDE + 2]!;
+  const cfb = new Float32Array(n * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, cf.recipient, n, cfb);
+  const com = (bodies: Float32Array, k: number) => {
+    const c = [0, 0, 0];
+    centreOfMass(def, bodies, c, k * BODY_FRAME_STRIDE);
+    return c;
+  };
+  const away = (dt: number) => {
+    const k = Math.min(n - 1, t0 + Math.round(dt * fps));
+    const cr = com(rb, k), cc = com(cfb, k);
+    return {
+      k,
+      root: hDist(ax, az, rp, k * POSE_STRIDE) - hDist(ax, az, cf.recipient, k * POSE_STRIDE),
+      com: hDist(ax, az, cr, 0) - hDist(ax, az, cc, 0),
+      rootAt: [rp[k * POSE_STRIDE]!, rp[k * POSE_STRIDE + 2]!] as [number, number],
+      comAt: [cr[0]!, cr[2]!] as [number, number],
+    };
+  };
+  const push = away(RULES.pushTime), early = away(RULES.pushSpeedTime);
+  const speeds = stepSpeeds(rp, t0, Math.min(t1 + 1, n - 1), fps);
+  const clip = clipNamed(library, r.match!.clip);
+  const own = stepSpeeds(clip.poses, 0, clip.frameCount - 1, clip.fps);
+  const transitionTime = (t1 - t0) / fps;
+  return {
+    ...common,
+    t0,
+    t1,
+    transitionTime,
+    activeTime: transitionTime - r.scenario.delay,
+    pushAwayRoot: push.root,
+    pushAwayCom: push.com,
+    pushSpeedCom: early.com / ((early.k - t0) / fps || 1),
+    rootAtPush: push.rootAt,
+    comAtPush: push.comAt,
+    peakJointSpeed: speeds.joint,
+    peakJoint: speeds.which,
+    peakRootSpeed: speeds.root,
+    clipPeakJointSpeed: own.joint,
+    clipPeakRootSpeed: own.root,
+    footSkateCm: plantedSlide(def, rb, t0, t1, fps) * 100,
+    beforeMismatch: {
+      recipient: maxAbsDiff(rp, cf.recipient, nBefore * POSE_STRIDE),
+      attacker: maxAbsDiff(ap, cf.attacker, t0 * POSE_STRIDE),
+    },
+  };
+}
+
+/** Throws unless the result's frames before the impact are the counterfactual's (so the push away compares like with like). */
+export function assertBeforeMatches(a: FrameAudit, tolerance = 1e-4): void {
+  const m = a.beforeMismatch;
+  if (!(m.recipient <= tolerance && m.attacker <= tolerance)) {
+    throw new Error(`quality-audit: ${describeScenario(a.scenario)}: the frames before the impact differ from the no-hit counterfactual by ${m.recipient} (recipient) and ${m.attacker} (attacker)`);
+  }
+}
+
+export function describeScenario(s: Required<Scenario>): string {
+  return `${s.attackerClip.replace('humanoid3d_', '')} at ${s.facingDeg} deg on ${s.recipientClip.replace('humanoid3d_', '')}${s.recipientHold ? ' held' : ''}, strength ${s.strength}, delay ${s.delay}, friction ${s.friction}`;
+}
+
+/** Why one audited response fails each per-response rule: a message, or null when it passes. */
+export function ruleFailures(a: FrameAudit): Record<'pushAway' | 'jointSpeed' | 'rootSpeed' | 'groundPenetration' | 'characterPenetration', string | null> {
+  const cm = (v: number) => `${v.toFixed(1)} cm`;
+  return {
+    pushAway: !a.contact ? 'no contact'
+      : a.pushAwayRoot > 0 && a.pushAwayCom > 0 ? null
+      : `root ${cm(a.pushAwayRoot * 100)}, centre of mass ${cm(a.pushAwayCom * 100)} farther than without the hit`,
+    jointSpeed: a.peakJointSpeed <= Math.max(RULES.maxJointSpeed, a.clipPeakJointSpeed) ? null
+      : `${a.peakJointSpeed.toFixed(0)} rad/s (${a.peakJoint}; the clip's own peak ${a.clipPeakJointSpeed.toFixed(0)})`,
+    rootSpeed: a.peakRootSpeed <= Math.max(RULES.maxRootSpeed, a.clipPeakRootSpeed) ? null
+      : `${a.peakRootSpeed.toFixed(2)} m/s (the clip's own peak ${a.clipPeakRootSpeed.toFixed(2)})`,
+    groundPenetration: a.groundPenetrationCm <= RULES.maxGroundPenetrationCm ? null : `${cm(a.groundPenetrationCm)} (${a.groundPenetrationWho})`,
+    characterPenetration: a.characterPenetrationCm <= RULES.maxCharacterPenetrationCm ? null
+      : `${cm(a.characterPenetrationCm)} at frame ${a.characterPenetrationFrame} (transition ${a.t0}-${a.t1})`,
+  };
+}
+
+/** Stronger pushes farther: null if strength `hard` beats `soft` in the centre of mass's speed away and its push away, else why not. */
+export function strengthFailure(soft: FrameAudit, hard: FrameAudit): string | null {
+  if (!soft.contact || !hard.contact) return `no contact (strength ${soft.contact ? hard.scenario.strength : soft.scenario.strength})`;
+  if (hard.pushSpeedCom > soft.pushSpeedCom && hard.pushAwayCom > soft.pushAwayCom) return null;
+  return `speed away ${soft.pushSpeedCom.toFixed(2)} -> ${hard.pushSpeedCom.toFixed(2)} m/s, push away ${(soft.pushAwayCom * 100).toFixed(1)} -> ${(hard.pushAwayCom * 100).toFixed(1)} cm`;
+}
+
+/**
+ * How different two variants of one scenario look (a delay or friction pair): the distance between
+ * their centres of mass at pushTime after the impact, and the difference of their foot slides, cm.
+ */
+export function variantDifferenceCm(a: FrameAudit, b: FrameAudit): { displacement: number; footSlip: number } {
+  return {
+    displacement: Math.hypot(a.comAtPush[0] - b.comAtPush[0], a.comAtPush[1] - b.comAtPush[1]) * 100,
+    footSlip: Math.abs(a.footSkateCm - b.footSkateCm),
+  };
+}
+
+/** Computes and audits every scenario in turn, checking each one's frames before the impact against its counterfactual. */
+export async function auditGrid(ctx: ResponseContext, scenarios: Scenario[]): Promise<FrameAudit[]> {
+  const out: FrameAudit[] = [];
+  for (const s of scenarios) {
+    const a = auditResponse(ctx.character, ctx.library, await computeResponse(ctx, s));
+    assertBeforeMatches(a);
+    out.push(a);
+  }
+  return out;
+}
+
+/** The fixed grid's strikes and facings. */
+export const GRID_STRIKES = ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick'] as const;
+export const GRID_FACINGS: readonly number[] = [0, 45, 90, 135, 180, 225, 270, 315];
+
+/** Every strike at every facing on humanoid3d_walk (held: standing, or playing: walking), with extra fields. */
+export function strikeGrid(extra: Partial<Scenario> & { recipientHold: boolean }): Scenario[] {
+  const out: Scenario[] = [];
+  for (const attackerClip of GRID_STRIKES) {
+    for (const facingDeg of GRID_FACINGS) out.push({ attackerClip, recipientClip: 'humanoid3d_walk', facingDeg, ...extra });
+  }
+  return out;
+}
+
+export function median(xs: number[]): number {
+  const s = xs.filter((v) => !Number.isNaN(v)).sort((a, b) => a - b);
+  if (s.length === 0) return NaN;
+  const m = s.length >> 1;
+  return s.length % 2 ? s[m]! : (s[m - 1]! + s[m]!) / 2;
+}

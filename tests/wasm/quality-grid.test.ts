@@ -1,0 +1,109 @@
+/**
+ * Issue 10's rules on the 24-strike grid (kick, punch and spin kick at the 8 facings on a standing
+ * recipient, humanoid3d_walk held), checked from the frames alone by the frame audit
+ * (./frame-audit.ts): never from result.quality, the figures the pipeline reports about itself.
+ *
+ * Rules that do not hold yet run only with BURST_STRICT_QUALITY=1 (the pipeline work of issue 10
+ * turns them on one by one); the others always run.
+ */
+import { afterAll, beforeAll, describe, expect, test } from 'vitest';
+import { HUMANOID } from '../../src/core/character/humanoid.ts';
+import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
+import { LocalPhysics, LocalSearch } from '../../src/core/response/local.ts';
+import type { ResponseContext } from '../../src/core/response/pipeline.ts';
+import type { Scenario } from '../../src/core/response/types.ts';
+import { auditGrid, describeScenario, median, ruleFailures, RULES, strengthFailure, strikeGrid, variantDifferenceCm, type FrameAudit } from './frame-audit.ts';
+import { physics } from './load.ts';
+
+const strict = process.env.BURST_STRICT_QUALITY === '1';
+const SLOW = 180_000;
+
+let local: LocalPhysics;
+let ctx: ResponseContext;
+let grid: FrameAudit[];
+
+const STANDING = { recipientHold: true } as const;
+
+beforeAll(async () => {
+  const library = await loadShippedLibrary();
+  local = new LocalPhysics(await physics(), HUMANOID);
+  const search = new LocalSearch(library, HUMANOID);
+  ctx = { character: HUMANOID, library, physics: local, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
+  grid = await auditGrid(ctx, strikeGrid(STANDING));
+}, SLOW);
+
+afterAll(() => local?.free());
+
+/** The failures of one per-response rule over the grid, each named by its scenario. */
+function failing(audits: FrameAudit[], rule: keyof ReturnType<typeof ruleFailures>): string[] {
+  return audits.flatMap((a) => {
+    const why = ruleFailures(a)[rule];
+    return why === null ? [] : [`${describeScenario(a.scenario)}: ${why}`];
+  });
+}
+
+/** The same grid with each scenario varied by `extra`, audited. */
+const variant = (extra: Partial<Scenario>) => auditGrid(ctx, strikeGrid({ ...STANDING, ...extra }));
+
+describe('issue 10 on the 24-strike grid, from the frames', () => {
+  test('the frames before the impact are the no-hit counterfactual\'s, and every strike lands', () => {
+    // auditGrid already threw otherwise; this states it.
+    expect(grid).toHaveLength(24);
+    for (const a of grid) {
+      expect(a.contact, describeScenario(a.scenario)).toBe(true);
+      expect(a.beforeMismatch.recipient).toBeLessThanOrEqual(1e-4);
+      expect(a.beforeMismatch.attacker).toBeLessThanOrEqual(1e-4);
+    }
+  });
+
+  test.skipIf(!strict)('pushed the right way: root and centre of mass farther from the attacker than without the hit, 0.5 s after impact, at all 8 facings', () => {
+    expect(failing(grid, 'pushAway')).toEqual([]);
+  });
+
+  test.skipIf(!strict)(`no pops: no joint faster than ${RULES.maxJointSpeed} rad/s inside the transition (unless the found clip's own frames are)`, () => {
+    expect(failing(grid, 'jointSpeed')).toEqual([]);
+  });
+
+  test.skipIf(!strict)(`no pops: no root faster than ${RULES.maxRootSpeed} m/s inside the transition (unless the found clip's own frames are)`, () => {
+    expect(failing(grid, 'rootSpeed')).toEqual([]);
+  });
+
+  test.skipIf(!strict)(`out of the ground: no body of either character more than ${RULES.maxGroundPenetrationCm} cm below it, anywhere in the result`, () => {
+    expect(failing(grid, 'groundPenetration')).toEqual([]);
+  });
+
+  test.skipIf(!strict)(`out of the attacker: the two characters interpenetrate by at most ${RULES.maxCharacterPenetrationCm} cm, anywhere in the result`, () => {
+    expect(failing(grid, 'characterPenetration')).toEqual([]);
+  });
+
+  test.skipIf(!strict)(`feet that stay planted: the median foot skate over the grid is at most ${RULES.maxFootSkateMedianCm} cm`, () => {
+    const skates = grid.map((a) => a.footSkateCm);
+    expect(median(skates), `foot skate per response, cm: ${skates.map((v) => v.toFixed(1)).join(' ')}`).toBeLessThanOrEqual(RULES.maxFootSkateMedianCm);
+  });
+
+  test.skipIf(!strict)('strength is force: strength 2 pushes faster and farther than strength 1, at every facing, for the three strikes', async () => {
+    const hard = await variant({ strength: 2 });
+    const fails = grid.flatMap((a, i) => {
+      const why = strengthFailure(a, hard[i]!);
+      return why === null ? [] : [`${describeScenario(a.scenario)}: ${why}`];
+    });
+    expect(fails).toEqual([]);
+  }, SLOW);
+
+  /** Scenarios where two variants look alike: displacement and foot slip both within minVariantDifferenceCm. */
+  const alike = (a: FrameAudit[], b: FrameAudit[]) =>
+    a.flatMap((x, i) => {
+      const d = variantDifferenceCm(x, b[i]!);
+      return d.displacement > RULES.minVariantDifferenceCm || d.footSlip > RULES.minVariantDifferenceCm
+        ? []
+        : [`${describeScenario(x.scenario)}: displacement ${d.displacement.toFixed(1)} cm, foot slip ${d.footSlip.toFixed(1)} cm apart`];
+    });
+
+  test.skipIf(!strict)(`the delay matters: 0.1 s and 0.3 s differ by more than ${RULES.minVariantDifferenceCm} cm in displacement or foot slip`, async () => {
+    expect(alike(await variant({ delay: 0.1 }), await variant({ delay: 0.3 }))).toEqual([]);
+  }, SLOW);
+
+  test.skipIf(!strict)(`the friction matters: 0.2 and 1.0 differ by more than ${RULES.minVariantDifferenceCm} cm in displacement or foot slip`, async () => {
+    expect(alike(await variant({ friction: 0.2 }), await variant({ friction: 1.0 }))).toEqual([]);
+  }, SLOW);
+});
