@@ -1,0 +1,383 @@
+import { beforeAll, describe, expect, test } from 'vitest';
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE } from '../../src/core/character/layout.ts';
+import { HUMANOID } from '../../src/core/character/humanoid.ts';
+import type { Clip } from '../../src/core/motion/clip.ts';
+import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
+import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
+import { quatAngleBetween, quatFromAxisAngle, quatMul } from '../../src/core/motion/quat.ts';
+import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
+import { bodyLowestY } from '../../src/core/response/quality.ts';
+
+import { rng } from './search.fixture.ts';
+
+const MM = 1e-3;
+const LEGS: Leg[] = ['right', 'left'];
+
+let walk: Clip;
+beforeAll(async () => {
+  const lib = await loadShippedLibrary();
+  walk = lib.clips.find((c) => c.name === 'humanoid3d_walk')!;
+});
+
+function poseOf(clip: Clip, frame: number): Float32Array {
+  return clip.poses.slice(frame * POSE_STRIDE, (frame + 1) * POSE_STRIDE);
+}
+
+function fk(poses: Float32Array, frames = 1): Float64Array {
+  const out = new Float64Array(frames * BODY_FRAME_STRIDE);
+  computeBodyTransforms(HUMANOID, poses, frames, out);
+  return out;
+}
+
+function at(bodies: Float64Array, b: number, frame = 0): [number, number, number] {
+  const o = frame * BODY_FRAME_STRIDE + b * BODY_STRIDE;
+  return [bodies[o]!, bodies[o + 1]!, bodies[o + 2]!];
+}
+
+const sub = (a: number[], b: number[]): [number, number, number] => [a[0]! - b[0]!, a[1]! - b[1]!, a[2]! - b[2]!];
+const dot = (a: number[], b: number[]): number => a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
+const cross = (a: number[], b: number[]): [number, number, number] => [a[1]! * b[2]! - a[2]! * b[1]!, a[2]! * b[0]! - a[0]! * b[2]!, a[0]! * b[1]! - a[1]! * b[0]!];
+const len = (a: number[]): number => Math.hypot(a[0]!, a[1]!, a[2]!);
+const scale = (a: number[], s: number): [number, number, number] => [a[0]! * s, a[1]! * s, a[2]! * s];
+/** The part of v perpendicular to the unit vector d. */
+const perp = (v: number[], d: number[]): [number, number, number] => sub(v, scale(d, dot(v, d)));
+
+function legLength(leg: Leg): number {
+  const p = LEG_PARTS[leg];
+  return len(HUMANOID.bodies[p.shin]!.jointOffset) + len(HUMANOID.bodies[p.foot]!.jointOffset);
+}
+
+/** World forward (+Z of its frame) of body b in a frame of body transforms. */
+function forwardOf(bodies: Float64Array, b: number, frame = 0): [number, number, number] {
+  const o = frame * BODY_FRAME_STRIDE + b * BODY_STRIDE;
+  const x = bodies[o + 3]!, y = bodies[o + 4]!, z = bodies[o + 5]!, w = bodies[o + 6]!;
+  return [2 * (x * z + w * y), 2 * (y * z - w * x), 1 - 2 * (x * x + y * y)];
+}
+
+/** Indices of the floats in a pose that twoBoneIk may change for `leg`. */
+function legFloats(leg: Leg): Set<number> {
+  const s = new Set<number>();
+  const p = LEG_PARTS[leg];
+  for (const j of [p.hip, p.knee, p.ankle]) for (let c = 0; c < 4; c++) s.add(POSE_JOINT_ROT + 4 * j + c);
+  return s;
+}
+
+function expectUnitQuats(poses: Float32Array, frames: number): void {
+  for (let k = 0; k < frames; k++) {
+    for (let q = 0; q <= JOINT_COUNT; q++) {
+      const o = k * POSE_STRIDE + (q === 0 ? POSE_ROOT_ROT : POSE_JOINT_ROT + 4 * (q - 1));
+      const n = Math.hypot(poses[o]!, poses[o + 1]!, poses[o + 2]!, poses[o + 3]!);
+      expect(Math.abs(n - 1)).toBeLessThan(1e-5);
+    }
+  }
+}
+
+describe('twoBoneIk', () => {
+  test('reaches a reachable target within 1 mm and moves nothing but the leg, the foot keeping its rotation', () => {
+    const r = rng(11);
+    let solved = 0;
+    for (const frame of [0, 6, 12, 18, 24, 30]) {
+      for (const leg of LEGS) {
+        const p = LEG_PARTS[leg];
+        const before = poseOf(walk, frame);
+        const b0 = fk(before);
+        const hip = at(b0, p.thigh);
+        for (let trial = 0; trial < 8; trial++) {
+          const target = sub(at(b0, p.foot), [(r() - 0.5) * 0.3, (r() - 0.5) * 0.3, (r() - 0.5) * 0.3]);
+          const dist = len(sub(target, hip));
+          if (dist > legLength(leg) - IK_SOFTNESS - MM || dist < 0.3) continue;
+          const pose = before.slice();
+          expect(twoBoneIk(HUMANOID, pose, 0, leg, target)).toBeLessThan(1e-9);
+          const b1 = fk(pose);
+          expect(len(sub(at(b1, p.foot), target))).toBeLessThan(MM);
+          // The foot keeps its world rotation.
+          expect(quatAngleBetween(b1, p.foot * BODY_STRIDE + 3, b0, p.foot * BODY_STRIDE + 3)).toBeLessThan(1e-4);
+          // Only the leg's three joint rotations changed; every body off the leg is exactly where it was.
+          const mine = legFloats(leg);
+          for (let i = 0; i < POSE_STRIDE; i++) if (!mine.has(i)) expect(pose[i]).toBe(before[i]);
+          for (let b = 0; b < BODY_COUNT; b++) {
+            if (b === p.thigh || b === p.shin || b === p.foot) continue;
+            for (let c = 0; c < BODY_STRIDE; c++) expect(b1[b * BODY_STRIDE + c]).toBe(b0[b * BODY_STRIDE + c]);
+          }
+          expectUnitQuats(pose, 1);
+          solved++;
+        }
+      }
+    }
+    expect(solved).toBeGreaterThan(40);
+  });
+
+  test('takes the foot rotation it is given', () => {
+    const pose = poseOf(walk, 0);
+    const b0 = fk(pose);
+    const p = LEG_PARTS.left;
+    const rot = new Float64Array(4);
+    quatFromAxisAngle(0, 1, 0, 0.4, rot, 0);
+    const target = sub(at(b0, p.foot), [0.03, -0.02, 0.05]);
+    twoBoneIk(HUMANOID, pose, 0, 'left', target, 0, rot, 0);
+    const b1 = fk(pose);
+    expect(len(sub(at(b1, p.foot), target))).toBeLessThan(MM);
+    expect(quatAngleBetween(b1, p.foot * BODY_STRIDE + 3, rot, 0)).toBeLessThan(1e-4);
+  });
+
+  test('keeps the knee in its bending plane and in front of the hip-ankle line', () => {
+    const r = rng(5);
+    for (const frame of [3, 6, 9, 24, 27]) {
+      for (const leg of LEGS) {
+        const p = LEG_PARTS[leg];
+        const before = poseOf(walk, frame);
+        const b0 = fk(before);
+        const hip = at(b0, p.thigh), knee = at(b0, p.shin), ankle = at(b0, p.foot);
+        const reach = sub(ankle, hip);
+        const bend = perp(sub(knee, hip), scale(reach, 1 / len(reach)));
+        if (len(bend) < 0.02) continue; // straight legs: the next test
+        const normal = scale(cross(sub(knee, hip), reach), 1 / len(cross(sub(knee, hip), reach)));
+        for (let trial = 0; trial < 6; trial++) {
+          // A target in the leg's plane (a mix of the reach and the knee's direction), shorter or longer.
+          const along = 0.85 + 0.15 * r(), off = r() - 0.5;
+          const target = [0, 1, 2].map((c) => hip[c]! + reach[c]! * along + bend[c]! * off) as [number, number, number];
+          const pose = before.slice();
+          twoBoneIk(HUMANOID, pose, 0, leg, target);
+          const b1 = fk(pose);
+          const k1 = sub(at(b1, p.shin), hip);
+          expect(Math.abs(dot(k1, normal))).toBeLessThan(1e-4);
+          const toT = sub(target, hip);
+          const bend1 = perp(k1, scale(toT, 1 / len(toT)));
+          expect(dot(bend1, bend)).toBeGreaterThan(0);
+          expect(dot(bend1, forwardOf(b1, 0))).toBeGreaterThan(0);
+        }
+      }
+    }
+  });
+
+  test('bends a straight or overstretched leg forward', () => {
+    for (const backBend of [0, -0.05]) {
+      for (const leg of LEGS) {
+        const p = LEG_PARTS[leg];
+        const pose = poseOf(walk, 0);
+        // Straight (or, at -0.05 rad, overstretched) knee, the thigh hanging from the pelvis.
+        quatFromAxisAngle(1, 0, 0, backBend, pose, POSE_JOINT_ROT + 4 * p.knee);
+        const b0 = fk(pose);
+        const hip = at(b0, p.thigh), ankle = at(b0, p.foot);
+        // 10 cm closer to the hip along the leg: the knee has to bend.
+        const reach = sub(ankle, hip);
+        const target = [0, 1, 2].map((c) => ankle[c]! - (0.1 * reach[c]!) / len(reach)) as [number, number, number];
+        twoBoneIk(HUMANOID, pose, 0, leg, target);
+        const b1 = fk(pose);
+        expect(len(sub(at(b1, p.foot), target))).toBeLessThan(MM);
+        const toT = scale(reach, 1 / len(reach));
+        const bend1 = perp(sub(at(b1, p.shin), hip), toT);
+        // The shortened leg's knee sits well off the line, in front of it: toward the thigh's own
+        // forward (+Z of its frame), and the pelvis's.
+        expect(len(bend1)).toBeGreaterThan(0.1);
+        expect(dot(bend1, forwardOf(b0, p.thigh)) / len(bend1)).toBeGreaterThan(0.99);
+        expect(dot(bend1, forwardOf(b0, 0)) / len(bend1)).toBeGreaterThan(0.5);
+      }
+    }
+  });
+
+  test('straightens softly toward an unreachable target and points at it', () => {
+    const leg: Leg = 'right';
+    const p = LEG_PARTS[leg];
+    const base = poseOf(walk, 0);
+    quatFromAxisAngle(1, 0, 0, 0.5, base, POSE_JOINT_ROT + 4 * p.knee); // knee bent 29 degrees
+    const b0 = fk(base);
+    const hip = at(b0, p.thigh);
+    const dir = [0.2, -0.95, 0.25];
+    const unit = scale(dir, 1 / len(dir));
+    const lmax = legLength(leg);
+    let prevAngle = Infinity, worstStep = 0;
+    for (let dist = lmax - 0.03; dist <= lmax + 0.1 + 1e-9; dist += MM) {
+      const pose = base.slice();
+      const target = [0, 1, 2].map((c) => hip[c]! + unit[c]! * dist) as [number, number, number];
+      const short = twoBoneIk(HUMANOID, pose, 0, leg, target);
+      const b1 = fk(pose);
+      const reach = sub(at(b1, p.foot), hip);
+      // Pointing at the target, never longer than the leg, and the shortfall it reports is the real one.
+      expect(Math.acos(Math.min(1, dot(reach, unit) / len(reach)))).toBeLessThan(1e-4);
+      expect(len(reach)).toBeLessThanOrEqual(lmax + 1e-6);
+      expect(Math.abs(len(sub(at(b1, p.foot), target)) - short)).toBeLessThan(1e-5);
+      const thigh = sub(at(b1, p.shin), hip), shin = sub(at(b1, p.foot), at(b1, p.shin));
+      const angle = Math.acos(Math.min(1, dot(thigh, shin) / (len(thigh) * len(shin))));
+      expect(angle).toBeLessThanOrEqual(prevAngle + 1e-6);
+      if (prevAngle !== Infinity) worstStep = Math.max(worstStep, prevAngle - angle);
+      prevAngle = angle;
+    }
+    // Straight at the end, 10 cm out of reach...
+    expect(prevAngle).toBeLessThan(0.01);
+    // ...but it got there smoothly: a hard clamp turns the knee by 0.1 rad in the last millimetre.
+    expect(worstStep).toBeLessThan(0.02);
+  });
+
+  test('leaves the pose alone on a non-finite target', () => {
+    const pose = poseOf(walk, 0);
+    const before = pose.slice();
+    expect(twoBoneIk(HUMANOID, pose, 0, 'left', [NaN, 0, 0])).toBeNaN();
+    expect(Array.from(pose)).toEqual(Array.from(before));
+  });
+});
+
+/** Sum over consecutive frames of the ankle's horizontal travel, metres. */
+function slide(bodies: Float64Array, foot: number, from: number, to: number): number {
+  let s = 0;
+  for (let k = from + 1; k <= to; k++) {
+    const a = at(bodies, foot, k - 1), b = at(bodies, foot, k);
+    s += Math.hypot(b[0] - a[0], b[2] - a[2]);
+  }
+  return s;
+}
+
+/** `frames` copies of `pose` with the root moved by `step` (metres) a frame, the last one unmoved. */
+function slidingRun(pose: Float32Array, frames: number, step: [number, number, number]): Float32Array {
+  const out = new Float32Array(frames * POSE_STRIDE);
+  for (let k = 0; k < frames; k++) {
+    out.set(pose, k * POSE_STRIDE);
+    for (let c = 0; c < 3; c++) out[k * POSE_STRIDE + c]! += step[c]! * (k - frames + 1);
+  }
+  return out;
+}
+
+describe('lockFeet', () => {
+  test('holds both planted feet of a sliding stance and leaves the last frame bit-identical', () => {
+    const frames = 12;
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.01, 0, 0]);
+    const input = poses.slice();
+    const b0 = fk(poses, frames);
+    const res = lockFeet(HUMANOID, poses, frames, { fps: 30 });
+    const b1 = fk(poses, frames);
+    expect(res.lockedFrames).toEqual([frames, frames]);
+    for (const leg of LEGS) {
+      const foot = LEG_PARTS[leg].foot;
+      expect(slide(b0, foot, 0, frames - 1)).toBeGreaterThan(0.1);
+      expect(slide(b1, foot, 0, frames - 1)).toBeLessThan(0.01);
+    }
+    expect(res.maxCorrection).toBeGreaterThan(0.1);
+    const last = (frames - 1) * POSE_STRIDE;
+    expect(Array.from(poses.subarray(last))).toEqual(Array.from(input.subarray(last)));
+    // The root and every joint off the legs as they were.
+    const legs = new Set([...legFloats('right'), ...legFloats('left')]);
+    for (let k = 0; k < frames; k++) for (let i = 0; i < POSE_STRIDE; i++) if (!legs.has(i)) expect(poses[k * POSE_STRIDE + i]).toBe(input[k * POSE_STRIDE + i]);
+    expectUnitQuats(poses, frames);
+  });
+
+  test('does not touch a foot in the air', () => {
+    const frames = 12;
+    const poses = slidingRun(poseOf(walk, 24), frames, [0, 0, 0.01]); // right foot 10 cm up
+    const input = poses.slice();
+    const b0 = fk(poses, frames);
+    const res = lockFeet(HUMANOID, poses, frames, { fps: 30 });
+    const b1 = fk(poses, frames);
+    expect(res.lockedFrames).toEqual([0, frames]);
+    const right = legFloats('right');
+    for (let k = 0; k < frames; k++) for (const i of right) expect(poses[k * POSE_STRIDE + i]).toBe(input[k * POSE_STRIDE + i]);
+    expect(slide(b0, LEG_PARTS.left.foot, 0, frames - 1)).toBeGreaterThan(0.1);
+    expect(slide(b1, LEG_PARTS.left.foot, 0, frames - 1)).toBeLessThan(0.01);
+  });
+
+  test('on a walk with a drifting root: planted feet hold, corrections ease in and out, no sole pushed into the ground', () => {
+    const frames = walk.frameCount;
+    const poses = walk.poses.slice(0, frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) poses[k * POSE_STRIDE]! += 0.006 * (k - frames + 1);
+    const input = poses.slice();
+    const b0 = fk(poses, frames);
+    const res = lockFeet(HUMANOID, poses, frames, { fps: walk.fps });
+    const b1 = fk(poses, frames);
+    expect(res.lockedFrames[0]).toBeGreaterThan(5);
+    expect(res.lockedFrames[1]).toBeGreaterThan(5);
+    expect(res.lockedFrames[0]).toBeLessThan(frames);
+    let before = 0, after = 0;
+    for (const leg of LEGS) {
+      const foot = LEG_PARTS[leg].foot;
+      for (let k = 1; k < frames; k++) {
+        // Slide while planted in the input: sole low, and the ankle slow (the swing foot passes
+        // low too, at 3 m/s).
+        const a0 = at(b0, foot, k - 1), c0 = at(b0, foot, k), a1 = at(b1, foot, k - 1), c1 = at(b1, foot, k);
+        const step0 = Math.hypot(c0[0] - a0[0], c0[2] - a0[2]);
+        const low = (b: Float64Array, f: number) => bodyLowestY(HUMANOID, b, f * BODY_FRAME_STRIDE, foot) < 0.03;
+        if (low(b0, k - 1) && low(b0, k) && step0 < 0.5 / walk.fps) {
+          before += step0;
+          after += Math.hypot(c1[0] - a1[0], c1[2] - a1[2]);
+        }
+        // No sole goes lower than the ground or than it was.
+        const s0 = bodyLowestY(HUMANOID, b0, k * BODY_FRAME_STRIDE, foot), s1 = bodyLowestY(HUMANOID, b1, k * BODY_FRAME_STRIDE, foot);
+        expect(s1).toBeGreaterThanOrEqual(Math.min(0, s0) - 1e-4);
+      }
+      // The correction changes gradually: no frame takes more than 40% of the largest one at once
+      // (without the easing, a run's edge takes all of it).
+      const corr = Array.from({ length: frames }, (_, k) => len(sub(at(b1, foot, k), at(b0, foot, k))));
+      const most = Math.max(...corr);
+      for (let k = 1; k < frames; k++) expect(Math.abs(corr[k]! - corr[k - 1]!)).toBeLessThan(0.4 * most + MM);
+    }
+    // What is left is at the runs' edges, where the lock eases in and out.
+    expect(before).toBeGreaterThan(0.2);
+    expect(after).toBeLessThan(0.4 * before);
+    const last = (frames - 1) * POSE_STRIDE;
+    expect(Array.from(poses.subarray(last))).toEqual(Array.from(input.subarray(last)));
+    expectUnitQuats(poses, frames);
+  });
+
+  test('a foot that lands, stands and lifts off: held while it stands, the correction faded in the air on either side', () => {
+    const frames = 20;
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.01, 0, 0]);
+    const knee = POSE_JOINT_ROT + 4 * LEG_PARTS.right.knee;
+    const bend = new Float64Array(4);
+    for (let k = 0; k < frames; k++) {
+      // The right knee bent up to 1 rad (the foot 19 cm up) before frame 7 and after frame 12.
+      const t = k < 7 ? (7 - k) / 4 : k > 12 ? (k - 12) / 4 : 0;
+      const a = Math.min(1, t);
+      quatFromAxisAngle(1, 0, 0, a * a * (3 - 2 * a), bend, 0);
+      quatMul(poses, k * POSE_STRIDE + knee, bend, 0, poses, k * POSE_STRIDE + knee);
+    }
+    const input = poses.slice();
+    const b0 = fk(poses, frames);
+    const res = lockFeet(HUMANOID, poses, frames, { fps: 30 });
+    const b1 = fk(poses, frames);
+    const foot = LEG_PARTS.right.foot;
+    // Frames 7 and 12 are flat but the foot is arriving or leaving: the run is 8..11.
+    expect(res.lockedFrames[0]).toBe(4);
+    expect(slide(b0, foot, 8, 11)).toBeGreaterThan(0.029);
+    expect(slide(b1, foot, 8, 11)).toBeLessThan(0.002);
+    // Without easing, the frame after the run would drop the whole correction (3 cm) at once.
+    const corr = Array.from({ length: frames }, (_, k) => len(sub(at(b1, foot, k), at(b0, foot, k))));
+    const most = Math.max(...corr);
+    expect(most).toBeGreaterThan(0.029);
+    for (let k = 1; k < frames; k++) expect(Math.abs(corr[k]! - corr[k - 1]!)).toBeLessThan(0.4 * most);
+    expect(corr[0]).toBe(0);
+    const last = (frames - 1) * POSE_STRIDE;
+    expect(Array.from(poses.subarray(last))).toEqual(Array.from(input.subarray(last)));
+  });
+
+  test('with keepFirstFrame leaves frame 0 alone too and eases in from it', () => {
+    const frames = 12;
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.01, 0, 0]);
+    const input = poses.slice();
+    lockFeet(HUMANOID, poses, frames, { fps: 30, keepFirstFrame: true });
+    expect(Array.from(poses.subarray(0, POSE_STRIDE))).toEqual(Array.from(input.subarray(0, POSE_STRIDE)));
+    const b0 = fk(input, frames), b1 = fk(poses, frames);
+    for (const leg of LEGS) {
+      const foot = LEG_PARTS[leg].foot;
+      // Held from frame 5 on (four easing frames), and no pop on the way there.
+      expect(slide(b1, foot, 5, frames - 1)).toBeLessThan(0.005);
+      for (let k = 1; k < frames; k++) {
+        const c = len(sub(at(b1, foot, k), at(b0, foot, k))), cp = len(sub(at(b1, foot, k - 1), at(b0, foot, k - 1)));
+        expect(Math.abs(c - cp)).toBeLessThan(0.05);
+      }
+    }
+  });
+
+  test('is deterministic', () => {
+    const frames = walk.frameCount;
+    const make = () => {
+      const p = walk.poses.slice(0, frames * POSE_STRIDE);
+      for (let k = 0; k < frames; k++) p[k * POSE_STRIDE + 2]! -= 0.008 * (k - frames + 1);
+      return p;
+    };
+    const a = make(), b = make();
+    const ra = lockFeet(HUMANOID, a, frames, { fps: walk.fps });
+    lockFeet(HUMANOID, make(), 7, { fps: walk.fps }); // something else in between, through the same scratch
+    const rb = lockFeet(HUMANOID, b, frames, { fps: walk.fps });
+    expect(rb).toEqual(ra);
+    expect(Buffer.from(b.buffer).equals(Buffer.from(a.buffer))).toBe(true);
+    expect(a.some((v, i) => v !== make()[i])).toBe(true);
+  });
+});
