@@ -147,23 +147,46 @@ function deepestBelowGround(def: CharacterDefinition, bodies: Float32Array, fram
   return -low;
 }
 
-/** Largest distance a planted foot gets from where it was planted over frames [from, to], metres. */
+/**
+ * Largest slide of a planted foot's contact point over frames [from, to], metres, as quality.ts
+ * defines it: over each step the sole's point lowest in its first frame; planted while low (below
+ * PLANTED_HEIGHT, or PLANTED_LOW_HEIGHT and slow) and only from a slow step on; the step into
+ * `from` may start an interval; each interval reads the farthest its summed slide gets.
+ */
 function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps: number): number {
   let worst = 0;
+  const a = [0, 0, 0], b = [0, 0, 0];
   for (const foot of SUPPORT_BODIES) {
-    let at: [number, number] | null = null;
-    for (let k = from + 1; k <= to; k++) {
-      const a = (k - 1) * BODY_FRAME_STRIDE, b = k * BODY_FRAME_STRIDE;
-      const ya = lowestOf(def, bodies, a, foot), yb = lowestOf(def, bodies, b, foot);
-      const pa = a + foot * BODY_STRIDE, pb = b + foot * BODY_STRIDE;
-      const speed = Math.hypot(bodies[pb]! - bodies[pa]!, bodies[pb + 2]! - bodies[pa + 2]!) * fps;
-      const planted = (ya < PLANTED_HEIGHT && yb < PLANTED_HEIGHT) || (ya < PLANTED_LOW_HEIGHT && yb < PLANTED_LOW_HEIGHT && speed < PLANTED_SPEED);
+    const s = def.bodies[foot]!.shape;
+    if (s.kind !== 'box') throw new Error('quality-audit: expected box feet');
+    const c = s.center, h = s.halfExtents;
+    const corners = [0, 1, 2, 3, 4, 5, 6, 7].map((i) => [c[0] + (i & 1 ? h[0] : -h[0]), c[1] + (i & 2 ? h[1] : -h[1]), c[2] + (i & 4 ? h[2] : -h[2])] as const);
+    let run: [number, number] | null = null;
+    for (let k = Math.max(1, from); k <= to; k++) {
+      const ta = (k - 1) * BODY_FRAME_STRIDE + foot * BODY_STRIDE, tb = k * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
+      let lowA = Infinity, lowB = Infinity, slideX = 0, slideZ = 0;
+      for (const v of corners) {
+        worldPoint(bodies, ta, v[0], v[1], v[2], a);
+        worldPoint(bodies, tb, v[0], v[1], v[2], b);
+        if (a[1]! < lowA) {
+          lowA = a[1]!;
+          slideX = b[0]! - a[0]!;
+          slideZ = b[2]! - a[2]!;
+        }
+        lowB = Math.min(lowB, b[1]!);
+      }
+      const speed = Math.hypot(slideX, slideZ) * fps;
+      const planted = (lowA < PLANTED_HEIGHT && lowB < PLANTED_HEIGHT) || (lowA < PLANTED_LOW_HEIGHT && lowB < PLANTED_LOW_HEIGHT && speed < PLANTED_SPEED);
       if (!planted) {
-        at = null;
+        run = null;
         continue;
       }
-      at ??= [bodies[pa]!, bodies[pa + 2]!];
-      worst = Math.max(worst, Math.hypot(bodies[pb]! - at[0], bodies[pb + 2]! - at[1]));
+      if (run === null && speed >= PLANTED_SPEED) continue;
+      run ??= [0, 0];
+      if (k - 1 < from) continue;
+      run[0] += slideX;
+      run[1] += slideZ;
+      worst = Math.max(worst, Math.hypot(run[0], run[1]));
     }
   }
   return worst;

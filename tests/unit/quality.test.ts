@@ -220,9 +220,10 @@ describe('the seams, against the frames a viewer sees on either side', () => {
 });
 
 describe('foot skate', () => {
-  test('feet on the floor sliding 10 cm over the transition read 10 cm; the slide before it does not count', () => {
+  test('feet planted on the floor, then sliding 10 cm over the transition, read 10 cm; a slide before it does not count', () => {
     const p = restTrack(40);
-    for (let k = 0; k < 40; k++) p[k * POSE_STRIDE]! = k < 10 ? 0.02 * k : 0.2 + (0.1 * Math.min(k - 10, 20)) / 20;
+    // Frames 0-4 slide 8 cm, 5-10 stand still, then 10 cm over the 20 frames of the transition.
+    for (let k = 0; k < 40; k++) p[k * POSE_STRIDE] = k < 5 ? 0.02 * k : k <= 10 ? 0.08 : 0.08 + (0.1 * Math.min(k - 10, 20)) / 20;
     const q = measureResponseQuality(HUMANOID, input(p, 10, 30));
     expect(q.footSkateCm).toBeCloseTo(10, 3);
   });
@@ -236,6 +237,43 @@ describe('foot skate', () => {
     expect(slide(0.035, 0.15)).toBeCloseTo(15 * 20 / FPS, 3);
     expect(slide(0.035, 1)).toBe(0);
     expect(slide(0.1, 0.15)).toBe(0);
+  });
+
+  test('a foot low but fast from the start has not landed (a captured heel coming down): no skate', () => {
+    const p = restTrack(40, 0, 0, 0.01);
+    for (let k = 0; k < 40; k++) p[k * POSE_STRIDE + 2] = (1.5 * k) / FPS;
+    expect(measureResponseQuality(HUMANOID, input(p, 10, 30)).footSkateCm).toBe(0);
+  });
+
+  test('a foot rolling up onto its toes does not slide, though its ankle moves', () => {
+    // The left ankle turns the toes down by up to 0.6 rad while the root is moved to keep the
+    // foot's front lower corner where it was; the right leg is lifted out of the way.
+    const frames = 30;
+    const p = restTrack(frames);
+    const foot = HUMANOID.bodies[LEFT_FOOT]!.shape;
+    if (foot.kind !== 'box') throw new Error('test: expected a box foot');
+    const toe = [foot.center[0] + foot.halfExtents[0], foot.center[1] - foot.halfExtents[1], foot.center[2] + foot.halfExtents[2]];
+    const b = new Float32Array(BODY_FRAME_STRIDE);
+    const toeAt = (k: number) => {
+      computeBodyTransforms(HUMANOID, p.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE), 1, b);
+      const t = LEFT_FOOT * BODY_STRIDE, out = [0, 0, 0];
+      const qx = b[t + 3]!, qy = b[t + 4]!, qz = b[t + 5]!, qw = b[t + 6]!;
+      const [vx, vy, vz] = toe as [number, number, number];
+      out[0] = b[t]! + (1 - 2 * (qy * qy + qz * qz)) * vx + 2 * (qx * qy - qw * qz) * vy + 2 * (qx * qz + qw * qy) * vz;
+      out[1] = b[t + 1]! + 2 * (qx * qy + qw * qz) * vx + (1 - 2 * (qx * qx + qz * qz)) * vy + 2 * (qy * qz - qw * qx) * vz;
+      out[2] = b[t + 2]! + 2 * (qx * qz - qw * qy) * vx + 2 * (qy * qz + qw * qx) * vy + (1 - 2 * (qx * qx + qy * qy)) * vz;
+      return { toe: out, ankle: [b[t]!, b[t + 2]!] };
+    };
+    const start = toeAt(0);
+    for (let k = 0; k < frames; k++) {
+      setJoint(p, k, JOINT_NAMES.indexOf('rightHip'), 1, 0, 0, -1);
+      setJoint(p, k, JOINT_NAMES.indexOf('leftAnkle'), 1, 0, 0, (0.6 * k) / (frames - 1));
+      const now = toeAt(k);
+      for (let a = 0; a < 3; a++) p[k * POSE_STRIDE + a]! += start.toe[a]! - now.toe[a]!;
+    }
+    const last = toeAt(frames - 1);
+    expect(Math.hypot(last.ankle[0]! - start.ankle[0]!, last.ankle[1]! - start.ankle[1]!)).toBeGreaterThan(0.03);
+    expect(measureResponseQuality(HUMANOID, input(p, 0, frames - 1)).footSkateCm).toBeLessThan(0.05);
   });
 
   test('the slide is the farthest from where the foot was planted, not the path of a back-and-forth jitter', () => {

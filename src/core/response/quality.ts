@@ -13,13 +13,15 @@ import { FELL_PELVIS_HEIGHT, type Quality, type SpliceQuality } from './types.ts
 
 const RAD2DEG = 180 / Math.PI;
 
-/** A foot counts as planted while its sole is within this height of the ground, metres. */
-export const PLANTED_HEIGHT = 0.025;
 /**
- * ... or while its sole is within PLANTED_LOW_HEIGHT of the ground and its origin (the ankle) moves
- * horizontally slower than PLANTED_SPEED: a foot resting a few centimetres up (a lifted blend frame,
- * a clip that hovers) still sticks to the floor for a viewer. Metres, m/s.
+ * A foot is planted over a frame step while its sole is within PLANTED_HEIGHT of the ground in both
+ * frames, or within PLANTED_LOW_HEIGHT in both while it moves slower than PLANTED_SPEED (a foot
+ * resting a few centimetres up, on a lifted blend frame or a clip that hovers, still sticks to the
+ * floor for a viewer). A planted interval starts only on a slow step, below PLANTED_SPEED: a heel
+ * coming down fast (a captured walk's swing foot passes 2 cm over the floor at 3 m/s) has not
+ * landed yet. Metres, m/s.
  */
+export const PLANTED_HEIGHT = 0.025;
 export const PLANTED_LOW_HEIGHT = 0.05;
 export const PLANTED_SPEED = 0.25;
 
@@ -60,34 +62,74 @@ export function frameLowestY(def: CharacterDefinition, bodies: ArrayLike<number>
   return low;
 }
 
+/** Body-frame points of a shape's underside candidates: a box's 8 corners, a capsule's 2 segment ends (then less its radius). */
+function solePoints(def: CharacterDefinition, b: number): { points: number[][]; radius: number } {
+  const s = def.bodies[b]!.shape, c = s.center;
+  if (s.kind === 'box') {
+    const h = s.halfExtents;
+    const points = [];
+    for (let i = 0; i < 8; i++) points.push([c[0] + (i & 1 ? h[0] : -h[0]), c[1] + (i & 2 ? h[1] : -h[1]), c[2] + (i & 4 ? h[2] : -h[2])]);
+    return { points, radius: 0 };
+  }
+  const k = s.axis === 'x' ? 0 : s.axis === 'y' ? 1 : 2;
+  const a = [...c], e = [...c];
+  a[k]! -= s.halfLength;
+  e[k]! += s.halfLength;
+  return { points: [a, e], radius: s.radius };
+}
+
+const _pt = new Float64Array(3);
+/** _pt = the world position of body-frame point v of the body transform at offset t. */
+function pointAt(bodies: ArrayLike<number>, t: number, v: number[]): void {
+  const qx = bodies[t + 3]!, qy = bodies[t + 4]!, qz = bodies[t + 5]!, qw = bodies[t + 6]!;
+  const vx = v[0]!, vy = v[1]!, vz = v[2]!;
+  const tx = 2 * (qy * vz - qz * vy), ty = 2 * (qz * vx - qx * vz), tz = 2 * (qx * vy - qy * vx);
+  _pt[0] = bodies[t]! + vx + qw * tx + (qy * tz - qz * ty);
+  _pt[1] = bodies[t + 1]! + vy + qw * ty + (qz * tx - qx * tz);
+  _pt[2] = bodies[t + 2]! + vz + qw * tz + (qx * ty - qy * tx);
+}
+
 /**
- * Largest horizontal slide (metres) of a planted foot over frames [from, to] of body transforms: a
- * foot is planted over a frame step when its sole is below PLANTED_HEIGHT in both frames, or below
- * PLANTED_LOW_HEIGHT in both and its origin moves slower than PLANTED_SPEED (horizontally, `fps`
- * frames a second). Each planted interval measures the farthest its origin gets, horizontally, from
- * where the interval began (a slide a viewer sees, not the path length of millimetre jitter).
+ * Largest horizontal slide (metres) of a planted foot over frames [from, to] of body transforms at
+ * fps (planted: see PLANTED_HEIGHT; the step into `from` may start an interval, but only steps from
+ * `from` on count). The slide is that of the sole's contact point: over each step, the point of the
+ * sole lowest in the step's first frame (a foot rolling over its toe or heel does not slide). Each
+ * planted interval reads the farthest the summed slide gets from zero (millimetre jitter back and
+ * forth does not add up).
  */
 export function footSkate(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps = 60): number {
   let worst = 0;
   for (const foot of SUPPORT_BODIES) {
-    let planted = false, x0 = 0, z0 = 0;
-    for (let k = from + 1; k <= to; k++) {
-      const a = (k - 1) * BODY_FRAME_STRIDE, b = k * BODY_FRAME_STRIDE;
-      const p = a + foot * BODY_STRIDE, q = b + foot * BODY_STRIDE;
-      const ya = bodyLowestY(def, bodies, a, foot), yb = bodyLowestY(def, bodies, b, foot);
-      const step = Math.hypot(bodies[q]! - bodies[p]!, bodies[q + 2]! - bodies[p + 2]!);
-      const down = (ya < PLANTED_HEIGHT && yb < PLANTED_HEIGHT) ||
-        (ya < PLANTED_LOW_HEIGHT && yb < PLANTED_LOW_HEIGHT && step * fps < PLANTED_SPEED);
+    const { points, radius } = solePoints(def, foot);
+    let run: [number, number] | null = null;
+    for (let k = Math.max(1, from); k <= to; k++) {
+      const ta = (k - 1) * BODY_FRAME_STRIDE + foot * BODY_STRIDE, tb = ta + BODY_FRAME_STRIDE;
+      let low = Infinity, lx = 0, lz = 0, lowB = Infinity, best = 0;
+      for (let i = 0; i < points.length; i++) {
+        pointAt(bodies, ta, points[i]!);
+        if (_pt[1]! < low) {
+          low = _pt[1]!; lx = _pt[0]!; lz = _pt[2]!; best = i;
+        }
+        pointAt(bodies, tb, points[i]!);
+        lowB = Math.min(lowB, _pt[1]!);
+      }
+      pointAt(bodies, tb, points[best]!);
+      const dx = _pt[0]! - lx, dz = _pt[2]! - lz;
+      const speed = Math.hypot(dx, dz) * fps;
+      const ya = low - radius, yb = lowB - radius;
+      const down = (ya < PLANTED_HEIGHT && yb < PLANTED_HEIGHT) || (ya < PLANTED_LOW_HEIGHT && yb < PLANTED_LOW_HEIGHT && speed < PLANTED_SPEED);
       if (!down) {
-        planted = false;
+        run = null;
         continue;
       }
-      if (!planted) {
-        planted = true;
-        x0 = bodies[p]!;
-        z0 = bodies[p + 2]!;
+      if (run === null) {
+        if (speed >= PLANTED_SPEED) continue;
+        run = [0, 0];
       }
-      worst = Math.max(worst, Math.hypot(bodies[q]! - x0, bodies[q + 2]! - z0));
+      if (k - 1 < from) continue;
+      run[0] += dx;
+      run[1] += dz;
+      worst = Math.max(worst, Math.hypot(run[0], run[1]));
     }
   }
   return worst;

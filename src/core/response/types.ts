@@ -113,7 +113,8 @@ export interface Quality {
   groundPenetrationCm: number;
   /**
    * Largest horizontal slide of a planted foot from the impact to the end of the transition,
-   * centimetres: how far its origin gets from where it was planted (quality.ts footSkate defines planted).
+   * centimetres: how far the sole's contact point slides over a planted interval (quality.ts
+   * footSkate; PLANTED_HEIGHT says when a foot is planted).
    */
   footSkateCm: number;
   /**
