@@ -24,7 +24,7 @@ function randomPose(r: () => number, out: Float32Array, o: number): void {
 }
 
 describe('final blend', () => {
-  test('starts on simulation 2, ends exactly on the clip, and spreads the root error linearly', () => {
+  test('starts on simulation 2, ends exactly on the clip, and spreads the horizontal root error linearly', () => {
     const r = rng(7);
     const frames = 11;
     const sim = new Float32Array(frames * POSE_STRIDE);
@@ -34,15 +34,84 @@ describe('final blend', () => {
       randomPose(r, clip, k * POSE_STRIDE);
     }
     const out = new Float32Array(frames * POSE_STRIDE);
-    blendTransition(sim, clip, frames, out);
+    blendTransition(HUMANOID, sim, clip, frames, out);
     expect(poseErrorDeg(out, 0, sim, 0)).toBeLessThan(1e-3);
     const last = (frames - 1) * POSE_STRIDE;
     expect(Array.from(out.subarray(last))).toEqual(Array.from(clip.subarray(last)));
     // Root position: halfway through, half the final error is added to the simulation.
     const mid = 5 * POSE_STRIDE;
-    for (let a = 0; a < 3; a++) {
+    for (const a of [0, 2]) {
       const err = clip[last + a]! - sim[last + a]!;
       expect(out[mid + a]).toBeCloseTo(sim[mid + a]! + 0.5 * err, 5);
+    }
+  });
+
+  test('follows one arc: no frame-to-frame jump where the simulation and the clip differ by about pi, whatever the signs', () => {
+    // A joint that the simulation holds at +100 degrees about x and the clip at -75 degrees: 175
+    // degrees apart, with each track's quaternion signs flipping from frame to frame. A per-frame
+    // shorter-arc slerp jumps between the two arcs; the blend must turn smoothly, one step a frame.
+    const frames = 21;
+    const sim = new Float32Array(frames * POSE_STRIDE);
+    const clip = new Float32Array(frames * POSE_STRIDE);
+    const j = POSE_JOINT_ROT + 4 * 4; // right elbow
+    const wobble = (k: number) => 0.15 * Math.sin(k);
+    for (let k = 0; k < frames; k++) {
+      const o = k * POSE_STRIDE;
+      for (const p of [sim, clip]) {
+        p[o + 1] = 0.9;
+        p[o + POSE_ROOT_ROT + 3] = 1;
+        for (let q = 0; q < JOINT_COUNT; q++) p[o + POSE_JOINT_ROT + 4 * q + 3] = 1;
+      }
+      quatFromAxisAngle(1, 0, 0, (100 * Math.PI) / 180 + wobble(k), sim, o + j);
+      quatFromAxisAngle(1, 0, 0, (-75 * Math.PI) / 180 - wobble(k), clip, o + j);
+      if (k % 2) for (let c = 0; c < 4; c++) sim[o + j + c] = -sim[o + j + c]!;
+      if (k % 3 === 1) for (let c = 0; c < 4; c++) clip[o + j + c] = -clip[o + j + c]!;
+    }
+    const out = new Float32Array(frames * POSE_STRIDE);
+    blendTransition(HUMANOID, sim, clip, frames, out);
+    let worst = 0;
+    for (let k = 1; k < frames; k++) {
+      const a = new Float32Array(POSE_STRIDE), b = new Float32Array(POSE_STRIDE);
+      a.set(out.subarray((k - 1) * POSE_STRIDE, k * POSE_STRIDE));
+      b.set(out.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
+      worst = Math.max(worst, poseErrorDeg(a, 0, b, 0));
+    }
+    // 175 degrees over 20 frames is under 9 degrees a frame, plus the wobble's 0.3 rad a frame at most.
+    expect(worst).toBeLessThan(9 + 2 * 0.15 * (180 / Math.PI) + 1);
+  });
+
+  test('sets the root height from the blended posture: a body rising from lying to standing neither floats nor sinks', () => {
+    // The simulation lies on the ground (pelvis at 0.15 m, turned 90 degrees about x); the clip stands.
+    const frames = 11;
+    const sim = new Float32Array(frames * POSE_STRIDE);
+    const clip = new Float32Array(frames * POSE_STRIDE);
+    const stand = new Float32Array(BODY_FRAME_STRIDE);
+    for (let k = 0; k < frames; k++) {
+      const o = k * POSE_STRIDE;
+      for (const p of [sim, clip]) for (let q = 0; q < JOINT_COUNT; q++) p[o + POSE_JOINT_ROT + 4 * q + 3] = 1;
+      quatFromAxisAngle(1, 0, 0, -Math.PI / 2, sim, o + POSE_ROOT_ROT);
+      sim[o + 1] = 0.15;
+      clip[o + POSE_ROOT_ROT + 3] = 1;
+      clip[o + 1] = 0;
+    }
+    // Clip root height so that its feet rest on the ground.
+    computeBodyTransforms(HUMANOID, clip, 1, stand);
+    let low = Infinity;
+    for (let b = 0; b < 16; b++) low = Math.min(low, bodyLowestY(HUMANOID, stand, 0, b));
+    for (let k = 0; k < frames; k++) clip[k * POSE_STRIDE + 1] = -low;
+    const out = new Float32Array(frames * POSE_STRIDE);
+    blendTransition(HUMANOID, sim, clip, frames, out);
+    const bodies = new Float32Array(frames * BODY_FRAME_STRIDE);
+    computeBodyTransforms(HUMANOID, out, frames, bodies);
+    const simBodies = new Float32Array(BODY_FRAME_STRIDE);
+    computeBodyTransforms(HUMANOID, sim, 1, simBodies);
+    let simLow = Infinity;
+    for (let b = 0; b < 16; b++) simLow = Math.min(simLow, bodyLowestY(HUMANOID, simBodies, 0, b));
+    for (let k = 0; k < frames; k++) {
+      let l = Infinity;
+      for (let b = 0; b < 16; b++) l = Math.min(l, bodyLowestY(HUMANOID, bodies, k * BODY_FRAME_STRIDE, b));
+      // The lowest point blends from the lying body's to the standing one's (both on the ground, within 1 mm).
+      expect(Math.abs(l - (1 - k / (frames - 1)) * simLow), `frame ${k}`).toBeLessThan(1e-3);
     }
   });
 

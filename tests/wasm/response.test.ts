@@ -173,8 +173,9 @@ test('the BVH export holds both characters, every frame, and reads back as the s
 });
 
 describe('a second hit during the transition (a one-two; the paper handled only one)', () => {
-  // The spinning kick at 90 degrees meets the recipient twice: once on the way in, once more as it comes round.
-  const twice = (): Scenario => ({ attackerClip: 'humanoid3d_spinkick', ...STAND, facingDeg: 90 });
+  // The punch meets a walking recipient turned 225 degrees twice: the strike, then the attacker's
+  // hand again as the recipient walks on into it.
+  const twice = (): Scenario => ({ attackerClip: 'humanoid3d_punch', recipientClip: 'humanoid3d_walk', facingDeg: 225 });
 
   test('starts a new burst from the current state, which lands exactly on its own found clip', async () => {
     const r = await computeResponse(ctx, twice());
@@ -184,10 +185,12 @@ describe('a second hit during the transition (a one-two; the paper handled only 
     expect(h.quality.spliceOut.poseDeg).toBeLessThan(0.01);
     // The new burst starts from the state the first one had reached: no seam at its start.
     expect(h.quality.spliceIn.poseDeg).toBeLessThan(1e-3);
-    // Two separate runs of transition frames.
+    // The later burst's transition runs from its impact to its hand-over, then its found clip plays.
     const seg = Array.from(r.recipient.segment);
-    const runs = seg.filter((v, i) => v === 1 && seg[i - 1] !== 1).length;
-    expect(runs).toBe(1 + r.laterHits.length);
+    const k0 = Math.round(h.transition.start * r.fps), k1 = Math.round(h.transition.end * r.fps);
+    expect(seg.slice(k0, k1 + 1).every((v) => v === 1)).toBe(true);
+    expect(seg[k1 + 1]).toBe(2);
+    expect(seg[Math.round(r.impactTime * r.fps)]).toBe(1);
     expect(r.recipient.poses.every(Number.isFinite)).toBe(true);
   });
 
@@ -210,7 +213,7 @@ test('every strike against a walking and a running recipient, at every facing, g
         expect(r.attacker.poses.every(Number.isFinite), where).toBe(true);
         if (r.contact) expect(r.quality!.spliceOut.poseDeg, where).toBeLessThan(0.01);
         for (const h of r.laterHits) expect(h.quality.spliceOut.poseDeg, where).toBeLessThan(0.01);
-        if (r.warnings.length) diverged++;
+        if (r.warnings.some((w) => w.includes('diverged'))) diverged++;
       }
     }
   }

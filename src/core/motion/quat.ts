@@ -92,6 +92,37 @@ export function quatSlerp(a: Num, ao: number, b: Num, bo: number, t: number, out
   quatNormalize(out, oo);
 }
 
+/**
+ * out = slerp(a, b, t) along the arc a and b define as given, without the shorter-arc flip of
+ * quatSlerp: over a sequence whose quaternions were made hemisphere-continuous and sign-aligned,
+ * this keeps one consistent arc where quatSlerp would jump between the two arcs frame to frame.
+ * Normalised; nlerp when the quaternions are nearly equal; for exactly opposite ones (a rotation
+ * of 2 pi apart, the same rotation) it returns a.
+ */
+export function quatSlerpArc(a: Num, ao: number, b: Num, bo: number, t: number, out: Num, oo: number): void {
+  const ax = a[ao]!, ay = a[ao + 1]!, az = a[ao + 2]!, aw = a[ao + 3]!;
+  const bx = b[bo]!, by = b[bo + 1]!, bz = b[bo + 2]!, bw = b[bo + 3]!;
+  const d = Math.max(-1, Math.min(1, ax * bx + ay * by + az * bz + aw * bw));
+  let s0: number, s1: number;
+  if (d > 0.9995) {
+    s0 = 1 - t;
+    s1 = t;
+  } else if (d < -0.999999) {
+    s0 = 1;
+    s1 = 0;
+  } else {
+    const th = Math.acos(d);
+    const sn = Math.sin(th);
+    s0 = Math.sin((1 - t) * th) / sn;
+    s1 = Math.sin(t * th) / sn;
+  }
+  out[oo] = s0 * ax + s1 * bx;
+  out[oo + 1] = s0 * ay + s1 * by;
+  out[oo + 2] = s0 * az + s1 * bz;
+  out[oo + 3] = s0 * aw + s1 * bw;
+  quatNormalize(out, oo);
+}
+
 /** out = the quaternion for a rotation of `angle` radians about the unit axis (ax, ay, az). */
 export function quatFromAxisAngle(ax: number, ay: number, az: number, angle: number, out: Num, oo: number): void {
   const s = Math.sin(angle / 2);

@@ -1,38 +1,105 @@
 /**
  * The final blend (paper section 4): simulation 2 layered over the found clip. Over the
- * transition's K + 1 frames, the root position error at the last frame is spread linearly
- * (frame k gets k / K of it) and every rotation, the root's and each joint's, is slerped from the
- * simulation toward the clip's frame at the same time with the weight k / K. Frame K therefore
- * equals the clip's frame exactly. Poses in the POSE layout of ../character/layout.ts.
+ * transition's K + 1 frames every rotation, the root's and each joint's, is slerped from the
+ * simulation toward the clip's frame at the same time with the weight k / K; the horizontal root
+ * error at the last frame is spread linearly (frame k gets k / K of it), and the root's height is
+ * set from the blended posture: the lowest point of the blended body lies where the simulation's
+ * and the clip's lowest points blend to (so a body turning from lying to standing is not held in
+ * the air at the simulation's pelvis height, and does not sink). Frame K equals the clip's frame
+ * exactly. Poses in the POSE layout of ../character/layout.ts.
+ *
+ * Both tracks are made hemisphere-continuous first (q and -q are the same rotation; captured and
+ * simulated tracks flip between them) and, per rotation, the clip's track takes the one sign that
+ * is closest to the simulation's over the whole transition, so the slerp follows one arc from the
+ * first frame to the last instead of jumping to the other arc where the two differ by about pi.
  */
-import { JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_POS, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
-import { quatSlerp } from '../motion/quat.ts';
+import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_POS, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
+import type { CharacterDefinition } from '../character/types.ts';
+import { computeBodyTransforms } from '../motion/fk.ts';
+import { quatSlerpArc } from '../motion/quat.ts';
+import { frameLowestY } from './quality.ts';
+
+/** Offsets in a pose of its 1 + JOINT_COUNT quaternions: the root's, then each joint's. */
+export const POSE_QUATS: readonly number[] = [POSE_ROOT_ROT, ...Array.from({ length: JOINT_COUNT }, (_, j) => POSE_JOINT_ROT + 4 * j)];
+
+/**
+ * Flips, in place, every quaternion of `frames` poses whose dot product with the same rotation in
+ * the frame before is negative, so that each rotation's track stays in one hemisphere.
+ */
+export function makeContinuous(poses: Float32Array, frames: number, offset = 0): void {
+  for (const q of POSE_QUATS) {
+    for (let k = 1; k < frames; k++) {
+      const a = offset + (k - 1) * POSE_STRIDE + q, b = offset + k * POSE_STRIDE + q;
+      if (poses[a]! * poses[b]! + poses[a + 1]! * poses[b + 1]! + poses[a + 2]! * poses[b + 2]! + poses[a + 3]! * poses[b + 3]! < 0) {
+        for (let c = 0; c < 4; c++) poses[b + c] = -poses[b + c]!;
+      }
+    }
+  }
+}
+
+/**
+ * Negates, in place, each rotation's whole track in `b` whose weighted dot products with `a`'s over
+ * the frames sum below zero (weights(k), default 1): one sign per rotation for the whole track, so
+ * that a continuous `b` stays continuous and lies on the side of `a` the slerp should take.
+ */
+export function alignSigns(a: Float32Array, b: Float32Array, frames: number, weight: (k: number) => number = () => 1): void {
+  for (const q of POSE_QUATS) {
+    let s = 0;
+    for (let k = 0; k < frames; k++) {
+      const o = k * POSE_STRIDE + q;
+      s += weight(k) * (a[o]! * b[o]! + a[o + 1]! * b[o + 1]! + a[o + 2]! * b[o + 2]! + a[o + 3]! * b[o + 3]!);
+    }
+    if (s >= 0) continue;
+    for (let k = 0; k < frames; k++) {
+      const o = k * POSE_STRIDE + q;
+      for (let c = 0; c < 4; c++) b[o + c] = -b[o + c]!;
+    }
+  }
+}
+
+const _one = new Float32Array(BODY_FRAME_STRIDE);
+
+/** Lowest point (metres) of a pose's bodies. */
+export function poseLowestY(def: CharacterDefinition, poses: Float32Array, o: number): number {
+  computeBodyTransforms(def, poses.subarray(o, o + POSE_STRIDE), 1, _one);
+  return frameLowestY(def, _one, 0);
+}
 
 /**
  * Writes K + 1 blended poses into `out` (frame-major). `sim` and `clip` hold K + 1 poses each:
  * simulation 2 from the impact to the hand-over, and the found clip (already placed in the world)
- * over the same times, ending at its match frame.
+ * over the same times, ending at its match frame. Neither input is modified.
  */
-export function blendTransition(sim: Float32Array, clip: Float32Array, frames: number, out: Float32Array): void {
+export function blendTransition(def: CharacterDefinition, sim: Float32Array, clip: Float32Array, frames: number, out: Float32Array): void {
   if (frames < 2) throw new Error(`Burst.Blend: a transition needs at least 2 frames, got ${frames}`);
   const K = frames - 1;
   const last = K * POSE_STRIDE;
-  const ex = clip[last + POSE_ROOT_POS]! - sim[last + POSE_ROOT_POS]!;
-  const ey = clip[last + POSE_ROOT_POS + 1]! - sim[last + POSE_ROOT_POS + 1]!;
-  const ez = clip[last + POSE_ROOT_POS + 2]! - sim[last + POSE_ROOT_POS + 2]!;
+  const s = sim.slice(0, frames * POSE_STRIDE);
+  const c = clip.slice(0, frames * POSE_STRIDE);
+  makeContinuous(s, frames);
+  makeContinuous(c, frames);
+  // The sign that matters most is where the clip weighs most: the end of the transition.
+  alignSigns(s, c, frames, (k) => k / K);
+  const ex = c[last + POSE_ROOT_POS]! - s[last + POSE_ROOT_POS]!;
+  const ez = c[last + POSE_ROOT_POS + 2]! - s[last + POSE_ROOT_POS + 2]!;
   for (let k = 0; k <= K; k++) {
     const w = k / K;
     const o = k * POSE_STRIDE;
-    out[o + POSE_ROOT_POS] = sim[o + POSE_ROOT_POS]! + w * ex;
-    out[o + POSE_ROOT_POS + 1] = sim[o + POSE_ROOT_POS + 1]! + w * ey;
-    out[o + POSE_ROOT_POS + 2] = sim[o + POSE_ROOT_POS + 2]! + w * ez;
-    quatSlerp(sim, o + POSE_ROOT_ROT, clip, o + POSE_ROOT_ROT, w, out, o + POSE_ROOT_ROT);
-    for (let j = 0; j < JOINT_COUNT; j++) {
-      const q = o + POSE_JOINT_ROT + 4 * j;
-      quatSlerp(sim, q, clip, q, w, out, q);
+    for (const q of POSE_QUATS) quatSlerpArc(s, o + q, c, o + q, w, out, o + q);
+    out[o + POSE_ROOT_POS] = s[o + POSE_ROOT_POS]! + w * ex;
+    out[o + POSE_ROOT_POS + 2] = s[o + POSE_ROOT_POS + 2]! + w * ez;
+    if (k === 0 || k === K) {
+      out[o + POSE_ROOT_POS + 1] = s[o + POSE_ROOT_POS + 1]! + w * (c[o + POSE_ROOT_POS + 1]! - s[o + POSE_ROOT_POS + 1]!);
+      continue;
     }
+    // Height from the posture: the blended body's lowest point where the two lowest points blend to.
+    const target = (1 - w) * poseLowestY(def, s, o) + w * poseLowestY(def, c, o);
+    out[o + POSE_ROOT_POS + 1] = 0;
+    out[o + POSE_ROOT_POS + 1] = target - poseLowestY(def, out, o);
   }
-  // The last frame is the clip's, bit for bit (slerp at w = 1 only reaches it up to rounding).
+  // The first frame is the simulation's and the last the clip's, bit for bit (slerp at w = 0, 1
+  // reaches them only up to rounding, and the sign flips above).
+  out.set(sim.subarray(0, POSE_STRIDE), 0);
   out.set(clip.subarray(last, last + POSE_STRIDE), last);
 }
 
@@ -42,6 +109,12 @@ export function blendTransition(sim: Float32Array, clip: Float32Array, frames: n
  * clip. `sim` and `clip` hold `frames` poses each from the impact; writes `frames` poses to `out`.
  */
 export function blendAttacker(sim: Float32Array, clip: Float32Array, frames: number, follow: number, back: number, out: Float32Array): void {
+  const s = sim.slice(0, frames * POSE_STRIDE);
+  const c = clip.slice(0, frames * POSE_STRIDE);
+  makeContinuous(s, frames);
+  makeContinuous(c, frames);
+  const lo = follow, hi = Math.min(frames - 1, follow + back);
+  alignSigns(s, c, frames, (k) => (k >= lo && k <= hi ? 1 : 0));
   for (let k = 0; k < frames; k++) {
     const o = k * POSE_STRIDE;
     const w = k <= follow ? 0 : Math.min(1, (k - follow) / Math.max(1, back));
@@ -53,11 +126,7 @@ export function blendAttacker(sim: Float32Array, clip: Float32Array, frames: num
       out.set(clip.subarray(o, o + POSE_STRIDE), o);
       continue;
     }
-    for (let a = 0; a < 3; a++) out[o + a] = (1 - w) * sim[o + a]! + w * clip[o + a]!;
-    quatSlerp(sim, o + POSE_ROOT_ROT, clip, o + POSE_ROOT_ROT, w, out, o + POSE_ROOT_ROT);
-    for (let j = 0; j < JOINT_COUNT; j++) {
-      const q = o + POSE_JOINT_ROT + 4 * j;
-      quatSlerp(sim, q, clip, q, w, out, q);
-    }
+    for (let a = 0; a < 3; a++) out[o + a] = (1 - w) * s[o + a]! + w * c[o + a]!;
+    for (const q of POSE_QUATS) quatSlerpArc(s, o + q, c, o + q, w, out, o + q);
   }
 }

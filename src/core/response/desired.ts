@@ -5,7 +5,8 @@
  * that is when the delay shows as "stunned"; at delay 0 the active response starts at the impact.
  */
 import { JOINT_COUNT, POSE_JOINT_ROT, POSE_STRIDE } from '../character/layout.ts';
-import { quatSlerp } from '../motion/quat.ts';
+import { quatSlerpArc } from '../motion/quat.ts';
+import { alignSigns, makeContinuous } from './blend.ts';
 
 /** Ease-in/ease-out weight on [0, 1]: 3u^2 - 2u^3 (zero slope at both ends). */
 export function easeInOut(u: number): number {
@@ -17,7 +18,8 @@ export function easeInOut(u: number): number {
  * Writes the desired joint rotations (JOINT_COUNT quats, x y z w, 4 * JOINT_COUNT floats a tick)
  * for `ticks` control ticks at `rate` Hz from the impact into `out`. `prev` and `next` hold the
  * previous clip's and the found clip's poses (POSE layout) at the same ticks; the blend weight is
- * 0 until `delay` and rises with easeInOut to 1 at `duration` (the hand-over).
+ * 0 until `delay` and rises with easeInOut to 1 at `duration` (the hand-over). Both tracks are
+ * made hemisphere-continuous and sign-aligned (blend.ts) on copies, so the slerp follows one arc.
  */
 export function desiredRotations(
   prev: Float32Array,
@@ -29,10 +31,15 @@ export function desiredRotations(
   out: Float32Array,
 ): void {
   const span = Math.max(1e-6, duration - delay);
+  const weight = (i: number) => easeInOut((i / rate - delay) / span);
+  const a = prev.slice(0, ticks * POSE_STRIDE), b = next.slice(0, ticks * POSE_STRIDE);
+  makeContinuous(a, ticks);
+  makeContinuous(b, ticks);
+  alignSigns(a, b, ticks, weight);
   for (let i = 0; i < ticks; i++) {
-    const w = easeInOut((i / rate - delay) / span);
+    const w = weight(i);
     const p = i * POSE_STRIDE + POSE_JOINT_ROT;
     const o = i * 4 * JOINT_COUNT;
-    for (let j = 0; j < JOINT_COUNT; j++) quatSlerp(prev, p + 4 * j, next, p + 4 * j, w, out, o + 4 * j);
+    for (let j = 0; j < JOINT_COUNT; j++) quatSlerpArc(a, p + 4 * j, b, p + 4 * j, w, out, o + 4 * j);
   }
 }

@@ -45,8 +45,17 @@ export interface PassCharacter {
   activeTicks?: number;
   /** A factor on each joint's gains (JOINT_COUNT floats); default all 1. */
   gainScales?: Float32Array;
-  /** The character leaves the world this long (s) after its last contact with the other one. */
+  /** The character leaves the world this long (s) after its last contact with the other one... */
   leaveAfterContact?: number;
+  /** ... but not before this many control ticks (the strike must have passed). Default 0. */
+  stayTicks?: number;
+  /**
+   * A factor on each body's mass and inertia (BODY_COUNT floats; default all 1): a strike's
+   * strength is the striking limb's effective mass. The inertia-scaled servo scales its torques
+   * with the same inertia, so the limb still tracks its clip as captured while it carries
+   * `scale` times the momentum into the contact.
+   */
+  massScales?: Float32Array;
 }
 
 export interface PassSpec {
@@ -140,8 +149,10 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
     diverged: null,
   };
   world.set({ friction: spec.friction });
-  const rc = world.addCharacter(def, { kp: spec.recipient.kp, kv: spec.recipient.kv });
-  let ac: Character | null = spec.attacker ? world.addCharacter(def, { kp: spec.attacker.kp, kv: spec.attacker.kv }) : null;
+  const rc = world.addCharacter(scaledDefinition(def, spec.recipient.massScales), { kp: spec.recipient.kp, kv: spec.recipient.kv });
+  let ac: Character | null = spec.attacker
+    ? world.addCharacter(scaledDefinition(def, spec.attacker.massScales), { kp: spec.attacker.kp, kv: spec.attacker.kv })
+    : null;
   try {
     if (spec.recipient.gainScales) rc.setGainScales(spec.recipient.gainScales);
     if (ac && spec.attacker?.gainScales) ac.setGainScales(spec.attacker.gainScales);
@@ -163,7 +174,8 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
       setTick(rc, spec.recipient, tick);
       if (ac && spec.attacker) {
         const leave = spec.attacker.activeTicks !== undefined && tick >= spec.attacker.activeTicks;
-        const done = spec.attacker.leaveAfterContact !== undefined && rec.touched && t - rec.contactEnd >= spec.attacker.leaveAfterContact;
+        const done = spec.attacker.leaveAfterContact !== undefined && rec.touched && tick >= (spec.attacker.stayTicks ?? 0) &&
+          t - rec.contactEnd >= spec.attacker.leaveAfterContact;
         if (leave || done) {
           ac.free();
           ac = null;
@@ -216,6 +228,16 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
     ac?.free();
   }
   return rec;
+}
+
+/** `def` with each body's mass and inertia times scales[b] (def itself when there are no scales). */
+export function scaledDefinition(def: CharacterDefinition, scales: Float32Array | undefined): CharacterDefinition {
+  if (!scales || scales.every((v) => v === 1)) return def;
+  const bodies = def.bodies.map((b, i) => {
+    const k = scales[i] ?? 1;
+    return { ...b, mass: b.mass * k, inertia: [b.inertia[0] * k, b.inertia[1] * k, b.inertia[2] * k] as [number, number, number] };
+  });
+  return { ...def, name: `${def.name} (scaled)`, bodies, totalMass: bodies.reduce((s, b) => s + b.mass, 0) };
 }
 
 /** Joint targets of a pose (4 * JOINT_COUNT floats) for PassCharacter.targets. */

@@ -1,29 +1,35 @@
 /**
  * The kinematic scene before the impact (paper section 5): both characters play their clips, placed
- * so that the recipient stands where the strike lands with the requested facing, and contact is
- * checked at 30 frames per second. Times are scene seconds from the scenario's start.
+ * so that the strike (strike.ts) lands on the recipient's trunk or head with the requested facing,
+ * and the first contact is found by the swept check of contact.ts. Times are scene seconds from the
+ * scenario's start. Both clips play as captured: a scenario's strength is a force (passes.ts), not
+ * a playback speed.
  */
-import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, POSE_ROOT_ROT, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_NAMES, BODY_STRIDE, POSE_ROOT_ROT, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Clip } from '../motion/clip.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose, samplePoseVelocity } from '../motion/sample.ts';
+import { CONTACT_CHECK_RATE, sweptFirstContact, type BodySource, type SweptContact } from './contact.ts';
+import { RECORD_RATE } from './passes.ts';
 import { headingOf, placementFor, placePose, placeVelocity, type Placement } from './placement.ts';
-import { capsuleProxies, deepestOverlap, worldSegments, type Proxies } from './proxies.ts';
+import { capsuleProxies, worldSegments } from './proxies.ts';
+import { DEFAULT_STRIKE_DEPTH, DEPTH_WINDOW, findStrike, strikeDistance, strikingLimb, TARGET_MASK, type Strike } from './strike.ts';
 
-/** Rate of the kinematic contact check, Hz (the paper's 30 fps). */
-export const CONTACT_CHECK_RATE = 30;
-/** How deep the striking body reaches into the recipient's trunk or head at the default distance, metres. */
-export const DEFAULT_STRIKE_DEPTH = 0.06;
-/** Bodies that can deliver a strike: the hands and the feet. */
-export const STRIKING_BODIES: readonly number[] = [6, 9, 12, 15];
-/** Where a strike is aimed: the recipient's trunk (pelvis, abdomen, chest) and head (a mask over bodies). */
-export const TARGET_MASK = 0b1111;
 /** Range of the default root-to-root distance, metres. */
 export const MIN_DISTANCE = 0.3;
 export const MAX_DISTANCE = 2.5;
+/**
+ * Placements tried in this order when another body touches before the strike (a spin kick's
+ * wind-up arm): the strike a little shallower (depths, metres), then off the target's centre line
+ * (sideways offsets across the strike direction, metres).
+ */
+export const LATERAL_OFFSETS: readonly number[] = [0, 0.05, -0.05, 0.1, -0.1, 0.15, -0.15];
+/** A contact other than the strike no deeper than this may be left to the mocap (and reported), metres. */
+export const GRAZE_DEPTH = 0.02;
+export const FALLBACK_DEPTHS: readonly number[] = [DEFAULT_STRIKE_DEPTH, 0.045, 0.03, 0.02];
 
-/** A clip played from `start` at `speed` times its captured rate, placed in the world. */
+/** A clip played from `start` at `speed` times its captured rate (1, or 0 to hold), placed in the world. */
 export interface Track {
   clip: Clip;
   start: number;
@@ -58,53 +64,10 @@ export function trackPoses(tr: Track, t0: number, rate: number, frames: number, 
 const _pose = new Float64Array(POSE_STRIDE);
 const _bodiesA = new Float64Array(BODY_FRAME_STRIDE);
 const _bodiesB = new Float64Array(BODY_FRAME_STRIDE);
-const _segA = new Float64Array(6 * BODY_COUNT);
-const _segB = new Float64Array(6 * BODY_COUNT);
 
 function trackBodies(def: CharacterDefinition, tr: Track, t: number, out: Float64Array): void {
   trackPose(tr, t, _pose);
   computeBodyTransforms(def, _pose, 1, out);
-}
-
-/** The strike: which body delivers it, when and how fast. */
-export interface Strike {
-  body: number;
-  /**
-   * Time in the attacker clip where the strike lands, seconds: the striking body's greatest
-   * horizontal reach from the attacker's root within STRIKE_WINDOW of its peak speed.
-   */
-  clipTime: number;
-  /** Peak speed of the striking body's frame origin, m/s (at playback speed 1). */
-  peakSpeed: number;
-}
-
-/** Half-width of the window around the peak speed in which the strike's full reach is sought, seconds. */
-export const STRIKE_WINDOW = 0.25;
-
-/** Finds the strike of an attacker clip from `start`: the hand or foot with the highest peak speed. */
-export function findStrike(clip: Clip, start: number): Strike {
-  const bodies = clip.bodies;
-  let body = STRIKING_BODIES[0]!, peak = 0, peakFrame = 0;
-  const f0 = Math.max(1, Math.ceil(start * clip.fps));
-  for (let f = f0; f < clip.frameCount; f++) {
-    for (const b of STRIKING_BODIES) {
-      const p = (f - 1) * BODY_FRAME_STRIDE + b * BODY_STRIDE, q = f * BODY_FRAME_STRIDE + b * BODY_STRIDE;
-      const v = Math.hypot(bodies[q]! - bodies[p]!, bodies[q + 1]! - bodies[p + 1]!, bodies[q + 2]! - bodies[p + 2]!) * clip.fps;
-      if (v > peak) {
-        peak = v; body = b; peakFrame = f;
-      }
-    }
-  }
-  const w = Math.round(STRIKE_WINDOW * clip.fps);
-  let reach = -1, reachFrame = peakFrame;
-  for (let f = Math.max(f0 - 1, peakFrame - w); f <= Math.min(clip.frameCount - 1, peakFrame + w); f++) {
-    const o = f * BODY_FRAME_STRIDE, q = o + body * BODY_STRIDE;
-    const r = Math.hypot(bodies[q]! - bodies[o]!, bodies[q + 2]! - bodies[o + 2]!);
-    if (r > reach) {
-      reach = r; reachFrame = f;
-    }
-  }
-  return { body, clipTime: reachFrame / clip.fps, peakSpeed: peak };
 }
 
 /** A scenario placed in the world: both tracks, the strike and its scene time. */
@@ -112,31 +75,44 @@ export interface PlacedScene {
   attacker: Track;
   recipient: Track;
   strike: Strike;
-  /** Scene time of the strike's peak, seconds. */
+  /** Scene time of the strike's full reach, seconds. */
   strikeTime: number;
-  /** Horizontal root-to-root distance at the strike time, metres. */
+  /** Horizontal root-to-root distance along the strike direction at the strike time, metres. */
   distance: number;
+  /** Sideways offset of the recipient across the strike direction, metres (+: to the strike's left). */
+  lateral: number;
+  /** How deep the striking body reaches into the target's proxies around the strike time, metres. */
+  strikeDepth: number;
   /** Unit horizontal direction of the strike (x, z): from the attacker's root toward the striking body. */
   direction: [number, number];
 }
 
+export interface SceneOptions {
+  facing: number;
+  distance?: number;
+  lateral?: number;
+  /** How deep the strike should reach into the target, metres (default DEFAULT_STRIKE_DEPTH). */
+  depth?: number;
+  attackerStart: number;
+  recipientStart: number;
+  recipientHold?: boolean;
+}
+
 /**
- * Places the scene. The attacker starts at the origin facing +Z. At the strike's peak the
- * recipient's root is `distance` metres from the attacker's along the strike direction, with its
- * heading turned by facing (radians: 0 faces the attacker, pi/2 shows its left side). Without a
- * distance, the one at which the striking body reaches DEFAULT_STRIKE_DEPTH into the trunk.
+ * Places the scene. The attacker starts at the origin facing +Z. At the strike's moment the
+ * recipient's root is `distance` metres from the attacker's along the strike direction (and
+ * `lateral` across it), with its heading turned by facing (radians: 0 faces the attacker, pi/2
+ * shows its left side). Without a distance, the largest at which the striking body reaches
+ * DEFAULT_STRIKE_DEPTH into the trunk or head within DEPTH_WINDOW of the strike's moment; where
+ * no distance reaches that deep (a punch at neck height), the one at 80% of the deepest reach.
  */
-export function placeScene(
-  def: CharacterDefinition,
-  attackerClip: Clip,
-  recipientClip: Clip,
-  opts: { facing: number; distance?: number; strength: number; attackerStart: number; recipientStart: number; recipientHold?: boolean },
-): PlacedScene {
+export function placeScene(def: CharacterDefinition, attackerClip: Clip, recipientClip: Clip, opts: SceneOptions): PlacedScene {
   samplePose(attackerClip, opts.attackerStart, _pose);
   const a0: Placement = placementFor(_pose[0]!, _pose[2]!, headingOf(_pose, POSE_ROOT_ROT), 0, 0, 0);
-  const attacker: Track = { clip: attackerClip, start: opts.attackerStart, speed: opts.strength, placement: a0 };
+  const attacker: Track = { clip: attackerClip, start: opts.attackerStart, speed: 1, placement: a0 };
   const strike = findStrike(attackerClip, opts.attackerStart);
-  const strikeTime = Math.max(0, (strike.clipTime - opts.attackerStart) / opts.strength);
+  const strikeTime = Math.max(0, strike.clipTime - opts.attackerStart);
+  const lateral = opts.lateral ?? 0;
 
   trackBodies(def, attacker, strikeTime, _bodiesA);
   const ax = _bodiesA[0]!, az = _bodiesA[2]!;
@@ -153,90 +129,167 @@ export function placeScene(
   dz /= n;
   const towardAttacker = Math.atan2(-dx, -dz);
   const recipientHeading = towardAttacker - opts.facing;
+  // Across the strike direction on the ground (Y up, right-handed: (dz, -dx) is to its left).
+  const lx = dz, lz = -dx;
   const recipientAt = (dist: number): Track => {
     const speed = opts.recipientHold ? 0 : 1;
     samplePose(recipientClip, opts.recipientStart + speed * strikeTime, _pose);
-    const pl = placementFor(_pose[0]!, _pose[2]!, headingOf(_pose, POSE_ROOT_ROT), ax + dx * dist, az + dz * dist, recipientHeading);
+    const pl = placementFor(_pose[0]!, _pose[2]!, headingOf(_pose, POSE_ROOT_ROT), ax + dx * dist + lx * lateral, az + dz * dist + lz * lateral, recipientHeading);
     return { clip: recipientClip, start: opts.recipientStart, speed, placement: pl };
   };
 
   let distance = opts.distance;
-  if (distance === undefined) {
-    const proxies = capsuleProxies(def);
-    worldSegments(proxies, _bodiesA, 0, _segA);
-    const depthAt = (dist: number): number => {
-      trackBodies(def, recipientAt(dist), strikeTime, _bodiesB);
-      worldSegments(proxies, _bodiesB, 0, _segB);
-      return strikeDepth(proxies, strike.body, _segA, _segB);
-    };
-    // The largest distance at which the strike reaches DEFAULT_STRIKE_DEPTH into the target
-    // (the depth is not monotonic near the attacker, so scan inward from far away).
-    distance = MIN_DISTANCE;
-    for (let d = MAX_DISTANCE; d >= MIN_DISTANCE; d -= 0.01) {
-      if (depthAt(d) >= DEFAULT_STRIKE_DEPTH) {
-        distance = d;
-        break;
-      }
-    }
+  let depth = NaN;
+  const proxies = capsuleProxies(def);
+  // Both characters' proxies around the strike's moment, the recipient at distance 0.
+  const near = recipientAt(0);
+  const strikeSeg: Float64Array[] = [], targetSeg: Float64Array[] = [];
+  const samples = Math.round(2 * DEPTH_WINDOW * 120);
+  for (let i = 0; i <= samples; i++) {
+    const t = Math.max(0, strikeTime - DEPTH_WINDOW + i / 120);
+    const sa = new Float64Array(6 * BODY_COUNT), sb = new Float64Array(6 * BODY_COUNT);
+    trackBodies(def, attacker, t, _bodiesA);
+    worldSegments(proxies, _bodiesA, 0, sa);
+    trackBodies(def, near, t, _bodiesB);
+    worldSegments(proxies, _bodiesB, 0, sb);
+    strikeSeg.push(sa);
+    targetSeg.push(sb);
   }
-  return { attacker, recipient: recipientAt(distance), strike, strikeTime, distance, direction: [dx, dz] };
+  if (distance === undefined) {
+    const goal = opts.depth ?? DEFAULT_STRIKE_DEPTH;
+    let r = strikeDistance(proxies, strike.body, strikeSeg, targetSeg, dx, dz, goal, MIN_DISTANCE, MAX_DISTANCE);
+    if (r.depth < goal && r.depth > 0.005) {
+      r = strikeDistance(proxies, strike.body, strikeSeg, targetSeg, dx, dz, 0.8 * r.depth, MIN_DISTANCE, MAX_DISTANCE);
+    }
+    distance = r.distance;
+    depth = r.depth;
+  } else {
+    const r = strikeDistance(proxies, strike.body, strikeSeg, targetSeg, dx, dz, Infinity, distance, distance);
+    depth = r.depth;
+  }
+  return { attacker, recipient: recipientAt(distance), strike, strikeTime, distance, lateral, strikeDepth: depth, direction: [dx, dz] };
 }
 
-function strikeDepth(proxies: Proxies, body: number, segA: Float64Array, segB: Float64Array): number {
-  // Only the striking body against the trunk.
-  const one = new Float64Array(6 * BODY_COUNT).fill(1e9);
-  one.set(segA.subarray(6 * body, 6 * body + 6), 6 * body);
-  return deepestOverlap(proxies, one, segB, TARGET_MASK).depth;
-}
-
-/** The first contact of the kinematic playback, checked at CONTACT_CHECK_RATE. */
+/** The first contact of the kinematic playback (swept, contact.ts). */
 export interface KinematicContact {
-  /** Scene time of the first check that found contact, seconds. */
+  /** Scene time of the first sample that found contact, seconds. */
   time: number;
-  /** Scene time where the simulation starts: the check before it (the last frame without contact). */
+  /**
+   * Scene time where the simulation starts: the last display frame (RECORD_RATE) at or before the
+   * last contact-free sample, so the rewind starts from a mocap frame before the real first contact.
+   */
   startTime: number;
   attackerBody: number;
   recipientBody: number;
   depth: number;
 }
 
-/** Checks contact at 30 fps until either clip ends (or `until`); null when nothing touches. */
-export function firstContact(def: CharacterDefinition, scene: PlacedScene, until = Infinity): KinematicContact | null {
-  const proxies = capsuleProxies(def);
+function sourceOf(def: CharacterDefinition, tr: Track): BodySource {
+  return (t, out) => trackBodies(def, tr, t, out);
+}
+
+/**
+ * Checks contact (swept) until either clip ends (or `until`); null when nothing touches. With a
+ * `graze` depth (metres), a contact that is not the strike (isStrikeContact) and no deeper than it
+ * is passed over, as the mocap plays through it (a spin kick's wind-up arm brushing the
+ * recipient's hand), and the deepest such graze is written to `grazed`.
+ */
+export function firstContact(
+  def: CharacterDefinition, scene: PlacedScene, until = Infinity, graze = 0, grazed?: { depth: number; contact: KinematicContact | null },
+): KinematicContact | null {
   const end = Math.min(until, trackDuration(scene.attacker));
-  for (let k = 0; k / CONTACT_CHECK_RATE <= end; k++) {
-    const t = k / CONTACT_CHECK_RATE;
-    trackBodies(def, scene.attacker, t, _bodiesA);
-    trackBodies(def, scene.recipient, t, _bodiesB);
-    worldSegments(proxies, _bodiesA, 0, _segA);
-    worldSegments(proxies, _bodiesB, 0, _segB);
-    const o = deepestOverlap(proxies, _segA, _segB);
-    if (o.depth > 0) {
-      return { time: t, startTime: Math.max(0, (k - 1) / CONTACT_CHECK_RATE), attackerBody: o.a, recipientBody: o.b, depth: o.depth };
+  const kin = (c: SweptContact): KinematicContact => ({
+    time: c.time, startTime: Math.max(0, Math.floor(c.freeTime * RECORD_RATE + 1e-6) / RECORD_RATE),
+    attackerBody: c.attackerBody, recipientBody: c.recipientBody, depth: c.depth,
+  });
+  const c = sweptFirstContact(def, sourceOf(def, scene.attacker), sourceOf(def, scene.recipient), 0, end, (h) => {
+    if (graze <= 0 || h.depth > graze || isStrikeContact(scene, kin(h))) return true;
+    if (grazed && h.depth > grazed.depth) {
+      grazed.depth = h.depth;
+      grazed.contact = kin(h);
     }
-  }
-  return null;
+    return false;
+  });
+  return c ? kin(c) : null;
+}
+
+/** A contact of the striking limb this close to the strike's moment is the strike (on an arm that covers the trunk, say), seconds. */
+export const STRIKE_CONTACT_WINDOW = 0.15;
+
+/**
+ * Whether a contact is the strike itself: the striking body on the trunk or head, or any body of
+ * the striking limb on the recipient within STRIKE_CONTACT_WINDOW of the strike's moment.
+ */
+export function isStrikeContact(scene: PlacedScene, c: KinematicContact): boolean {
+  if (c.attackerBody === scene.strike.body && ((TARGET_MASK >> c.recipientBody) & 1) === 1) return true;
+  return strikingLimb(scene.strike.body).includes(c.attackerBody) && Math.abs(c.time - scene.strikeTime) <= STRIKE_CONTACT_WINDOW;
 }
 
 /**
  * Places the scene as placeScene does, and if the two characters already overlap at its first
  * frame (a walking recipient placed for the strike can start inside the attacker), starts the
  * scene later, both clips together, one contact-check period at a time, until they start apart or
- * the strike is one period away. Returns the scene with the start times it used.
+ * the strike is one period away. Without a given distance, when another body touches first (a
+ * spin kick's wind-up arm), tries the sideways offsets of LATERAL_OFFSETS for a placement where the
+ * strike is the first contact; if none is, keeps the centred one and says so in `warnings`.
  */
 export function placeSceneApart(
   def: CharacterDefinition,
   attackerClip: Clip,
   recipientClip: Clip,
-  opts: { facing: number; distance?: number; strength: number; attackerStart: number; recipientStart: number; recipientHold?: boolean },
-): { scene: PlacedScene; contact: KinematicContact | null; attackerStart: number; recipientStart: number } {
+  opts: SceneOptions,
+): { scene: PlacedScene; contact: KinematicContact | null; attackerStart: number; recipientStart: number; warnings: string[] } {
+  const free = opts.distance === undefined && opts.lateral === undefined;
+  const offsets = free ? LATERAL_OFFSETS : [opts.lateral ?? 0];
+  const depths = free ? FALLBACK_DEPTHS : [DEFAULT_STRIKE_DEPTH];
+  let first: ReturnType<typeof placeApartAt> | null = null;
+  let grazing: ReturnType<typeof placeApartAt> | null = null;
+  // The first placement where the strike is the first contact and nothing else touches before it;
+  // failing that, the one where whatever else touches grazes least (at most GRAZE_DEPTH, left to
+  // the mocap and reported).
+  for (const lateral of offsets) {
+    for (const depth of depths) {
+      const r = placeApartAt(def, attackerClip, recipientClip, { ...opts, lateral, depth }, free ? GRAZE_DEPTH : 0);
+      first ??= r;
+      const struck = r.contact === null || isStrikeContact(r.scene, r.contact);
+      if (struck && r.grazed.contact === null) return { ...r, warnings: shallowWarning(r.scene) };
+      if (struck && (grazing === null || r.grazed.depth < grazing.grazed.depth)) grazing = r;
+      if (r.scene.strikeDepth < depth - 1e-9) break; // no shallower goal changes this placement
+    }
+  }
+  if (grazing) return { ...grazing, warnings: [...shallowWarning(grazing.scene), ...grazeWarning(grazing)] };
+  const r = first!;
+  const c = r.contact!;
+  const warnings = shallowWarning(r.scene);
+  warnings.push(
+    `the first contact is the attacker's ${BODY_NAMES[c.attackerBody]} on the recipient's ${BODY_NAMES[c.recipientBody]} at ${c.time.toFixed(3)} s, ` +
+      `before the strike (${BODY_NAMES[r.scene.strike.body]} at ${r.scene.strikeTime.toFixed(3)} s); the simulation starts there`,
+  );
+  return { ...r, warnings };
+}
+
+function grazeWarning(r: { grazed: { depth: number; contact: KinematicContact | null } }): string[] {
+  const c = r.grazed.contact;
+  return c
+    ? [`before the strike, the attacker's ${BODY_NAMES[c.attackerBody]} grazes the recipient's ${BODY_NAMES[c.recipientBody]} by ${(r.grazed.depth * 100).toFixed(1)} cm at ${c.time.toFixed(3)} s (the mocap plays through it)`]
+    : [];
+}
+
+function shallowWarning(scene: PlacedScene): string[] {
+  return scene.strikeDepth < DEFAULT_STRIKE_DEPTH - 1e-9
+    ? [`the strike reaches only ${(Math.max(0, scene.strikeDepth) * 100).toFixed(1)} cm into the recipient's trunk or head (${(DEFAULT_STRIKE_DEPTH * 100).toFixed(0)} cm asked)`]
+    : [];
+}
+
+function placeApartAt(def: CharacterDefinition, attackerClip: Clip, recipientClip: Clip, opts: SceneOptions, graze: number) {
   let { attackerStart, recipientStart } = opts;
   const dt = 1 / CONTACT_CHECK_RATE;
   for (;;) {
     const scene = placeScene(def, attackerClip, recipientClip, { ...opts, attackerStart, recipientStart });
-    const contact = firstContact(def, scene);
-    if (contact === null || contact.time > 0 || scene.strikeTime <= dt) return { scene, contact, attackerStart, recipientStart };
-    attackerStart += dt * opts.strength;
+    const grazed = { depth: 0, contact: null as KinematicContact | null };
+    const contact = firstContact(def, scene, Infinity, graze, grazed);
+    if (contact === null || contact.time > 0 || scene.strikeTime <= dt) return { scene, contact, attackerStart, recipientStart, grazed };
+    attackerStart += dt;
     if (!opts.recipientHold) recipientStart += dt;
   }
 }

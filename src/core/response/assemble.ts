@@ -1,0 +1,229 @@
+/**
+ * Assembling a response's tracks from its bursts: the recipient's before, transition and after
+ * parts; the attacker's return to its clip; the found clip moved out of the attacker where its
+ * placement would walk through it; both tracks kept out of the ground; and the later hits' search.
+ */
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE } from '../character/layout.ts';
+import type { CharacterDefinition } from '../character/types.ts';
+import { computeBodyTransforms } from '../motion/fk.ts';
+import { quatSlerp } from '../motion/quat.ts';
+import { clipDuration, samplePose } from '../motion/sample.ts';
+import { blendAttacker } from './blend.ts';
+import { blendOnto, type Burst } from './burst.ts';
+import { sweptFirstContact, type BodySource } from './contact.ts';
+import type { ResponseOptions } from './options.ts';
+import { RECORD_RATE, type PassRecord } from './passes.ts';
+import { placePose, type Placement } from './placement.ts';
+import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
+import { frameLowestY, measureQuality } from './quality.ts';
+import { STRIKING_BODIES } from './strike.ts';
+import { SEGMENT, type Timings } from './types.ts';
+
+/** The attacker after a burst at frame `at`: its simulation for a few frames, then back to its clip. */
+export function blendAttackerInto(o: ResponseOptions, ap: Float32Array, rec2: PassRecord, at: number, K: number, strikeFrame = 0): void {
+  const fps = RECORD_RATE;
+  const follow = Math.min(strikeFrame + Math.round(o.attackerFollowTime * fps), K);
+  const back = Math.max(1, Math.min(Math.round(o.attackerBlendTime * fps), K - follow));
+  const aSim = rec2.attackerPoses.subarray(0, (K + 1) * POSE_STRIDE);
+  const aClipPart = ap.slice(at * POSE_STRIDE, (at + K + 1) * POSE_STRIDE);
+  // Where the attacker's simulation has no frame (it diverged, or left the world), its clip stands in.
+  for (let i = 0; i < aSim.length; i += POSE_STRIDE) {
+    if (!Number.isFinite(aSim[i]!)) aSim.set(aClipPart.subarray(i, i + POSE_STRIDE), i);
+  }
+  const aOut = new Float32Array((K + 1) * POSE_STRIDE);
+  blendAttacker(aSim, aClipPart, K + 1, follow, back, aOut);
+  ap.set(aOut, at * POSE_STRIDE);
+}
+
+/** Body transforms of a frame-major pose track at time t (seconds, frames at fps), poses interpolated. */
+export function poseTrackSource(def: CharacterDefinition, poses: Float32Array, fps: number): BodySource {
+  const n = poses.length / POSE_STRIDE;
+  const pose = new Float32Array(POSE_STRIDE);
+  return (t, out) => {
+    const x = Math.min(n - 1, Math.max(0, t * fps));
+    const i = Math.min(n - 2, Math.floor(x)), u = x - i;
+    const a = i * POSE_STRIDE, b = (i + 1) * POSE_STRIDE;
+    for (let c = 0; c < 3; c++) pose[c] = (1 - u) * poses[a + c]! + u * poses[b + c]!;
+    for (let q = 3; q < POSE_STRIDE; q += 4) quatSlerp(poses, a + q, poses, b + q, u, pose, q);
+    computeBodyTransforms(def, pose, 1, out);
+  };
+}
+
+/**
+ * The first frame in [from, until) at which a strike lands (checked at 30 Hz, swept between): the
+ * attacker's hand or foot touches the recipient moving faster than minSpeed (m/s), so that a body
+ * merely resting against the other is no new hit. Returns the display frame before the contact
+ * (where the new burst starts), or -1.
+ */
+export function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Float32Array, from: number, until: number, minSpeed: number): number {
+  if (until - from < 2) return -1;
+  const fps = RECORD_RATE;
+  const a = poseTrackSource(def, ap, fps), r = poseTrackSource(def, rp, fps);
+  const before = new Float64Array(BODY_FRAME_STRIDE), after = new Float64Array(BODY_FRAME_STRIDE);
+  const c = sweptFirstContact(def, a, r, from / fps, (until - 1) / fps, (hit, t) => {
+    if (!STRIKING_BODIES.includes(hit.attackerBody)) return false;
+    const h = 1 / 120;
+    a(t - h, before);
+    a(t + h, after);
+    const o = hit.attackerBody * BODY_STRIDE;
+    return Math.hypot(after[o]! - before[o]!, after[o + 1]! - before[o + 1]!, after[o + 2]! - before[o + 2]!) / (2 * h) >= minSpeed;
+  });
+  return c ? Math.max(from, Math.floor(c.freeTime * fps + 1e-6)) : -1;
+}
+
+/**
+ * The found clip moved out of the attacker: when the recipient's transition and after frames
+ * (from `placement`) come into the attacker's frames `ap` (from frame `at`) by more than
+ * maxOverlap, the placement is moved away from the attacker, 2 cm at a time up to 1 m, until they
+ * do not; the blend spreads the move over the transition. Returns the placement used and the
+ * frames (clip frames and transition) for it.
+ */
+export function moveClearOfAttacker(
+  def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array, at: number, afterFrames: number,
+): { placement: Placement; clipFrames: Float32Array; transition: Float32Array; moved: number } {
+  const { K, m, mClip, rec2 } = b;
+  const fps = RECORD_RATE;
+  const proxies = capsuleProxies(def);
+  const n = Math.min(ap.length / POSE_STRIDE - at, K + 1 + afterFrames);
+  const aSeg = new Float64Array(n * 6 * BODY_COUNT);
+  const bodies = new Float32Array(BODY_FRAME_STRIDE);
+  for (let k = 0; k < n; k++) {
+    computeBodyTransforms(def, ap.subarray((at + k) * POSE_STRIDE, (at + k + 1) * POSE_STRIDE), 1, bodies);
+    worldSegments(proxies, bodies, 0, aSeg.subarray(k * 6 * BODY_COUNT));
+  }
+  const rSeg = new Float64Array(6 * BODY_COUNT);
+  const pose = new Float32Array(POSE_STRIDE);
+  // Away: from the attacker's root at the hand-over toward the recipient's centre-of-mass placement.
+  const ak = Math.min(n - 1, K) * POSE_STRIDE + at * POSE_STRIDE;
+  samplePose(mClip, m.clipTime, pose);
+  placePose(b.placement, pose);
+  let dx = pose[0]! - ap[ak]!, dz = pose[2]! - ap[ak + 2]!;
+  const len = Math.hypot(dx, dz) || 1;
+  dx /= len;
+  dz /= len;
+  const overlapWith = (pl: Placement, transition: Float32Array): number => {
+    let worst = -Infinity;
+    for (let k = 0; k < n; k++) {
+      if (k <= K) pose.set(transition.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
+      else {
+        samplePose(mClip, m.clipTime + (k - K) / fps, pose);
+        placePose(pl, pose);
+      }
+      computeBodyTransforms(def, pose, 1, bodies);
+      worldSegments(proxies, bodies, 0, rSeg);
+      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * 6 * BODY_COUNT, (k + 1) * 6 * BODY_COUNT), rSeg).depth);
+    }
+    return worst;
+  };
+  let best = { placement: b.placement, clipFrames: b.clipFrames, transition: b.transition, moved: 0 };
+  let bestOverlap = overlapWith(b.placement, b.transition);
+  for (let s = 0.02; bestOverlap > o.maxCharacterOverlap && s <= 1 + 1e-9; s += 0.02) {
+    const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
+    const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl);
+    const ov = overlapWith(pl, f.transition);
+    if (ov < bestOverlap) {
+      bestOverlap = ov;
+      best = { placement: pl, clipFrames: f.clipFrames, transition: f.transition, moved: s };
+    }
+  }
+  return best;
+}
+
+/**
+ * Raises, in place, the root of every frame of a track whose bodies go below the ground (captured
+ * clips dip up to 8 cm in places; the blend computes no collisions), by a smooth envelope of the
+ * sinking: a tent of `reach` frames either side of each frame's sinking, so the lift itself moves
+ * no faster than sink / reach frames. The frames that do not sink nearby are untouched.
+ */
+export function keepAboveGround(def: CharacterDefinition, poses: Float32Array, reach = 8): void {
+  const n = poses.length / POSE_STRIDE;
+  const bodies = new Float32Array(n * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, poses, n, bodies);
+  const sink = new Float64Array(n);
+  let any = false;
+  for (let k = 0; k < n; k++) {
+    sink[k] = Math.max(0, -frameLowestY(def, bodies, k * BODY_FRAME_STRIDE));
+    if (sink[k]! > 0) any = true;
+  }
+  if (!any) return;
+  for (let k = 0; k < n; k++) {
+    let lift = 0;
+    for (let j = Math.max(0, k - reach); j <= Math.min(n - 1, k + reach); j++) {
+      if (sink[j]! > 0) lift = Math.max(lift, sink[j]! * (1 - Math.abs(j - k) / (reach + 1)));
+    }
+    poses[k * POSE_STRIDE + 1]! += lift;
+  }
+}
+
+/**
+ * The recipient's whole track from a burst: `before` (mocap up to the burst, nBefore frames), the
+ * transition, then the found clip for up to afterTime; with its segments, quality and plots.
+ * `startPose` is the pose the previous motion has at the burst's start (for the splice-in seam).
+ */
+export function finishRecipient(
+  def: CharacterDefinition, o: ResponseOptions, b: Burst, before: Float32Array, startPose: Float32Array,
+  placed: { placement: Placement; transition: Float32Array; clipFrames: Float32Array } = b,
+) {
+  const fps = RECORD_RATE;
+  const { K, m, mClip, rec1, rec2, frames1 } = b;
+  const { placement, transition, clipFrames } = placed;
+  const nBefore = before.length / POSE_STRIDE;
+  const afterFrames = afterFramesOf(o, b);
+  const n = nBefore + K + 1 + afterFrames;
+  const rp = new Float32Array(n * POSE_STRIDE);
+  const seg = new Uint8Array(n);
+  rp.set(before, 0);
+  rp.set(transition, nBefore * POSE_STRIDE);
+  seg.fill(SEGMENT.Transition, nBefore, nBefore + K + 1);
+  for (let k = 1; k <= afterFrames; k++) {
+    const o2 = (nBefore + K + k) * POSE_STRIDE;
+    samplePose(mClip, m.clipTime + k / fps, rp, o2);
+    placePose(placement, rp, o2);
+  }
+  seg.fill(SEGMENT.After, nBefore + K + 1);
+
+  const bodies = new Float32Array(n * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, rp, n, bodies);
+  const quality = measureQuality(def, rp, bodies, fps, nBefore, nBefore + K, startPose, clipFrames.subarray(K * POSE_STRIDE));
+  const waist = (src: Float32Array, frames: number, from = 0) => {
+    const w = new Float32Array(frames);
+    for (let k = 0; k < frames; k++) w[k] = src[(from + k) * BODY_FRAME_STRIDE + BODY_STRIDE + 1]!;
+    return w;
+  };
+  const times = new Float32Array(frames1);
+  for (let k = 0; k < frames1; k++) times[k] = k / fps;
+  return {
+    frameCount: n,
+    poses: rp,
+    segment: seg,
+    bodies,
+    quality,
+    trajectories: {
+      times,
+      sim1WaistY: waist(rec1.recipientBodies, frames1),
+      sim2WaistY: waist(rec2.recipientBodies, K + 1),
+      blendWaistY: waist(bodies, K + 1, nBefore),
+      sim2TorqueNorm: rec2.torqueNorm,
+    },
+  };
+}
+
+/** How many frames of the found clip play after a burst's transition. */
+export function afterFramesOf(o: ResponseOptions, b: Burst): number {
+  return Math.max(0, Math.min(Math.round(o.afterTime * RECORD_RATE), Math.floor((clipDuration(b.mClip) - b.m.clipTime) * RECORD_RATE)));
+}
+
+/**
+ * Stage times of a response, ms, summed over its bursts: the two passes and the search; blendMs is
+ * the rest (scene, blends, assembly, figures).
+ */
+export function stageTimes(t0: number, tEnd: number, bursts: Burst[]): Timings {
+  let sim1Ms = 0, searchMs = 0, sim2Ms = 0;
+  for (const b of bursts) {
+    sim1Ms += b.times.tB - b.times.tA;
+    searchMs += b.times.tC - b.times.tB;
+    sim2Ms += b.times.tD - b.times.tC;
+  }
+  const totalMs = tEnd - t0;
+  return { sim1Ms, searchMs, sim2Ms, blendMs: totalMs - sim1Ms - searchMs - sim2Ms, totalMs };
+}

@@ -1,0 +1,226 @@
+/**
+ * One burst (paper sections 3 and 4): simulation 1 from the impact state, the search for the clip
+ * to return to, simulation 2 with the controller tracking a slerp toward that clip after the
+ * reaction delay, and the final blend of simulation 2 over the found clip.
+ */
+import { BODY_COUNT, BODY_FRAME_STRIDE, JOINT_COUNT, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
+import type { CharacterDefinition } from '../character/types.ts';
+import type { Clip } from '../motion/clip.ts';
+import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
+import { clipDuration, samplePose } from '../motion/sample.ts';
+import type { SearchMatch } from '../search/search.ts';
+import { blendTransition } from './blend.ts';
+import { desiredRotations } from './desired.ts';
+import { resolveClip, type ResponseContext, type ResponseOptions } from './options.ts';
+import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
+import { headingOf, placementFor, placePose, type Placement } from './placement.ts';
+import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
+import { frameLowestY } from './quality.ts';
+import { STRIKE_CONTACT_WINDOW, trackPose, trackPoses, type Track } from './scene.ts';
+import { strikingLimb } from './strike.ts';
+
+/** Joints of the legs: hips, knees, ankles (layout.ts JOINT_NAMES). */
+export const LEG_JOINTS: readonly number[] = [9, 10, 11, 12, 13, 14];
+
+function legScales(scale: number): Float32Array {
+  const g = new Float32Array(JOINT_COUNT).fill(1);
+  for (const j of LEG_JOINTS) g[j] = scale;
+  return g;
+}
+
+/** Per-body mass factors: `strength` on the striking limb (strike.ts strikingLimb), 1 elsewhere. */
+export function strikeMassScales(strikeBody: number, strength: number): Float32Array {
+  const m = new Float32Array(BODY_COUNT).fill(1);
+  for (const b of strikingLimb(strikeBody)) m[b] = strength;
+  return m;
+}
+
+/** What a burst starts from: the recipient's state, the motion it was playing, and an attacker or an impulse. */
+export interface BurstStart {
+  recipient: { pose: Float32Array; vel: Float32Array };
+  /** The previous motion (for the controller's blend), from previousStart. */
+  previous: Track;
+  previousStart: number;
+  delay: number;
+  friction: number;
+  attacker?: {
+    state: { pose: Float32Array; vel: Float32Array };
+    track: Track;
+    start: number;
+    /** The striking body, the strike's moment (seconds after the burst's start, 0 if past) and its strength. */
+    strikeBody: number;
+    strikeAt: number;
+    strength: number;
+  };
+  impulse?: PassSpec['impulse'];
+}
+
+/**
+ * One burst: simulation 1, the search, simulation 2 and the final blend. The transition's K + 1
+ * frames (at RECORD_RATE) run from the burst's start to the hand-over, T = K / RECORD_RATE seconds.
+ */
+export type Burst = Awaited<ReturnType<typeof runBurst>>;
+
+const now = () => (typeof performance !== 'undefined' ? performance.now() : Date.now());
+
+export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: BurstStart) {
+  const fps = RECORD_RATE;
+  const def = ctx.character;
+  const legs = legScales(o.legGainScale);
+  const attackerLegs = legScales(1);
+
+  // Simulation 1: long enough for the latest hand-over plus a whole search window.
+  const latest = o.search.latest ?? 1.0;
+  const sim1Time = latest + (ctx.searchWindowFrames - 1) / ctx.searchRate;
+  const frames1 = Math.ceil(sim1Time * fps - 1e-9) + 1;
+  const ticks1 = (frames1 - 1) * TICKS_PER_FRAME + 1;
+  const a = args.attacker;
+  const attackerPoses = a ? trackPoses(a.track, a.start, CONTROL_RATE, ticks1) : null;
+  const attackerTicks = a ? Math.round(Math.max(o.attackerSimTime, a.strikeAt + o.attackerSimAfterStrike) * CONTROL_RATE) : 0;
+  const massScales = a ? strikeMassScales(a.strikeBody, a.strength) : undefined;
+  const attackerSpec = (): PassCharacter | null =>
+    a && attackerPoses
+      ? {
+          pose: liftOutOfGround(def, a.state.pose), vel: a.state.vel, kp: o.attackerKp, kv: o.attackerKv,
+          targets: jointTargetsOf(attackerPoses, ticks1), passiveTicks: 0, gainScales: attackerLegs, massScales,
+          rootServo: { poses: attackerPoses, omega: o.attackerRootOmega, zeta: o.attackerRootZeta },
+          activeTicks: attackerTicks,
+          stayTicks: Math.round((a.strikeAt + STRIKE_CONTACT_WINDOW) * CONTROL_RATE),
+        }
+      : null;
+  const rState = { pose: liftOutOfGround(def, args.recipient.pose), vel: args.recipient.vel };
+  const hold = jointTargetsOf(rState.pose, 1);
+  const tA = now();
+  const attacker1 = attackerSpec();
+  if (attacker1) attacker1.leaveAfterContact = o.attackerLeaveAfterContact;
+  const rec1 = await ctx.physics.run({
+    frames: frames1,
+    friction: o.sim1Friction,
+    recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp * o.holdScale, kv: o.kv * o.holdScale, targets: hold, passiveTicks: 0, gainScales: legs },
+    attacker: attacker1,
+    impulse: args.impulse,
+    coarseAfter: o.coarseAfter,
+  });
+  const tB = now();
+
+  // Search: simulation 1 from the impact, the hand-over no earlier than the end of contact, the
+  // strike's moment and the delay plus the controller's least time to act.
+  const searchOpts = { ...o.search };
+  const latestAllowed = latest - 1 / ctx.searchRate;
+  searchOpts.earliest = Math.min(latestAllowed, Math.max(o.search.earliest ?? 0.1, args.delay + o.minActiveTime, (a?.strikeAt ?? 0) + 0.1));
+  const found = await ctx.search.query({ bodies: rec1.recipientBodies, rate: fps, contactEndTime: rec1.contactEnd }, searchOpts);
+  const tC = now();
+  const m = a ? clearOfAttacker(def, ctx, found.best, [found.best, ...found.alternatives], a.track, a.start, o) : found.best;
+  const mClip = resolveClip(ctx.library, m.clipName, 'match');
+  const K = Math.max(1, Math.round(m.handoverTime * fps));
+  const T = K / fps;
+
+  // Simulation 2: passive until the delay, then tracking the slerp from the previous motion to the found clip.
+  const ticks2 = K * TICKS_PER_FRAME + 1;
+  const prev = trackPoses(args.previous, args.previousStart, CONTROL_RATE, ticks2);
+  const next = new Float32Array(ticks2 * POSE_STRIDE);
+  for (let i = 0; i < ticks2; i++) samplePose(mClip, Math.max(0, m.clipTime - T + i / CONTROL_RATE), next, i * POSE_STRIDE);
+  const desired = new Float32Array(ticks2 * 4 * JOINT_COUNT);
+  desiredRotations(prev, next, ticks2, CONTROL_RATE, args.delay, T, desired);
+  const rec2 = await ctx.physics.run({
+    frames: K + 1,
+    friction: args.friction,
+    recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets: desired, passiveTicks: Math.round(args.delay * CONTROL_RATE), gainScales: legs },
+    attacker: attackerSpec(),
+    impulse: args.impulse,
+  });
+  const tD = now();
+
+  // Final blend: the found clip placed on simulation 2's last frame, its horizontal centre of mass
+  // on simulation 2's and its heading on the pelvis's. (Lining up the centres of mass rather than
+  // the roots keeps the displacement the physics gave the body: the clip's pose may carry its
+  // pelvis several centimetres off its centre of mass.)
+  const sim2 = rec2.recipientPoses;
+  const clipAt = new Float32Array(POSE_STRIDE);
+  samplePose(mClip, m.clipTime, clipAt);
+  const clipBodies = new Float32Array(BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, clipAt, 1, clipBodies);
+  const cClip = [0, 0, 0], cSim = [0, 0, 0];
+  centreOfMass(def, clipBodies, cClip);
+  centreOfMass(def, rec2.recipientBodies, cSim, K * BODY_FRAME_STRIDE);
+  const placement: Placement = placementFor(
+    cClip[0]!, cClip[2]!, headingOf(clipAt, POSE_ROOT_ROT),
+    cSim[0]!, cSim[2]!, headingOf(sim2, K * POSE_STRIDE + POSE_ROOT_ROT),
+  );
+  const { clipFrames, transition } = blendOnto(def, sim2, mClip, m.clipTime, K, placement);
+
+  const warnings: string[] = [];
+  if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
+  if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
+  return { K, T, m, mClip, placement, transition, clipFrames, rec1, rec2, found, frames1, warnings, times: { tA, tB, tC, tD } };
+}
+
+/**
+ * The final blend of simulation 2's K + 1 frames over the found clip placed by `placement`, its
+ * last frame at clipTime: the placed clip frames and the blended transition.
+ */
+export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Clip, clipTime: number, K: number, placement: Placement) {
+  const fps = RECORD_RATE;
+  const T = K / fps;
+  const clipFrames = new Float32Array((K + 1) * POSE_STRIDE);
+  for (let k = 0; k <= K; k++) {
+    samplePose(clip, clipTime - T + k / fps, clipFrames, k * POSE_STRIDE);
+    placePose(placement, clipFrames, k * POSE_STRIDE);
+  }
+  const transition = new Float32Array((K + 1) * POSE_STRIDE);
+  blendTransition(def, sim2, clipFrames, K + 1, transition);
+  return { clipFrames, transition };
+}
+
+const _pa = new Float32Array(POSE_STRIDE);
+const _ba = new Float32Array(BODY_FRAME_STRIDE);
+const _bb = new Float32Array(BODY_FRAME_STRIDE);
+const _sa = new Float64Array(6 * BODY_COUNT);
+const _sb = new Float64Array(6 * BODY_COUNT);
+
+/**
+ * Of the search's best match and its alternatives, the first (in the search's order) whose clip,
+ * placed by the search's alignment, stays out of the attacker's clip after the hand-over (deepest
+ * proxy overlap at most maxCharacterOverlap, checked at 30 Hz over afterTime): a match that walks
+ * through the attacker costs it the choice. If none does, the one with the least overlap.
+ */
+function clearOfAttacker(
+  def: CharacterDefinition, ctx: ResponseContext, best: SearchMatch, candidates: SearchMatch[], attacker: Track, attackerStart: number, o: ResponseOptions,
+): SearchMatch {
+  const proxies = capsuleProxies(def);
+  let choice = best, least = Infinity;
+  for (const c of candidates) {
+    const clip = resolveClip(ctx.library, c.clipName, 'match');
+    const rest = Math.min(o.afterTime, clipDuration(clip) - c.clipTime);
+    let worst = -Infinity;
+    for (let t = 0; t <= rest + 1e-9; t += 1 / 30) {
+      samplePose(clip, c.clipTime + t, _pa);
+      placePose(c.alignment, _pa);
+      computeBodyTransforms(def, _pa, 1, _bb);
+      trackPose(attacker, attackerStart + c.handoverTime + t, _pa);
+      computeBodyTransforms(def, _pa, 1, _ba);
+      worldSegments(proxies, _ba, 0, _sa);
+      worldSegments(proxies, _bb, 0, _sb);
+      worst = Math.max(worst, deepestOverlap(proxies, _sa, _sb).depth);
+      if (worst > least) break;
+    }
+    if (worst <= o.maxCharacterOverlap) return c;
+    if (worst < least) {
+      least = worst; choice = c;
+    }
+  }
+  return choice;
+}
+
+/**
+ * A copy of `pose` raised, if need be, so that no body starts below the ground: captured frames
+ * dip a few centimetres in places, and a simulation must not start inside the ground.
+ */
+export function liftOutOfGround(def: CharacterDefinition, pose: Float32Array): Float32Array {
+  const bodies = new Float32Array(BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, pose, 1, bodies);
+  const low = frameLowestY(def, bodies, 0);
+  const out = pose.slice();
+  if (low < 0) out[1]! -= low;
+  return out;
+}

@@ -1,0 +1,148 @@
+/**
+ * The response's inputs as the pipeline takes them: its services (physics, search), its tuning
+ * (ResponseOptions, every field with a documented default) and the checks that resolve a scenario.
+ */
+import type { CharacterDefinition } from '../character/types.ts';
+import type { Clip, MotionLibrary } from '../motion/clip.ts';
+import type { SearchOptions, SearchQuery } from '../search/query.ts';
+import type { SearchResult } from '../search/search.ts';
+import type { PassRecord, PassSpec } from './passes.ts';
+import type { Scenario } from './types.ts';
+
+export interface PhysicsService {
+  run(spec: PassSpec): Promise<PassRecord>;
+}
+export interface SearchService {
+  query(q: SearchQuery, options?: Partial<SearchOptions>): Promise<SearchResult>;
+}
+
+/** Tuning of the response; every field has a documented default (DEFAULT_RESPONSE_OPTIONS). */
+export interface ResponseOptions {
+  /** Simulation 2's PD gains (paper: one hand-picked pair for the whole transition): kp s^-2, kv s^-1. */
+  kp: number;
+  kv: number;
+  /** Simulation 1's weak hold of the impact pose, as a factor on kp and kv. */
+  holdScale: number;
+  /**
+   * A factor on the hip, knee and ankle gains: the legs carry the body's weight, but the
+   * inertia-scaled servo scales their torque by the small inertia of what lies below them.
+   */
+  legGainScale: number;
+  /** The attacker's tracking gains and its root servo (natural frequency rad/s, damping ratio). */
+  attackerKp: number;
+  attackerKv: number;
+  attackerRootOmega: number;
+  attackerRootZeta: number;
+  /** How long the attacker stays simulated after the impact (and at least this long after its strike), seconds. */
+  attackerSimTime: number;
+  attackerSimAfterStrike: number;
+  /** In simulation 1 the attacker leaves this long after the characters last touched, seconds. */
+  attackerLeaveAfterContact: number;
+  /**
+   * Simulation 1 steps at twice the small step from this long after the last contact (seconds;
+   * Infinity: never). The paper needs the small step for good contact, not for the tail.
+   */
+  coarseAfter: number;
+  /** The attacker follows its simulation for this long after the impact, then blends back over attackerBlendTime. */
+  attackerFollowTime: number;
+  attackerBlendTime: number;
+  /** How much of the found clip plays after the transition, seconds (at most the clip's rest). */
+  afterTime: number;
+  /** Ground friction of simulation 1 (the paper's 1.0). */
+  sim1Friction: number;
+  /** Options passed to the search (hand-over range, weights, alternatives). */
+  search: Partial<SearchOptions>;
+  /**
+   * The controller's least time to act: the earliest hand-over is at least the reaction delay plus
+   * this (seconds), so that the active response shows before the found clip takes over.
+   */
+  minActiveTime: number;
+  /** The found clip's frames may come into the attacker's by at most this much, metres; beyond, it is moved away. */
+  maxCharacterOverlap: number;
+  /** At most this many bursts in one response: later hits each start a new one (1: the paper's single burst). */
+  maxBursts: number;
+  /** A new contact counts as another hit only this long after the last burst's contact ended, seconds. */
+  nextHitGap: number;
+  /** ... and only if the attacker's hand or foot arrives faster than this, m/s. */
+  nextHitSpeed: number;
+}
+
+export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
+  kp: 600,
+  kv: 50,
+  holdScale: 0.5,
+  legGainScale: 5,
+  attackerKp: 1500,
+  attackerKv: 80,
+  attackerRootOmega: 15,
+  attackerRootZeta: 1,
+  attackerSimTime: 0.5,
+  attackerSimAfterStrike: 0.3,
+  attackerLeaveAfterContact: 0.05,
+  coarseAfter: 0.1,
+  attackerFollowTime: 4 / 30,
+  attackerBlendTime: 0.25,
+  afterTime: 2,
+  sim1Friction: 1.0,
+  search: {},
+  minActiveTime: 0.15,
+  maxCharacterOverlap: 0.01,
+  maxBursts: 4,
+  nextHitGap: 0.1,
+  nextHitSpeed: 1.5,
+};
+
+export interface ResponseContext {
+  character: CharacterDefinition;
+  library: MotionLibrary;
+  physics: PhysicsService;
+  search: SearchService;
+  /** Window length and rate of the search database, to size simulation 1. */
+  searchWindowFrames: number;
+  searchRate: number;
+  options?: Partial<ResponseOptions>;
+}
+
+const E = 'Burst.Respond';
+
+export function resolveClip(lib: MotionLibrary, name: string, role: string): Clip {
+  const c = lib.clips.find((x) => x.name === name);
+  if (!c) {
+    const names = lib.clips.slice(0, 12).map((x) => `"${x.name}"`).join(', ');
+    throw new Error(`${E}: ${role}: unknown clip "${name}" (the library has ${lib.clips.length} clips: ${names}${lib.clips.length > 12 ? ', ...' : ''})`);
+  }
+  return c;
+}
+
+function checkNumber(name: string, v: number, lo: number, hi: number, unit: string): void {
+  if (typeof v !== 'number' || !Number.isFinite(v) || v < lo || v > hi) {
+    throw new Error(`${E}: ${name}: expected a number from ${lo} to ${hi} ${unit}, got ${String(v)}`);
+  }
+}
+
+/** Fills the scenario's defaults and checks every field; throws a message naming the field and value. */
+export function resolveScenario(lib: MotionLibrary, s: Scenario): Required<Omit<Scenario, 'distance'>> & { distance: number | undefined } {
+  const r = {
+    attackerClip: s.attackerClip,
+    recipientClip: s.recipientClip,
+    facingDeg: s.facingDeg,
+    delay: s.delay ?? 0.15,
+    friction: s.friction ?? 0.5,
+    distance: s.distance,
+    strength: s.strength ?? 1,
+    attackerStart: s.attackerStart ?? 0,
+    recipientStart: s.recipientStart ?? 0,
+    recipientHold: s.recipientHold ?? false,
+  };
+  resolveClip(lib, r.attackerClip, 'attackerClip');
+  resolveClip(lib, r.recipientClip, 'recipientClip');
+  checkNumber('facingDeg', r.facingDeg, -360, 360, 'degrees');
+  checkNumber('delay', r.delay, 0, 0.5, 's');
+  checkNumber('friction', r.friction, 0, 5, '');
+  checkNumber('strength', r.strength, 0.25, 4, '(a factor on the striking limb\'s mass)');
+  checkNumber('attackerStart', r.attackerStart, 0, 1e6, 's');
+  checkNumber('recipientStart', r.recipientStart, 0, 1e6, 's');
+  if (r.distance !== undefined) checkNumber('distance', r.distance, 0.1, 20, 'm');
+  return r;
+}
+
