@@ -77,8 +77,16 @@ export interface FrameAudit {
   characterPenetrationFrame: number;
   /** Largest slide of a planted recipient foot over frames [t0, t1], cm (planted as quality.ts defines it). */
   footSkateCm: number;
-  /** Largest difference (any float) between the result's frames before the impact and the counterfactual's: 0 when they agree. */
+  /**
+   * Largest difference between the result's frames before the impact and the counterfactual's, in
+   * any float but the root height: 0 when they agree (the push away then compares like with like).
+   */
   beforeMismatch: { recipient: number; attacker: number };
+  /**
+   * Least and greatest root height of those frames above the counterfactual's, metres: the
+   * pipeline may raise dipping mocap out of the ground (never lower it; see MAX_GROUND_LIFT).
+   */
+  beforeLift: { recipient: [number, number]; attacker: [number, number] };
 }
 
 /** Angle of the rotation between two quaternions (short arc), radians: 2 acos |a . b| of the normalised pair. */
@@ -222,10 +230,29 @@ export function counterfactual(def: CharacterDefinition, library: MotionLibrary,
   };
 }
 
-function maxAbsDiff(a: Float32Array, b: Float32Array, floats: number): number {
+/**
+ * How far the root of a result frame before the impact may sit above the counterfactual's, metres:
+ * lifting captured frames out of the ground (the shipped clips dip up to 8 cm) moves them up only.
+ */
+export const MAX_GROUND_LIFT = 0.1;
+
+/** Largest difference over the first `frames` frames in every float but the root height (POSE_STRIDE layout). */
+function maxAbsDiff(a: Float32Array, b: Float32Array, frames: number): number {
   let d = 0;
-  for (let i = 0; i < floats; i++) d = Math.max(d, Math.abs(a[i]! - b[i]!));
+  for (let i = 0; i < frames * POSE_STRIDE; i++) if (i % POSE_STRIDE !== 1) d = Math.max(d, Math.abs(a[i]! - b[i]!));
   return d;
+}
+
+/** Least and greatest root height difference a - b over the first `frames` frames, metres ([0, 0] for none). */
+function liftRange(a: Float32Array, b: Float32Array, frames: number): [number, number] {
+  if (frames === 0) return [0, 0];
+  let lo = Infinity, hi = -Infinity;
+  for (let k = 0; k < frames; k++) {
+    const d = a[k * POSE_STRIDE + 1]! - b[k * POSE_STRIDE + 1]!;
+    lo = Math.min(lo, d);
+    hi = Math.max(hi, d);
+  }
+  return [lo, hi];
 }
 
 /** Horizontal distance from (x, z) to the point at offset o of a frame-major array, metres. */
@@ -267,7 +294,8 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
       ...common, t0: -1, t1: -1, transitionTime: 0, activeTime: 0, pushAwayRoot: NaN, pushAwayCom: NaN, pushSpeedCom: NaN,
       rootAtPush: [NaN, NaN], comAtPush: [NaN, NaN], peakJointSpeed: 0, peakJoint: 'none', peakRootSpeed: 0,
       clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSkateCm: 0,
-      beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, rp.length), attacker: maxAbsDiff(ap, cf.attacker, ap.length) },
+      beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, n), attacker: maxAbsDiff(ap, cf.attacker, n) },
+      beforeLift: { recipient: liftRange(rp, cf.recipient, n), attacker: liftRange(ap, cf.attacker, n) },
     };
   }
   const t0 = Math.round(r.transition.start * fps), t1 = Math.round(r.transition.end * fps);
@@ -316,18 +344,24 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     clipPeakJointSpeed: own.joint,
     clipPeakRootSpeed: own.root,
     footSkateCm: plantedSlide(def, rb, t0, t1, fps) * 100,
-    beforeMismatch: {
-      recipient: maxAbsDiff(rp, cf.recipient, nBefore * POSE_STRIDE),
-      attacker: maxAbsDiff(ap, cf.attacker, t0 * POSE_STRIDE),
-    },
+    beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, nBefore), attacker: maxAbsDiff(ap, cf.attacker, t0) },
+    beforeLift: { recipient: liftRange(rp, cf.recipient, nBefore), attacker: liftRange(ap, cf.attacker, t0) },
   };
 }
 
-/** Throws unless the result's frames before the impact are the counterfactual's (so the push away compares like with like). */
+/**
+ * Throws unless the result's frames before the impact are the counterfactual's (so the push away
+ * compares like with like): equal but for the root height, which may be raised by up to MAX_GROUND_LIFT.
+ */
 export function assertBeforeMatches(a: FrameAudit, tolerance = 1e-4): void {
-  const m = a.beforeMismatch;
-  if (!(m.recipient <= tolerance && m.attacker <= tolerance)) {
-    throw new Error(`quality-audit: ${describeScenario(a.scenario)}: the frames before the impact differ from the no-hit counterfactual by ${m.recipient} (recipient) and ${m.attacker} (attacker)`);
+  const m = a.beforeMismatch, l = a.beforeLift;
+  const lifted = (r: [number, number]) => r[0] >= -tolerance && r[1] <= MAX_GROUND_LIFT + tolerance;
+  if (!(m.recipient <= tolerance && m.attacker <= tolerance && lifted(l.recipient) && lifted(l.attacker))) {
+    throw new Error(
+      `quality-audit: ${describeScenario(a.scenario)}: the frames before the impact differ from the no-hit counterfactual by ` +
+        `${m.recipient} (recipient) and ${m.attacker} (attacker) in rotations and horizontal root, and their root heights by ` +
+        `${l.recipient.map((v) => v.toFixed(4)).join('..')} m (recipient) and ${l.attacker.map((v) => v.toFixed(4)).join('..')} m (attacker)`,
+    );
   }
 }
 
@@ -370,15 +404,21 @@ export function variantDifferenceCm(a: FrameAudit, b: FrameAudit): { displacemen
   };
 }
 
-/** Computes and audits every scenario in turn, checking each one's frames before the impact against its counterfactual. */
+/** Computes and audits every scenario in turn (check each with assertBeforeMatches or beforeMatches before trusting its push away). */
 export async function auditGrid(ctx: ResponseContext, scenarios: Scenario[]): Promise<FrameAudit[]> {
   const out: FrameAudit[] = [];
-  for (const s of scenarios) {
-    const a = auditResponse(ctx.character, ctx.library, await computeResponse(ctx, s));
-    assertBeforeMatches(a);
-    out.push(a);
-  }
+  for (const s of scenarios) out.push(auditResponse(ctx.character, ctx.library, await computeResponse(ctx, s)));
   return out;
+}
+
+/** Whether assertBeforeMatches passes. */
+export function beforeMatches(a: FrameAudit): boolean {
+  try {
+    assertBeforeMatches(a);
+    return true;
+  } catch {
+    return false;
+  }
 }
 
 /** The fixed grid's strikes and facings. */

@@ -11,7 +11,7 @@ import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
 import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
 import type { ResponseContext } from '../src/core/response/pipeline.ts';
 import type { Scenario } from '../src/core/response/types.ts';
-import { auditGrid, GRID_STRIKES, median, ruleFailures, RULES, strengthFailure, strikeGrid, variantDifferenceCm, type FrameAudit } from './quality-audit.ts';
+import { auditGrid, beforeMatches, GRID_STRIKES, median, ruleFailures, RULES, strengthFailure, strikeGrid, variantDifferenceCm, type FrameAudit } from './quality-audit.ts';
 
 const round = (v: number) => (Number.isFinite(v) ? Math.round(v * 100) / 100 : null);
 const finite = (xs: number[]) => xs.filter(Number.isFinite);
@@ -65,6 +65,10 @@ export default async function qualityBench(): Promise<object> {
       responses: all.length,
       misses: all.length - contact.length,
       missed: all.filter((a) => !a.contact).map((a) => `${short(a.scenario.attackerClip)} ${a.scenario.facingDeg} ${a.scenario.recipientHold ? 'standing' : 'walking'} strength ${a.scenario.strength}`),
+      counterfactualMismatches: {
+        rule: 'the frames before the impact are the no-hit counterfactual rebuilt from result.scenario (root raised out of the ground at most); the push away of the others compares unlike motions',
+        count: all.filter((a) => !beforeMatches(a)).length,
+      },
       transitionTime: stats(contact.map((a) => a.transitionTime)),
       activeTime: stats(contact.map((a) => a.activeTime)),
       rules: {

@@ -12,7 +12,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { LocalPhysics, LocalSearch } from '../../src/core/response/local.ts';
 import type { ResponseContext } from '../../src/core/response/pipeline.ts';
 import type { Scenario } from '../../src/core/response/types.ts';
-import { auditGrid, describeScenario, median, ruleFailures, RULES, strengthFailure, strikeGrid, variantDifferenceCm, type FrameAudit } from './frame-audit.ts';
+import { assertBeforeMatches, auditGrid, describeScenario, median, ruleFailures, RULES, strengthFailure, strikeGrid, variantDifferenceCm, type FrameAudit } from './frame-audit.ts';
 import { physics } from './load.ts';
 
 const strict = process.env.BURST_STRICT_QUALITY === '1';
@@ -46,13 +46,11 @@ function failing(audits: FrameAudit[], rule: keyof ReturnType<typeof ruleFailure
 const variant = (extra: Partial<Scenario>) => auditGrid(ctx, strikeGrid({ ...STANDING, ...extra }));
 
 describe('issue 10 on the 24-strike grid, from the frames', () => {
-  test('the frames before the impact are the no-hit counterfactual\'s, and every strike lands', () => {
-    // auditGrid already threw otherwise; this states it.
+  test('the frames before the impact are the no-hit counterfactual\'s (raised out of the ground at most), and every strike lands', () => {
     expect(grid).toHaveLength(24);
     for (const a of grid) {
       expect(a.contact, describeScenario(a.scenario)).toBe(true);
-      expect(a.beforeMismatch.recipient).toBeLessThanOrEqual(1e-4);
-      expect(a.beforeMismatch.attacker).toBeLessThanOrEqual(1e-4);
+      assertBeforeMatches(a);
     }
   });
 
