@@ -4,7 +4,7 @@ import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import type { Clip } from '../../src/core/motion/clip.ts';
 import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
-import { quatAngleBetween, quatFromAxisAngle, quatMul } from '../../src/core/motion/quat.ts';
+import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
 import { bodyLowestY } from '../../src/core/response/quality.ts';
 
@@ -14,8 +14,10 @@ const MM = 1e-3;
 const LEGS: Leg[] = ['right', 'left'];
 
 let walk: Clip;
+let clips: Clip[];
 beforeAll(async () => {
   const lib = await loadShippedLibrary();
+  clips = lib.clips;
   walk = lib.clips.find((c) => c.name === 'humanoid3d_walk')!;
 });
 
@@ -217,6 +219,31 @@ describe('twoBoneIk', () => {
   });
 });
 
+/** A point given in body b's frame, in the world, at frame k of `bodies`. */
+function worldPoint(bodies: Float64Array, b: number, k: number, p: number[]): [number, number, number] {
+  const o = k * BODY_FRAME_STRIDE + b * BODY_STRIDE;
+  const out = new Float64Array(3);
+  quatRotate(bodies, o + 3, p, 0, out, 0);
+  return [bodies[o]! + out[0]!, bodies[o + 1]! + out[1]!, bodies[o + 2]! + out[2]!];
+}
+
+/**
+ * Horizontal slide (metres) over the step k-1 -> k of the foot's contact point: the corner of its
+ * box lowest at frame k-1. A foot rolling over an edge does not slide.
+ */
+function contactSlide(bodies: Float64Array, foot: number, k: number): number {
+  const shape = HUMANOID.bodies[foot]!.shape;
+  if (shape.kind !== 'box') throw new Error('the humanoid has box feet');
+  let best: number[] = [], low = Infinity;
+  for (let i = 0; i < 8; i++) {
+    const p = [0, 1, 2].map((c) => shape.center[c]! + ((i >> c) & 1 ? 1 : -1) * shape.halfExtents[c]!);
+    const y = worldPoint(bodies, foot, k - 1, p)[1];
+    if (y < low) { low = y; best = p; }
+  }
+  const a = worldPoint(bodies, foot, k - 1, best), b = worldPoint(bodies, foot, k, best);
+  return Math.hypot(b[0] - a[0], b[2] - a[2]);
+}
+
 /** Sum over consecutive frames of the ankle's horizontal travel, metres. */
 function slide(bodies: Float64Array, foot: number, from: number, to: number): number {
   let s = 0;
@@ -289,14 +316,13 @@ describe('lockFeet', () => {
     for (const leg of LEGS) {
       const foot = LEG_PARTS[leg].foot;
       for (let k = 1; k < frames; k++) {
-        // Slide while planted in the input: sole low, and the ankle slow (the swing foot passes
-        // low too, at 3 m/s).
-        const a0 = at(b0, foot, k - 1), c0 = at(b0, foot, k), a1 = at(b1, foot, k - 1), c1 = at(b1, foot, k);
-        const step0 = Math.hypot(c0[0] - a0[0], c0[2] - a0[2]);
+        // The contact point's slide while planted in the input: sole low, and the ankle slow (the
+        // swing foot passes low too, at 3 m/s).
+        const a0 = at(b0, foot, k - 1), c0 = at(b0, foot, k);
         const low = (b: Float64Array, f: number) => bodyLowestY(HUMANOID, b, f * BODY_FRAME_STRIDE, foot) < 0.03;
-        if (low(b0, k - 1) && low(b0, k) && step0 < 0.5 / walk.fps) {
-          before += step0;
-          after += Math.hypot(c1[0] - a1[0], c1[2] - a1[2]);
+        if (low(b0, k - 1) && low(b0, k) && Math.hypot(c0[0] - a0[0], c0[2] - a0[2]) < 0.5 / walk.fps) {
+          before += contactSlide(b0, foot, k);
+          after += contactSlide(b1, foot, k);
         }
         // No sole goes lower than the ground or than it was.
         const s0 = bodyLowestY(HUMANOID, b0, k * BODY_FRAME_STRIDE, foot), s1 = bodyLowestY(HUMANOID, b1, k * BODY_FRAME_STRIDE, foot);
@@ -333,14 +359,15 @@ describe('lockFeet', () => {
     const res = lockFeet(HUMANOID, poses, frames, { fps: 30 });
     const b1 = fk(poses, frames);
     const foot = LEG_PARTS.right.foot;
-    // Frames 7 and 12 are flat but the foot is arriving or leaving: the run is 8..11.
-    expect(res.lockedFrames[0]).toBe(4);
-    expect(slide(b0, foot, 8, 11)).toBeGreaterThan(0.029);
-    expect(slide(b1, foot, 8, 11)).toBeLessThan(0.002);
-    // Without easing, the frame after the run would drop the whole correction (3 cm) at once.
+    // Frame 7 is flat but the foot is still coming down fast: the run is 8..12 (frame 12 is as
+    // flat, and the foot leaves it slower than it came).
+    expect(res.lockedFrames[0]).toBe(5);
+    expect(slide(b0, foot, 8, 12)).toBeGreaterThan(0.039);
+    expect(slide(b1, foot, 8, 12)).toBeLessThan(0.002);
+    // Without easing, the frame after the run would drop the whole correction (4 cm) at once.
     const corr = Array.from({ length: frames }, (_, k) => len(sub(at(b1, foot, k), at(b0, foot, k))));
     const most = Math.max(...corr);
-    expect(most).toBeGreaterThan(0.029);
+    expect(most).toBeGreaterThan(0.039);
     for (let k = 1; k < frames; k++) expect(Math.abs(corr[k]! - corr[k - 1]!)).toBeLessThan(0.4 * most);
     expect(corr[0]).toBe(0);
     const last = (frames - 1) * POSE_STRIDE;
@@ -363,6 +390,40 @@ describe('lockFeet', () => {
         expect(Math.abs(c - cp)).toBeLessThan(0.05);
       }
     }
+  });
+
+  test('over every clip of the library, drifted and turned: finite unit rotations, the legs only, the last frame exact', () => {
+    const r = rng(3);
+    const frames = 16;
+    let locked = 0, changed = 0;
+    for (const clip of clips) {
+      for (let start = 0; start + frames <= clip.frameCount; start += 23) {
+        const poses = clip.poses.slice(start * POSE_STRIDE, (start + frames) * POSE_STRIDE);
+        // A root drift of up to 2 cm a frame and a turn of up to 0.1 rad over the run, as a blend makes.
+        const dx = (r() - 0.5) * 0.04, dz = (r() - 0.5) * 0.04, turn = (r() - 0.5) * 0.2;
+        const q = new Float64Array(4);
+        for (let k = 0; k < frames; k++) {
+          const o = k * POSE_STRIDE;
+          poses[o]! += dx * (k - frames + 1);
+          poses[o + 2]! += dz * (k - frames + 1);
+          quatFromAxisAngle(0, 1, 0, (turn * (k - frames + 1)) / frames, q, 0);
+          quatMul(q, 0, poses, o + POSE_ROOT_ROT, poses, o + POSE_ROOT_ROT);
+        }
+        const input = poses.slice();
+        const res = lockFeet(HUMANOID, poses, frames, { fps: clip.fps });
+        locked += res.lockedFrames[0] + res.lockedFrames[1];
+        expect(Number.isFinite(res.maxCorrection) && Number.isFinite(res.maxShortfall)).toBe(true);
+        expectUnitQuats(poses, frames);
+        const legs = new Set([...legFloats('right'), ...legFloats('left')]);
+        for (let k = 0; k < frames; k++) {
+          for (let i = 0; i < POSE_STRIDE; i++) {
+            if ((k === frames - 1 || !legs.has(i)) && poses[k * POSE_STRIDE + i] !== input[k * POSE_STRIDE + i]) changed++;
+          }
+        }
+      }
+    }
+    expect(changed).toBe(0);
+    expect(locked).toBeGreaterThan(500);
   });
 
   test('is deterministic', () => {

@@ -223,20 +223,31 @@ export interface FootLockOptions {
   fps: number;
   /** Height of the ground plane, y. Default 0. */
   groundY?: number;
-  /** A foot is planted while its sole (bodyLowestY of the foot body) is lower than this above the ground. Default 0.03. */
+  /** A foot is down while its sole (bodyLowestY of the foot body) is lower than this above the ground. Default 0.03. */
   plantHeight?: number;
-  /** ...and its ankle's horizontal speed (central difference) is below this. Default 0.5. */
+  /** A planted run starts where a down foot's ankle moves slower than this (horizontal, central difference). Default 0.5. */
   plantSpeed?: number;
+  /**
+   * A planted run goes on while the foot stays down and its ankle below this speed, default 1.5: a
+   * foot the blend drags along, or one rolling off its toes, is still planted (a swing foot passing
+   * low runs at 2-3 m/s).
+   */
+  releaseSpeed?: number;
   /** Shorter planted runs are left alone, frames. Default 2. */
   minFrames?: number;
   /**
-   * Frames over which a lock eases in and out, default 4 (67 ms at 60 fps): the correction fades
-   * over the swing frames just before a planted run and just after it (smoothstep), so the foot
-   * lands on its anchor and leaves from it without a pop. Where there are fewer free frames it
-   * fades over those; where there are none (the run ends at the last frame but one), over the run's
-   * own last frames.
+   * Fewest frames over which a lock eases in and out, default 4 (67 ms at 60 fps): the correction
+   * fades over the swing frames just before a planted run and just after it (smoothstep), so the
+   * foot lands on its anchor and leaves from it without a pop. A large correction fades over more
+   * frames (see easeSpeed). Where there are fewer free frames it fades over those; where there are
+   * none before a run (frame 0 kept and the run starting at frame 1), over its own first frames.
    */
   easeFrames?: number;
+  /**
+   * Where the free frames allow, an ease lasts long enough that the fading correction adds at most
+   * this speed to the foot, m/s. Default 1.
+   */
+  easeSpeed?: number;
   /** Soft reach zone of the IK (see twoBoneIk). Default IK_SOFTNESS. */
   softness?: number;
   /**
@@ -263,7 +274,15 @@ export interface FootLockResult {
   maxShortfall: number;
 }
 
-export const FOOT_LOCK_DEFAULTS = { groundY: 0, plantHeight: 0.03, plantSpeed: 0.5, minFrames: 2, easeFrames: 4, softness: IK_SOFTNESS, keepFirstFrame: false };
+// A foot's state in a frame: free; low but not slow; low and slow; held in a run (its floor is the run's).
+const FREE = 0, LOW = 1, SLOW = 2, HELD = 3;
+
+/** A planted foot's up axis has at least this world y (cos 60 degrees). */
+const PLANT_MIN_UP = 0.5;
+
+const LEGS: readonly Leg[] = ['right', 'left'];
+
+export const FOOT_LOCK_DEFAULTS = { groundY: 0, plantHeight: 0.03, plantSpeed: 0.5, releaseSpeed: 1.5, minFrames: 2, easeFrames: 4, easeSpeed: 1, softness: IK_SOFTNESS, keepFirstFrame: false };
 
 // Per-call scratch, grown as needed: body transforms of the run (and of detectFrom), and per frame
 // the correction (dx, dy, dz, dyaw) of one foot.
@@ -274,6 +293,64 @@ let _planted = new Uint8Array(0);
 const _target = new Float64Array(3);
 const _rot = new Float64Array(4);
 
+const _p = new Float64Array(3);
+/** Below this tilt (as the sine) of a foot axis from horizontal, its lowest point slides to the middle of the edge. */
+const CONTACT_EDGE = 0.05;
+
+function edgeSide(r: number): number {
+  return Math.max(-1, Math.min(1, r / CONTACT_EDGE));
+}
+
+/**
+ * Writes into _p the foot body's lowest shape point in its own frame at frame o of `bodies`, made
+ * continuous: where an axis of the shape lies nearly flat, the point moves smoothly to the middle of
+ * that edge or face rather than jumping between corners.
+ */
+function contactPoint(def: CharacterDefinition, bodies: Float64Array, o: number, foot: number): void {
+  const t = o + foot * BODY_STRIDE;
+  const qx = bodies[t + 3]!, qy = bodies[t + 4]!, qz = bodies[t + 5]!, qw = bodies[t + 6]!;
+  // World y of each body axis: row 1 of the rotation.
+  const r0 = 2 * (qx * qy + qw * qz), r1 = 1 - 2 * (qx * qx + qz * qz), r2 = 2 * (qy * qz - qw * qx);
+  const s = def.bodies[foot]!.shape;
+  _p[0] = s.center[0]; _p[1] = s.center[1]; _p[2] = s.center[2];
+  if (s.kind === 'box') {
+    _p[0] -= edgeSide(r0) * s.halfExtents[0];
+    _p[1] -= edgeSide(r1) * s.halfExtents[1];
+    _p[2] -= edgeSide(r2) * s.halfExtents[2];
+  } else {
+    const a = s.axis === 'x' ? 0 : s.axis === 'y' ? 1 : 2;
+    _p[a] -= edgeSide(a === 0 ? r0 : a === 1 ? r1 : r2) * s.halfLength;
+    _p[0] -= s.radius * r0; _p[1] -= s.radius * r1; _p[2] -= s.radius * r2;
+  }
+}
+
+/**
+ * One step of the contact-point integration: frame `to` (next to `from`, whose horizontal
+ * correction corr[4 from], corr[4 from + 2] is set, and every heading correction corr[4 f + 3] of
+ * both) gets the horizontal correction that keeps the contact point of the step's earlier frame
+ * where it is in the corrected `from`.
+ */
+function contactStep(def: CharacterDefinition, bodies: Float64Array, foot: number, from: number, to: number, corr: Float64Array): void {
+  contactPoint(def, bodies, Math.min(from, to) * BODY_FRAME_STRIDE, foot);
+  const fo = foot * BODY_STRIDE;
+  let x = 0, z = 0;
+  for (let side = 0; side < 2; side++) {
+    const f = side === 0 ? from : to;
+    const t = f * BODY_FRAME_STRIDE + fo;
+    const qx = bodies[t + 3]!, qy = bodies[t + 4]!, qz = bodies[t + 5]!, qw = bodies[t + 6]!;
+    const vx = _p[0]!, vy = _p[1]!, vz = _p[2]!;
+    const tx = 2 * (qy * vz - qz * vy), ty = 2 * (qz * vx - qx * vz), tz = 2 * (qx * vy - qy * vx);
+    const wx = vx + qw * tx + (qy * tz - qz * ty), wz = vz + qw * tz + (qx * ty - qy * tx);
+    // Turned by the frame's heading correction about world Y, from the ankle.
+    const c = Math.cos(corr[4 * f + 3]!), sn = Math.sin(corr[4 * f + 3]!);
+    const px = bodies[t]! + corr[4 * f]! + wx * c + wz * sn, pz = bodies[t + 2]! + corr[4 * f + 2]! - wx * sn + wz * c;
+    // side 0: the point in the corrected `from`; side 1: where the uncorrected ankle of `to` puts it.
+    if (side === 0) { x = px; z = pz; } else { x -= px - corr[4 * f]!; z -= pz - corr[4 * f + 2]!; }
+  }
+  corr[4 * to] = x;
+  corr[4 * to + 2] = z;
+}
+
 function heading(bodies: Float64Array, o: number): number {
   // The foot's rotation about world Y (swing-twist): 2 atan2(qy, qw).
   return 2 * Math.atan2(bodies[o + 4]!, bodies[o + 6]!);
@@ -283,20 +360,35 @@ function wrapPi(a: number): number {
   return a - 2 * Math.PI * Math.round(a / (2 * Math.PI));
 }
 
+/**
+ * Frames to fade frame f's correction over: at least `ease`, and enough that the smoothstep fade
+ * (steepest slope 1.5 / (n + 1) a frame) moves the ankle by at most `speed` (m/s).
+ */
+function easeLength(corr: Float64Array, f: number, ease: number, speed: number, fps: number): number {
+  const c = Math.hypot(corr[4 * f]!, corr[4 * f + 1]!, corr[4 * f + 2]!);
+  return Math.max(ease, speed > 0 ? Math.ceil((1.5 * c * fps) / speed) - 1 : ease);
+}
+
 function smooth(t: number): number {
   return t * t * (3 - 2 * t);
 }
 
 /**
  * Holds the planted feet of a run of `frames` poses (frame-major, POSE_STRIDE floats each) still,
- * in place: for each foot, every maximal run of planted frames (options.plantHeight,
- * options.plantSpeed, at least options.minFrames long) is held at one anchor, the foot's ankle
- * position and heading at the run's last frame if the run reaches frame frames - 1 (so the end
- * stays exact), otherwise at the run's first frame, raised if its sole is below the ground. Within
- * the run each frame keeps the foot's own tilt, turned to the anchor's heading, with the ankle at
- * the anchor, raised where the tilt would put the sole below the ground (or below the anchor
- * frame's sole, for an anchor at the end); twoBoneIk then moves the leg there. The corrections ease
- * in and out (options.easeFrames).
+ * in place. A foot counts as down in a frame while its sole is low (options.plantHeight) and the
+ * foot upright (its up axis within 60 degrees of world up: a foot lying on its side in a roll has
+ * no heading to hold). A planted run starts on a down frame where the ankle is slow
+ * (options.plantSpeed) and goes on while the foot stays down and below options.releaseSpeed; runs
+ * shorter than options.minFrames are left alone. Each run is held at one anchor: which way the
+ * foot points (its rotation about world Y) and where it stands, at the run's last frame if the run
+ * reaches frame frames - 1 or stops one short of it (so the end stays exact), otherwise at its
+ * first frame. "Where it stands" is the sole's contact point (its lowest point at each step's
+ * first frame), which does not move over any step of the run: a foot carried along by the root
+ * stays put, a foot rolling onto its toes rolls. Each frame keeps its own ankle height and foot
+ * tilt, raised where its sole is below the ground (or, for an anchor at the end, below the anchor
+ * frame's sole if that is lower, as the captured clips' soles are in places). twoBoneIk then moves
+ * the leg there. The corrections ease in and out (options.easeFrames, options.easeSpeed) in the
+ * free frames around each run.
  *
  * Guarantees: frame frames - 1 is not written (bit-identical), nor frame 0 with keepFirstFrame; only
  * the hip, knee and ankle rotations of the locked legs change, never the root or another joint;
@@ -328,52 +420,65 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
   const ease = Math.max(0, Math.floor(o.easeFrames));
   const ground = o.groundY;
 
-  const legs: Leg[] = ['right', 'left'];
   for (let li = 0; li < 2; li++) {
-    const leg = legs[li]!;
+    const leg = LEGS[li]!;
     const foot = LEG_PARTS[leg].foot;
     const fo = foot * BODY_STRIDE;
     for (let k = 0; k < frames; k++) {
       const a = Math.max(0, k - 1), b = Math.min(last, k + 1);
       const pa = a * BODY_FRAME_STRIDE + fo, pb = b * BODY_FRAME_STRIDE + fo;
       const speed = (Math.hypot(det[pb]! - det[pa]!, det[pb + 2]! - det[pa + 2]!) * o.fps) / (b - a);
-      planted[k] = k >= first && bodyLowestY(def, det, k * BODY_FRAME_STRIDE, foot) < ground + o.plantHeight && speed < o.plantSpeed ? 1 : 0;
+      // World y of the foot's up axis: row 1, column 1 of its rotation.
+      const pk = k * BODY_FRAME_STRIDE + fo;
+      const qx = det[pk + 3]!, qz = det[pk + 5]!;
+      const upright = 1 - 2 * (qx * qx + qz * qz) > PLANT_MIN_UP;
+      const low = k >= first && upright && bodyLowestY(def, det, k * BODY_FRAME_STRIDE, foot) < ground + o.plantHeight;
+      planted[k] = !low || !(speed < o.releaseSpeed) ? FREE : speed < o.plantSpeed ? SLOW : LOW;
     }
     corr.fill(0, 0, 4 * frames);
     let prevEnd = first - 1; // the last frame the previous run (or a fixed frame 0) holds
     let k = first;
     while (k < frames) {
-      if (!planted[k]) { k++; continue; }
+      // A run starts on a slow frame (a foot still coming down fast has not landed yet) and goes
+      // on while the sole stays low and the foot below releaseSpeed.
+      if (planted[k] !== SLOW) { k++; continue; }
       const s = k;
-      while (k < frames && planted[k]) k++;
+      while (k < frames && planted[k] !== FREE) k++;
       const e = k - 1;
       if (e - s + 1 < o.minFrames) continue;
       result.lockedFrames[li] += e - s + 1;
-      for (let f = s; f <= e; f++) planted[f] = 2; // held: its floor is the run's
+      for (let f = s; f <= e; f++) planted[f] = HELD;
       // Anchored at the end if the run reaches the last frame, or stops one short of it (the
       // correction would have to vanish at the very next frame: anchoring there makes it nil).
       const atEnd = e >= last - 1;
       const ao = (atEnd ? e : s) * BODY_FRAME_STRIDE;
-      // The anchor fixes where the foot stands and which way it points; its height stays each
-      // frame's own (a rolling foot lifts its ankle), raised where the sole would be below the
-      // ground, or, anchored at the end, below the anchor frame's own sole if that is lower.
+      // The anchor fixes where the foot stands and which way it points. Its height stays each
+      // frame's own, raised where the sole would be below the ground (or, anchored at the end,
+      // below the anchor frame's own sole if that is lower).
       const floor = atEnd ? Math.min(ground, bodyLowestY(def, bodies, ao, foot)) : ground;
-      const ax = bodies[ao + fo]!, az = bodies[ao + fo + 2]!;
       const yaw = heading(bodies, ao + fo);
       for (let f = s; f <= e; f++) {
         const bo = f * BODY_FRAME_STRIDE;
         // Turning about Y leaves heights alone, so the sole stays where it is in height.
-        corr[4 * f] = ax - bodies[bo + fo]!;
         corr[4 * f + 1] = Math.max(0, floor - bodyLowestY(def, bodies, bo, foot));
-        corr[4 * f + 2] = az - bodies[bo + fo + 2]!;
         corr[4 * f + 3] = wrapPi(yaw - heading(bodies, bo + fo));
+      }
+      // Where it stands: the sole's contact point (its lowest point at a step's first frame) does
+      // not move over any step of the run, so a foot rolling onto its toes rolls, its ankle rising
+      // and moving on, while a foot carried along by the root stays put. Integrated from the anchor.
+      corr[4 * (atEnd ? e : s)] = 0;
+      corr[4 * (atEnd ? e : s) + 2] = 0;
+      if (atEnd) {
+        for (let f = e; f > s; f--) contactStep(def, bodies, foot, f, f - 1, corr);
+      } else {
+        for (let f = s; f < e; f++) contactStep(def, bodies, foot, f, f + 1, corr);
       }
       // Ease in over the free frames before the run, out over those after it (to the next run, or
       // to the last frame, which stays as it is).
       let next = k;
-      while (next < frames && planted[next] !== 1) next++;
+      while (next < frames && planted[next] !== SLOW) next++;
       const nextStart = next < frames ? next : last;
-      const before = Math.min(ease, s - prevEnd - 1);
+      const before = Math.min(easeLength(corr, s, ease, o.easeSpeed, o.fps), s - prevEnd - 1);
       for (let j = 1; j <= before; j++) {
         const w = smooth(1 - j / (before + 1));
         for (let c = 0; c < 4; c++) corr[4 * (s - j) + c]! += w * corr[4 * s + c]!;
@@ -386,16 +491,10 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
         }
       }
       if (!atEnd) {
-        const after = Math.min(ease, nextStart - e - 1);
+        const after = Math.min(easeLength(corr, e, ease, o.easeSpeed, o.fps), nextStart - e - 1);
         for (let j = 1; j <= after; j++) {
           const w = smooth(1 - j / (after + 1));
           for (let c = 0; c < 4; c++) corr[4 * (e + j) + c]! += w * corr[4 * e + c]!;
-        }
-        if (after === 0 && ease > 0) {
-          for (let f = Math.max(s, e - ease + 1); f <= e; f++) {
-            const w = smooth((e - f + 1) / (ease + 1));
-            for (let c = 0; c < 4; c++) corr[4 * f + c]! *= w;
-          }
         }
       }
       prevEnd = e;
@@ -406,7 +505,7 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
       let dy = corr[4 * f + 1]!;
       if (dx === 0 && dy === 0 && dz === 0 && dyaw === 0) continue;
       const bo = f * BODY_FRAME_STRIDE;
-      if (planted[f] !== 2) {
+      if (planted[f] !== HELD) {
         // An eased frame outside a run must not be pushed into the ground either.
         const sole = bodyLowestY(def, bodies, bo, foot);
         if (sole + dy < Math.min(ground, sole)) dy = Math.min(ground, sole) - sole;
