@@ -158,8 +158,9 @@ test('a fresh vite project bundles the package and responds in Chromium, through
   expect(got.finitePoses).toBe(true);
   const segments = got.segments as number[];
   expect(segments.every((n) => n > 0)).toBe(true);
-  const q = got.quality as { spliceOut: { poseDeg: number }; comShift: number[] };
-  expect(q.spliceOut.poseDeg).toBeLessThan(0.01);
+  const q = got.quality as { peakJointSpeed: number; comShift: number[] };
+  expect(q.peakJointSpeed).toBeGreaterThan(0);
+  expect(q.peakJointSpeed).toBeLessThan(40);
   expect(q.comShift.every(Number.isFinite)).toBe(true);
   // The page fetched the library, and its workers fetched their scripts and the wasm, from the build.
   expect(served.some((p) => p.endsWith('.burstlib'))).toBe(true);

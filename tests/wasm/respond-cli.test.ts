@@ -23,7 +23,10 @@ describe('burst respond', () => {
     expect(j.match.alternatives.length).toBeGreaterThan(0);
     expect(j.transition.end).toBeCloseTo(j.transition.start + j.match.handoverTime, 9);
     for (const k of ['sim1Ms', 'searchMs', 'sim2Ms', 'blendMs', 'totalMs']) expect(j.timings[k]).toBeGreaterThan(0);
-    expect(j.quality.spliceOut.poseDeg).toBeLessThan(0.01);
+    // The quality figures come back, from the frames: no pop inside the transition, nothing in the ground.
+    expect(j.quality.peakJointSpeed).toBeGreaterThan(0);
+    expect(j.quality.peakJointSpeed).toBeLessThan(40);
+    expect(j.quality.groundPenetrationCm).toBeLessThanOrEqual(2);
     const bvh = readFileSync(out, 'utf8');
     expect(bvh).toMatch(/^HIERARCHY\nROOT scene/);
     expect(bvh).toContain('JOINT attacker_pelvis');

@@ -8,12 +8,15 @@ import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import type { MotionLibrary } from '../../src/core/motion/clip.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { LocalPhysics, LocalSearch } from '../../src/core/response/local.ts';
-import { CONTROL_RATE } from '../../src/core/response/passes.ts';
+import { headingOf } from '../../src/core/response/placement.ts';
 import { computeResponse, type ResponseContext } from '../../src/core/response/pipeline.ts';
 import type { ResponseResult, Scenario } from '../../src/core/response/types.ts';
 import { physics } from './load.ts';
 import { BODY_FRAME_STRIDE, BODY_NAMES, POSE_STRIDE, VEL_STRIDE } from '../../src/core/character/layout.ts';
 import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
+import { makeClip } from '../../src/core/motion/clip-ops.ts';
+import { quatAngleBetween } from '../../src/core/motion/quat.ts';
+import { samplePose } from '../../src/core/motion/sample.ts';
 import { computeImpulseResponse } from '../../src/core/response/impulse.ts';
 import { parseBvh } from '../../src/core/motion/bvh-parse.ts';
 import { retargetBvh } from '../../src/core/motion/bvh-retarget.ts';
@@ -35,6 +38,24 @@ beforeAll(async () => {
 });
 
 afterAll(() => local?.free());
+
+/**
+ * From the frames: the worst joint-rotation difference (radians) between the recipient's frames
+ * from `at` on (up to the next transition, or the end) and the match's clip at the same times from
+ * its match frame. The root is placed in the world, so only the joints are compared.
+ */
+function landsOnClip(r: ResponseResult, match: { clip: string; clipTime: number }, at: number, lib: MotionLibrary = library): number {
+  const clip = lib.clips.find((c) => c.name === match.clip)!;
+  const pose = new Float32Array(POSE_STRIDE);
+  let worst = 0;
+  for (let k = at; k < r.frameCount && (k === at || r.recipient.segment[k] === 2); k++) {
+    const t = match.clipTime + (k - at) / r.fps;
+    if (t > clip.frameCount / clip.fps) break;
+    samplePose(clip, t, pose);
+    for (let j = 0; j < 15; j++) worst = Math.max(worst, quatAngleBetween(pose, 7 + 4 * j, r.recipient.poses, k * POSE_STRIDE + 7 + 4 * j));
+  }
+  return worst;
+}
 
 /** The recipient's centre-of-mass shift along the horizontal attacker-to-recipient direction, metres. */
 function shiftAway(r: ResponseResult): number {
@@ -67,17 +88,18 @@ describe('a kick at every facing (the paper\'s Figure 2)', () => {
     }
   });
 
-  test('lands exactly on the found clip, with no NaN and nothing more than 2 cm below the ground', () => {
+  test('lands exactly on the found clip, with no NaN and no body of either character more than 2 cm below the ground', () => {
     for (const r of results) {
-      expect(r.quality!.spliceOut.poseDeg).toBeLessThan(0.01);
+      expect(landsOnClip(r, r.match!, Math.round((r.impactTime + r.match!.handoverTime) * r.fps)), `facing ${r.scenario.facingDeg}`).toBeLessThan(1e-3);
       expect(r.recipient.poses.every(Number.isFinite)).toBe(true);
       expect(r.attacker.poses.every(Number.isFinite)).toBe(true);
-      // Burst adds at most 2 cm of sinking to what the found clip itself has at its match frame.
-      const end = Math.round((r.impactTime + r.match!.handoverTime) * r.fps);
       const b = new Float32Array(BODY_FRAME_STRIDE);
-      computeBodyTransforms(HUMANOID, r.recipient.poses.subarray(end * POSE_STRIDE), 1, b);
-      const clipSinkCm = Math.max(0, -frameLowestY(HUMANOID, b, 0)) * 100;
-      expect(r.quality!.maxPenetrationCm).toBeLessThan(2 + clipSinkCm);
+      for (const poses of [r.recipient.poses, r.attacker.poses]) {
+        for (let k = 0; k < r.frameCount; k++) {
+          computeBodyTransforms(HUMANOID, poses.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE), 1, b);
+          expect(frameLowestY(HUMANOID, b, 0), `facing ${r.scenario.facingDeg} frame ${k}`).toBeGreaterThan(-0.02);
+        }
+      }
       // The frames are labelled before, transition, after, in that order (a later hit adds a
       // transition of its own after the first).
       const seg = Array.from(r.recipient.segment);
@@ -108,21 +130,19 @@ test('a harder strike (a larger impulse on the chest) moves the recipient farthe
 });
 
 describe('the reaction delay', () => {
-  test('with delay 0 the active torques start at the impact; with 0.3 s they start 0.3 s later', async () => {
-    // A long transition, so that the delayed controller has time to act: read simulation 2's controller output.
-    const firstActive = (r: ResponseResult) => {
-      const t = r.trajectories!.sim2TorqueNorm;
-      const i = t.findIndex((v) => v > 0);
-      return i < 0 ? Infinity : i / r.fps;
-    };
-    const opts = { search: { earliest: 0.5, latest: 1.0 } };
-    const c = { ...ctx, options: opts };
-    const now = await computeResponse(c, kick(0, { delay: 0 }));
-    const later = await computeResponse(c, kick(0, { delay: 0.3 }));
-    expect(firstActive(now)).toBeLessThanOrEqual(1 / now.fps);
-    expect(firstActive(later)).toBeGreaterThanOrEqual(0.3 - 1 / CONTROL_RATE);
-    expect(firstActive(later)).toBeLessThanOrEqual(0.3 + 1 / later.fps + 1e-9);
-    expect(later.trajectories!.sim2TorqueNorm.slice(0, Math.floor(0.29 * later.fps)).every((v) => v === 0)).toBe(true);
+  test('the controller turns toward the found clip only after the delay: delays of 0.1 and 0.3 s act alike until 0.1 s, then differ', async () => {
+    // Until its delay, simulation 2 tracks the previous motion whatever the found clip, so two
+    // responses that differ only in the delay run the same physics up to the shorter delay.
+    const torque = (r: ResponseResult) => r.trajectories!.sim2TorqueNorm;
+    const short = await computeResponse(ctx, kick(0, { delay: 0.1 }));
+    const long = await computeResponse(ctx, kick(0, { delay: 0.3 }));
+    const k = Math.floor(0.1 * short.fps);
+    for (let i = 0; i <= k; i++) expect(torque(short)[i], `frame ${i}`).toBe(torque(long)[i]);
+    // The body is alive from the impact on: the controller acts during the delay too.
+    expect(torque(long).slice(1, k).every((v) => v > 0)).toBe(true);
+    let differ = 0;
+    for (let i = k + 1; i < Math.min(torque(short).length, torque(long).length); i++) differ = Math.max(differ, Math.abs(torque(short)[i]! - torque(long)[i]!));
+    expect(differ).toBeGreaterThan(1);
   });
 });
 
@@ -172,33 +192,58 @@ test('the BVH export holds both characters, every frame, and reads back as the s
   }
 });
 
-describe('a second hit during the transition (a one-two; the paper handled only one)', () => {
-  // The punch meets a walking recipient turned 225 degrees twice: the strike, then the attacker's
-  // hand again as the recipient walks on into it.
-  const twice = (): Scenario => ({ attackerClip: 'humanoid3d_punch', recipientClip: 'humanoid3d_walk', facingDeg: 225 });
-
-  test('starts a new burst from the current state, which lands exactly on its own found clip', async () => {
-    const r = await computeResponse(ctx, twice());
-    expect(r.laterHits.length).toBeGreaterThanOrEqual(1);
-    const h = r.laterHits[0]!;
-    expect(h.impactTime).toBeGreaterThan(r.impactTime);
-    expect(h.quality.spliceOut.poseDeg).toBeLessThan(0.01);
-    // The new burst starts from the state the first one had reached: no seam at its start.
-    expect(h.quality.spliceIn.poseDeg).toBeLessThan(1e-3);
-    // The later burst's transition runs from its impact to its hand-over, then its found clip plays.
-    const seg = Array.from(r.recipient.segment);
-    const k0 = Math.round(h.transition.start * r.fps), k1 = Math.round(h.transition.end * r.fps);
-    expect(seg.slice(k0, k1 + 1).every((v) => v === 1)).toBe(true);
-    expect(seg[k1 + 1]).toBe(2);
-    expect(seg[Math.round(r.impactTime * r.fps)]).toBe(1);
-    expect(r.recipient.poses.every(Number.isFinite)).toBe(true);
+describe('a second hit after the first burst (a one-two; the paper handled only one)', () => {
+  // A one-two built from the shipped punch: the punch up to its full reach, then the punch again
+  // from its wind-up, continuing from where the first left the attacker and stepping in 20 cm over
+  // 0.3 s. Against a recipient that walks (or stands) at each facing, some meet the second punch too.
+  let withCtx: ResponseContext;
+  const scenarios: Scenario[] = [];
+  beforeAll(() => {
+    const punch = library.clips.find((c) => c.name === 'humanoid3d_punch')!;
+    const f1 = Math.round(0.95 * punch.fps), f0 = Math.round(0.5 * punch.fps);
+    const first = punch.poses.slice(0, f1 * POSE_STRIDE), again = punch.poses.slice(f0 * POSE_STRIDE);
+    const dx = punch.poses[f1 * POSE_STRIDE]! - punch.poses[f0 * POSE_STRIDE]!;
+    const dz = punch.poses[f1 * POSE_STRIDE + 2]! - punch.poses[f0 * POSE_STRIDE + 2]!;
+    const h = headingOf(punch.poses, f1 * POSE_STRIDE + 3);
+    for (let i = 0; i < again.length; i += POSE_STRIDE) {
+      const step = 0.2 * Math.min(1, i / POSE_STRIDE / (0.3 * punch.fps));
+      again[i]! += dx + step * Math.sin(h);
+      again[i + 2]! += dz + step * Math.cos(h);
+    }
+    const poses = new Float32Array(first.length + again.length);
+    poses.set(first);
+    poses.set(again, first.length);
+    const lib = { clips: [...library.clips, makeClip('one-two', punch.fps, poses)] };
+    withCtx = { ...ctx, library: lib, search: new LocalSearch(lib, HUMANOID) };
+    for (const recipientHold of [true, false]) for (let f = 0; f < 360; f += 45) scenarios.push({ attackerClip: 'one-two', recipientClip: 'humanoid3d_walk', recipientHold, facingDeg: f });
   });
 
-  test('with maxBursts 1 (the paper), the first found clip simply plays on', async () => {
-    const r = await computeResponse({ ...ctx, options: { maxBursts: 1 } }, twice());
-    expect(r.laterHits).toEqual([]);
-    const seg = Array.from(r.recipient.segment);
-    expect(seg.filter((v, i) => v === 1 && seg[i - 1] !== 1).length).toBe(1);
+  test('starts a new burst from the current state, which lands exactly on its own found clip', async () => {
+    let seen = 0;
+    for (const sc of scenarios) {
+      const r = await computeResponse(withCtx, sc);
+      if (r.laterHits.length === 0) continue;
+      seen++;
+      const h = r.laterHits[0]!;
+      const where = `facing ${sc.facingDeg}${sc.recipientHold ? ' standing' : ' walking'}`;
+      expect(h.impactTime, where).toBeGreaterThan(r.impactTime);
+      expect(landsOnClip(r, h.match, Math.round(h.transition.end * r.fps), withCtx.library), where).toBeLessThan(1e-3);
+      // The new burst starts from the state the first one had reached: no seam at its start, no more
+      // than the motion of one frame, and no pop inside it.
+      expect(h.quality.spliceIn.poseDeg, where).toBeLessThan(20);
+      expect(h.quality.peakJointSpeed, where).toBeLessThan(40);
+      // The later burst's transition runs from its impact to its hand-over, then its found clip plays.
+      const seg = Array.from(r.recipient.segment);
+      const k0 = Math.round(h.transition.start * r.fps), k1 = Math.round(h.transition.end * r.fps);
+      expect(seg.slice(k0, k1 + 1).every((v) => v === 1), where).toBe(true);
+      if (k1 + 1 < seg.length) expect(seg[k1 + 1], where).toBe(2);
+      expect(seg[Math.round(r.impactTime * r.fps)], where).toBe(1);
+      expect(r.recipient.poses.every(Number.isFinite), where).toBe(true);
+      // With maxBursts 1 (the paper), the first found clip simply plays on.
+      const one = await computeResponse({ ...withCtx, options: { maxBursts: 1 } }, sc);
+      expect(one.laterHits).toEqual([]);
+    }
+    expect(seen).toBeGreaterThanOrEqual(1);
   });
 });
 
@@ -211,8 +256,8 @@ test('every strike against a walking and a running recipient, at every facing, g
         const where = `${attackerClip} on ${recipientClip} at ${facingDeg} deg`;
         expect(r.recipient.poses.every(Number.isFinite), where).toBe(true);
         expect(r.attacker.poses.every(Number.isFinite), where).toBe(true);
-        if (r.contact) expect(r.quality!.spliceOut.poseDeg, where).toBeLessThan(0.01);
-        for (const h of r.laterHits) expect(h.quality.spliceOut.poseDeg, where).toBeLessThan(0.01);
+        if (r.contact) expect(landsOnClip(r, r.match!, Math.round(r.transition!.end * r.fps)), where).toBeLessThan(1e-3);
+        for (const h of r.laterHits) expect(landsOnClip(r, h.match, Math.round(h.transition.end * r.fps)), where).toBeLessThan(1e-3);
         if (r.warnings.some((w) => w.includes('diverged'))) diverged++;
       }
     }

@@ -9,13 +9,13 @@ import { computeBodyTransforms } from '../motion/fk.ts';
 import { quatSlerp } from '../motion/quat.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import { blendAttacker } from './blend.ts';
-import { blendOnto, type Burst } from './burst.ts';
+import { blendOnto, comDistance, PUSH_CHECK_TIME, type Burst } from './burst.ts';
 import { sweptFirstContact, type BodySource } from './contact.ts';
 import type { ResponseOptions } from './options.ts';
 import { RECORD_RATE, type PassRecord } from './passes.ts';
 import { placePose, type Placement } from './placement.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
-import { frameLowestY, measureQuality } from './quality.ts';
+import { frameLowestY } from './quality.ts';
 import { STRIKING_BODIES } from './strike.ts';
 import { SEGMENT, type Timings } from './types.ts';
 
@@ -74,13 +74,15 @@ export function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Floa
 /**
  * The found clip moved out of the attacker: when the recipient's transition and after frames
  * (from `placement`) come into the attacker's frames `ap` (from frame `at`) by more than
- * maxOverlap, the placement is moved away from the attacker, 2 cm at a time up to 1 m, until they
- * do not; the blend spreads the move over the transition. Returns the placement used and the
- * frames (clip frames and transition) for it.
+ * maxCharacterOverlap, or when PUSH_CHECK_TIME after the impact its centre of mass is nearer the
+ * attacker than the no-hit motion's (`push`), the placement is moved away from the attacker, 2 cm
+ * at a time up to 1 m, until neither holds; the blend spreads the move over the transition.
+ * Returns the placement used and the frames (clip frames and transition) for it.
  */
 export function moveClearOfAttacker(
   def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array, at: number, afterFrames: number,
-): { placement: Placement; clipFrames: Float32Array; transition: Float32Array; moved: number } {
+  push?: { from: [number, number]; noHitDistance: number },
+): Pick<Burst, 'placement' | 'clipFrames' | 'transition' | 'feet'> & { moved: number } {
   const { K, m, mClip, rec2 } = b;
   const fps = RECORD_RATE;
   const proxies = capsuleProxies(def);
@@ -101,29 +103,31 @@ export function moveClearOfAttacker(
   const len = Math.hypot(dx, dz) || 1;
   dx /= len;
   dz /= len;
+  const pushFrame = Math.round(PUSH_CHECK_TIME * fps);
   const overlapWith = (pl: Placement, transition: Float32Array): number => {
-    let worst = -Infinity;
+    let worst = -Infinity, shortfall = 0;
     for (let k = 0; k < n; k++) {
       if (k <= K) pose.set(transition.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
       else {
         samplePose(mClip, m.clipTime + (k - K) / fps, pose);
         placePose(pl, pose);
       }
+      if (push && k === pushFrame) shortfall = Math.max(0, push.noHitDistance - comDistance(def, pose, push.from[0], push.from[1]));
       computeBodyTransforms(def, pose, 1, bodies);
       worldSegments(proxies, bodies, 0, rSeg);
       worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * 6 * BODY_COUNT, (k + 1) * 6 * BODY_COUNT), rSeg).depth);
     }
-    return worst;
+    return Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
   };
-  let best = { placement: b.placement, clipFrames: b.clipFrames, transition: b.transition, moved: 0 };
+  let best = { placement: b.placement, clipFrames: b.clipFrames, transition: b.transition, feet: b.feet, moved: 0 };
   let bestOverlap = overlapWith(b.placement, b.transition);
-  for (let s = 0.02; bestOverlap > o.maxCharacterOverlap && s <= 1 + 1e-9; s += 0.02) {
+  for (let s = 0.02; bestOverlap > 0 && s <= 1 + 1e-9; s += 0.02) {
     const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
     const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl);
     const ov = overlapWith(pl, f.transition);
     if (ov < bestOverlap) {
       bestOverlap = ov;
-      best = { placement: pl, clipFrames: f.clipFrames, transition: f.transition, moved: s };
+      best = { placement: pl, ...f, moved: s };
     }
   }
   return best;
@@ -157,16 +161,11 @@ export function keepAboveGround(def: CharacterDefinition, poses: Float32Array, r
 
 /**
  * The recipient's whole track from a burst: `before` (mocap up to the burst, nBefore frames), the
- * transition, then the found clip for up to afterTime; with its segments, quality and plots.
- * `startPose` is the pose the previous motion has at the burst's start (for the splice-in seam).
+ * transition, then the found clip for up to afterTime; with its segments and plots.
  */
-export function finishRecipient(
-  def: CharacterDefinition, o: ResponseOptions, b: Burst, before: Float32Array, startPose: Float32Array,
-  placed: { placement: Placement; transition: Float32Array; clipFrames: Float32Array } = b,
-) {
+export function finishRecipient(def: CharacterDefinition, o: ResponseOptions, b: Burst, before: Float32Array) {
   const fps = RECORD_RATE;
-  const { K, m, mClip, rec1, rec2, frames1 } = b;
-  const { placement, transition, clipFrames } = placed;
+  const { K, m, mClip, rec1, rec2, frames1, placement, transition } = b;
   const nBefore = before.length / POSE_STRIDE;
   const afterFrames = afterFramesOf(o, b);
   const n = nBefore + K + 1 + afterFrames;
@@ -184,7 +183,6 @@ export function finishRecipient(
 
   const bodies = new Float32Array(n * BODY_FRAME_STRIDE);
   computeBodyTransforms(def, rp, n, bodies);
-  const quality = measureQuality(def, rp, bodies, fps, nBefore, nBefore + K, startPose, clipFrames.subarray(K * POSE_STRIDE));
   const waist = (src: Float32Array, frames: number, from = 0) => {
     const w = new Float32Array(frames);
     for (let k = 0; k < frames; k++) w[k] = src[(from + k) * BODY_FRAME_STRIDE + BODY_STRIDE + 1]!;
@@ -197,7 +195,6 @@ export function finishRecipient(
     poses: rp,
     segment: seg,
     bodies,
-    quality,
     trajectories: {
       times,
       sim1WaistY: waist(rec1.recipientBodies, frames1),

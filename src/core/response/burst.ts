@@ -11,6 +11,7 @@ import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
 import { blendTransition } from './blend.ts';
 import { desiredRotations } from './desired.ts';
+import { lockFeet } from './feet.ts';
 import { resolveClip, type ResponseContext, type ResponseOptions } from './options.ts';
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
 import { headingOf, placementFor, placePose, type Placement } from './placement.ts';
@@ -53,6 +54,8 @@ export interface BurstStart {
     strength: number;
   };
   impulse?: PassSpec['impulse'];
+  /** What the found clip must respect (with an attacker); without, the search's best is taken. */
+  constraints?: MatchConstraints;
 }
 
 /**
@@ -102,6 +105,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     coarseAfter: o.coarseAfter,
   });
   const tB = now();
+  if (process.env.BURST_DEBUG) console.log("sim1 contactEnd", rec1.contactEnd.toFixed(3), "impulse", rec1.impulse.map((x) => x.toFixed(1)).join(","), "strikeAt", a?.strikeAt.toFixed(3));
 
   // Search: simulation 1 from the impact, the hand-over no earlier than the end of contact, the
   // strike's moment and the delay plus the controller's least time to act.
@@ -110,12 +114,14 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   searchOpts.earliest = Math.min(latestAllowed, Math.max(o.search.earliest ?? 0.1, args.delay + o.minActiveTime, (a?.strikeAt ?? 0) + 0.1));
   const found = await ctx.search.query({ bodies: rec1.recipientBodies, rate: fps, contactEndTime: rec1.contactEnd }, searchOpts);
   const tC = now();
-  const m = a ? clearOfAttacker(def, ctx, found.best, [found.best, ...found.alternatives], a.track, a.start, o) : found.best;
+  const m = args.constraints ? chooseMatch(def, ctx, [found.best, ...found.alternatives], args.constraints, o) : found.best;
   const mClip = resolveClip(ctx.library, m.clipName, 'match');
   const K = Math.max(1, Math.round(m.handoverTime * fps));
   const T = K / fps;
 
-  // Simulation 2: passive until the delay, then tracking the slerp from the previous motion to the found clip.
+  // Simulation 2 (paper section 4): the controller keeps tracking the previous motion until the
+  // reaction delay has passed ("a deliberate delay before changing the desired values"), then the
+  // slerp from it to the found clip.
   const ticks2 = K * TICKS_PER_FRAME + 1;
   const prev = trackPoses(args.previous, args.previousStart, CONTROL_RATE, ticks2);
   const next = new Float32Array(ticks2 * POSE_STRIDE);
@@ -125,7 +131,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const rec2 = await ctx.physics.run({
     frames: K + 1,
     friction: args.friction,
-    recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets: desired, passiveTicks: Math.round(args.delay * CONTROL_RATE), gainScales: legs },
+    recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets: desired, passiveTicks: 0, gainScales: legs },
     attacker: attackerSpec(),
     impulse: args.impulse,
   });
@@ -147,17 +153,18 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     cClip[0]!, cClip[2]!, headingOf(clipAt, POSE_ROOT_ROT),
     cSim[0]!, cSim[2]!, headingOf(sim2, K * POSE_STRIDE + POSE_ROOT_ROT),
   );
-  const { clipFrames, transition } = blendOnto(def, sim2, mClip, m.clipTime, K, placement);
+  const { clipFrames, transition, feet } = blendOnto(def, sim2, mClip, m.clipTime, K, placement);
 
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
-  return { K, T, m, mClip, placement, transition, clipFrames, rec1, rec2, found, frames1, warnings, times: { tA, tB, tC, tD } };
+  return { K, T, m, mClip, placement, transition, clipFrames, feet, rec1, rec2, found, frames1, warnings, times: { tA, tB, tC, tD } };
 }
 
 /**
  * The final blend of simulation 2's K + 1 frames over the found clip placed by `placement`, its
- * last frame at clipTime: the placed clip frames and the blended transition.
+ * last frame at clipTime: the placed clip frames and the blended transition, with its planted
+ * feet held by two-bone IK (feet.ts; the first and last frames untouched).
  */
 export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Clip, clipTime: number, K: number, placement: Placement) {
   const fps = RECORD_RATE;
@@ -169,7 +176,9 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   }
   const transition = new Float32Array((K + 1) * POSE_STRIDE);
   blendTransition(def, sim2, clipFrames, K + 1, transition);
-  return { clipFrames, transition };
+  // The blend slides planted feet (the root error is spread over the transition): hold them with IK.
+  const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });
+  return { clipFrames, transition, feet };
 }
 
 const _pa = new Float32Array(POSE_STRIDE);
@@ -177,36 +186,62 @@ const _ba = new Float32Array(BODY_FRAME_STRIDE);
 const _bb = new Float32Array(BODY_FRAME_STRIDE);
 const _sa = new Float64Array(6 * BODY_COUNT);
 const _sb = new Float64Array(6 * BODY_COUNT);
+const _c = [0, 0, 0];
+
+/** Seconds after the impact at which a response must have carried the body away from the attacker. */
+export const PUSH_CHECK_TIME = 0.5;
+
+/** Horizontal distance (metres) of a pose's centre of mass from (x, z). */
+export function comDistance(def: CharacterDefinition, pose: Float32Array, x: number, z: number, o = 0): number {
+  computeBodyTransforms(def, pose.subarray(o, o + POSE_STRIDE), 1, _bb);
+  centreOfMass(def, _bb, _c);
+  return Math.hypot(_c[0]! - x, _c[2]! - z);
+}
+
+/** What a match must respect: the attacker's clip (not to walk into) and the no-hit motion (not to come back against the blow). */
+export interface MatchConstraints {
+  attacker: Track;
+  attackerStart: number;
+  /** The attacker's root at the impact (x, z) and the no-hit motion's centre-of-mass distance from it PUSH_CHECK_TIME after the impact. */
+  from: [number, number];
+  noHitDistance: number;
+}
 
 /**
- * Of the search's best match and its alternatives, the first (in the search's order) whose clip,
- * placed by the search's alignment, stays out of the attacker's clip after the hand-over (deepest
- * proxy overlap at most maxCharacterOverlap, checked at 30 Hz over afterTime): a match that walks
- * through the attacker costs it the choice. If none does, the one with the least overlap.
+ * Of the search's best match and its alternatives, the first (in the search's order) that, placed
+ * by the search's alignment, (1) stays out of the attacker's clip after the hand-over (deepest
+ * proxy overlap at most maxCharacterOverlap, checked at 30 Hz over afterTime) and (2) does not
+ * carry the centre of mass back toward the attacker: PUSH_CHECK_TIME after the impact it is
+ * farther from the attacker than the no-hit motion's. A match that walks through the attacker, or
+ * into the blow, costs it the choice; if none passes, the one that fails by the least.
  */
-function clearOfAttacker(
-  def: CharacterDefinition, ctx: ResponseContext, best: SearchMatch, candidates: SearchMatch[], attacker: Track, attackerStart: number, o: ResponseOptions,
-): SearchMatch {
+function chooseMatch(def: CharacterDefinition, ctx: ResponseContext, candidates: SearchMatch[], k: MatchConstraints, o: ResponseOptions): SearchMatch {
   const proxies = capsuleProxies(def);
-  let choice = best, least = Infinity;
+  let choice = candidates[0]!, least = Infinity;
   for (const c of candidates) {
     const clip = resolveClip(ctx.library, c.clipName, 'match');
+    let shortfall = 0;
+    if (c.handoverTime < PUSH_CHECK_TIME) {
+      samplePose(clip, Math.min(clipDuration(clip), c.clipTime + PUSH_CHECK_TIME - c.handoverTime), _pa);
+      placePose(c.alignment, _pa);
+      shortfall = Math.max(0, k.noHitDistance - comDistance(def, _pa, k.from[0], k.from[1]));
+    }
     const rest = Math.min(o.afterTime, clipDuration(clip) - c.clipTime);
     let worst = -Infinity;
-    for (let t = 0; t <= rest + 1e-9; t += 1 / 30) {
+    for (let t = 0; t <= rest + 1e-9 && worst + shortfall <= least; t += 1 / 30) {
       samplePose(clip, c.clipTime + t, _pa);
       placePose(c.alignment, _pa);
       computeBodyTransforms(def, _pa, 1, _bb);
-      trackPose(attacker, attackerStart + c.handoverTime + t, _pa);
+      trackPose(k.attacker, k.attackerStart + c.handoverTime + t, _pa);
       computeBodyTransforms(def, _pa, 1, _ba);
       worldSegments(proxies, _ba, 0, _sa);
       worldSegments(proxies, _bb, 0, _sb);
       worst = Math.max(worst, deepestOverlap(proxies, _sa, _sb).depth);
-      if (worst > least) break;
     }
-    if (worst <= o.maxCharacterOverlap) return c;
-    if (worst < least) {
-      least = worst; choice = c;
+    const miss = Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
+    if (miss === 0) return c;
+    if (miss < least) {
+      least = miss; choice = c;
     }
   }
   return choice;

@@ -1,8 +1,10 @@
 /**
  * The controller's desired joint rotations over the transition, theta_d(t) (paper section 4): a
  * slerp from the previous motion's posture to the found clip's, with an ease-in/ease-out weight
- * that starts after the reaction delay. Before the delay the recipient is passive (no torques):
- * that is when the delay shows as "stunned"; at delay 0 the active response starts at the impact.
+ * that starts after the reaction delay. Until the delay the controller keeps tracking the
+ * previous motion (the paper delays "changing the desired values"), so the struck body keeps the
+ * muscle tone of what it was doing and only then turns toward the found clip: a long delay shows
+ * as a body that is "stunned", a short one as one that anticipates.
  */
 import { JOINT_COUNT, POSE_JOINT_ROT, POSE_STRIDE } from '../character/layout.ts';
 import { quatSlerpArc } from '../motion/quat.ts';

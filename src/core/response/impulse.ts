@@ -10,6 +10,7 @@ import { RECORD_RATE } from './passes.ts';
 import type { Track } from './scene.ts';
 import { samplePose } from '../motion/sample.ts';
 import type { ImpulseScenario, ResponseResult } from './types.ts';
+import { measureResponseQuality } from './quality.ts';
 
 const E = 'Burst.Respond: impulse';
 
@@ -50,7 +51,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     friction,
     impulse: { body: s.body, point: s.point, impulse: s.impulse },
   });
-  const out = finishRecipient(ctx.character, o, b, new Float32Array(0), s.pose);
+  const out = finishRecipient(ctx.character, o, b, new Float32Array(0));
   const { tA, tB, tC, tD } = b.times;
   const tE = performance.now();
   return {
@@ -62,6 +63,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
       delay,
       friction,
       distance: NaN,
+      lateral: NaN,
       strength: NaN,
       attackerStart: NaN,
       recipientStart: s.recipientTime,
@@ -81,7 +83,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     transition: { start: 0, end: b.T },
     trajectories: out.trajectories,
     timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0 },
-    quality: out.quality,
+    quality: measureResponseQuality(ctx.character, { recipientPoses: out.poses, fps: RECORD_RATE, t0: 0, t1: b.K, delay, recipientBodies: out.bodies }),
     laterHits: [],
     warnings: b.warnings,
   };

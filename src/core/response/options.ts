@@ -121,7 +121,9 @@ function checkNumber(name: string, v: number, lo: number, hi: number, unit: stri
 }
 
 /** Fills the scenario's defaults and checks every field; throws a message naming the field and value. */
-export function resolveScenario(lib: MotionLibrary, s: Scenario): Required<Omit<Scenario, 'distance'>> & { distance: number | undefined } {
+export function resolveScenario(
+  lib: MotionLibrary, s: Scenario,
+): Required<Omit<Scenario, 'distance' | 'lateral'>> & { distance: number | undefined; lateral: number | undefined } {
   const r = {
     attackerClip: s.attackerClip,
     recipientClip: s.recipientClip,
@@ -129,6 +131,7 @@ export function resolveScenario(lib: MotionLibrary, s: Scenario): Required<Omit<
     delay: s.delay ?? 0.15,
     friction: s.friction ?? 0.5,
     distance: s.distance,
+    lateral: s.lateral,
     strength: s.strength ?? 1,
     attackerStart: s.attackerStart ?? 0,
     recipientStart: s.recipientStart ?? 0,
@@ -143,6 +146,7 @@ export function resolveScenario(lib: MotionLibrary, s: Scenario): Required<Omit<
   checkNumber('attackerStart', r.attackerStart, 0, 1e6, 's');
   checkNumber('recipientStart', r.recipientStart, 0, 1e6, 's');
   if (r.distance !== undefined) checkNumber('distance', r.distance, 0.1, 20, 'm');
+  if (r.lateral !== undefined) checkNumber('lateral', r.lateral, -2, 2, 'm');
   return r;
 }
 

@@ -10,10 +10,11 @@ import { POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import { poseVelocity } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
 import { afterFramesOf, blendAttackerInto, finishRecipient, keepAboveGround, moveClearOfAttacker, nextContact, stageTimes } from './assemble.ts';
-import { runBurst, type Burst } from './burst.ts';
+import { comDistance, PUSH_CHECK_TIME, runBurst, type Burst } from './burst.ts';
 import { DEFAULT_RESPONSE_OPTIONS, resolveClip, resolveScenario, type ResponseContext, type ResponseOptions } from './options.ts';
 import { RECORD_RATE } from './passes.ts';
 import { placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
+import { measureResponseQuality } from './quality.ts';
 import { SEGMENT, type MatchCandidate, type ResponseResult, type Scenario } from './types.ts';
 
 export { DEFAULT_RESPONSE_OPTIONS, resolveClip, resolveScenario } from './options.ts';
@@ -38,7 +39,8 @@ function stateOf(tr: Track, t: number): { pose: Float32Array; vel: Float32Array 
 interface LaterBurst {
   burst: Burst;
   start: number;
-  quality: ReturnType<typeof finishRecipient>['quality'];
+  /** Its first frame in the tracks. */
+  frame: number;
 }
 
 /** Computes the response to a scenario. */
@@ -58,7 +60,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   });
   const { scene, contact } = placed;
   const fps = RECORD_RATE;
-  const resolvedBase = { ...s, attackerStart: placed.attackerStart, recipientStart: placed.recipientStart, distance: scene.distance };
+  const resolvedBase = { ...s, attackerStart: placed.attackerStart, recipientStart: placed.recipientStart, distance: scene.distance, lateral: scene.lateral };
 
   if (contact === null) {
     // Nothing touches: both clips play through.
@@ -89,7 +91,14 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   const aState = stateOf(scene.attacker, ts);
   const strikeAt = Math.max(0, scene.strikeTime - ts);
   const strike = { strikeBody: scene.strike.body, strength: s.strength };
+  const noHit = (tr: Track, t: number) => {
+    const pose = new Float32Array(POSE_STRIDE);
+    trackPose(tr, t + PUSH_CHECK_TIME, pose);
+    return comDistance(def, pose, aState.pose[0]!, aState.pose[2]!);
+  };
+  const push = { from: [aState.pose[0]!, aState.pose[2]!] as [number, number], noHitDistance: noHit(scene.recipient, ts) };
   const b = await runBurst(ctx, o, {
+    constraints: { attacker: scene.attacker, attackerStart: ts, ...push },
     recipient: rState,
     previous: scene.recipient,
     previousStart: ts,
@@ -104,8 +113,8 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   const before = trackPoses(scene.recipient, 0, fps, nBefore);
   let ap = trackPoses(scene.attacker, 0, fps, nBefore + K + 1 + afterFramesOf(o, b));
   blendAttackerInto(o, ap, rec2, nBefore, K, Math.round(strikeAt * fps));
-  Object.assign(b, moveClearOfAttacker(def, o, b, ap, nBefore, afterFramesOf(o, b)));
-  const out = finishRecipient(def, o, b, before, rState.pose);
+  Object.assign(b, moveClearOfAttacker(def, o, b, ap, nBefore, afterFramesOf(o, b), push));
+  const out = finishRecipient(def, o, b, before);
 
   // Later hits (a one-two punch, which the paper could not handle): each starts a new burst from
   // the current state.
@@ -134,21 +143,28 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
       speed: 1,
       placement: prevBurst.placement,
     };
+    const push2 = { from: [ap[k * POSE_STRIDE]!, ap[k * POSE_STRIDE + 2]!] as [number, number], noHitDistance: 0 };
+    {
+      const pose = new Float32Array(POSE_STRIDE);
+      trackPose(previous, PUSH_CHECK_TIME, pose);
+      push2.noHitDistance = comDistance(def, pose, push2.from[0], push2.from[1]);
+    }
     const bn = await runBurst(ctx, o, {
+      constraints: { attacker: scene.attacker, attackerStart: t2, ...push2 },
       recipient: r2, previous, previousStart: 0, delay: s.delay, friction: s.friction,
       attacker: { state: state(ap), track: scene.attacker, start: t2, strikeAt: 0, ...strike },
     });
     const apN = trackPoses(scene.attacker, 0, fps, k + bn.K + 1 + afterFramesOf(o, bn));
     apN.set(ap.subarray(0, Math.min(ap.length, k * POSE_STRIDE)), 0);
     blendAttackerInto(o, apN, bn.rec2, k, bn.K);
-    Object.assign(bn, moveClearOfAttacker(def, o, bn, apN, k, afterFramesOf(o, bn)));
-    const outN = finishRecipient(def, o, bn, rp.slice(0, k * POSE_STRIDE), r2.pose);
+    Object.assign(bn, moveClearOfAttacker(def, o, bn, apN, k, afterFramesOf(o, bn), push2));
+    const outN = finishRecipient(def, o, bn, rp.slice(0, k * POSE_STRIDE));
     outN.segment.set(seg.subarray(0, k), 0);
     rp = outN.poses;
     seg = outN.segment;
     ap = apN;
     warnings.push(...bn.warnings);
-    later.push({ burst: bn, start: t2, quality: outN.quality });
+    later.push({ burst: bn, start: t2, frame: k });
     from = k + Math.round((bn.rec2.contactEnd + o.nextHitGap) * fps);
   }
   // Both tracks the same length, and out of the ground.
@@ -160,6 +176,9 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   }
   keepAboveGround(def, rp);
   keepAboveGround(def, ap);
+  // The quality figures, from the frames as they are returned.
+  const quality = (at: number, K: number) =>
+    measureResponseQuality(def, { recipientPoses: rp, attackerPoses: ap, fps, t0: at, t1: Math.min(nAll - 1, at + K), delay: s.delay });
   const tE = now();
   return {
     contact: true,
@@ -177,12 +196,12 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     transition: { start: ts, end: ts + T },
     trajectories: out.trajectories,
     timings: stageTimes(t0, tE, [b, ...later.map((l) => l.burst)]),
-    quality: out.quality,
+    quality: quality(nBefore, K),
     laterHits: later.map((l) => ({
       impactTime: l.start,
       match: { ...toCandidate(l.burst.m), alternatives: [l.burst.found.best, ...l.burst.found.alternatives].filter((x) => x !== l.burst.m).map(toCandidate) },
       transition: { start: l.start, end: l.start + l.burst.T },
-      quality: l.quality,
+      quality: quality(l.frame, l.burst.K),
     })),
     warnings,
   };

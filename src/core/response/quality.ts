@@ -231,8 +231,8 @@ export function characterPenetration(def: CharacterDefinition, bodiesA: ArrayLik
 export interface QualityInput {
   /** The recipient's frames: frames * POSE_STRIDE floats (layout.ts), world, at fps. */
   recipientPoses: Float32Array;
-  /** The attacker's frames, as many as the recipient's. */
-  attackerPoses: Float32Array;
+  /** The attacker's frames, as many as the recipient's; none for a game's own hit (respondToImpulse). */
+  attackerPoses?: Float32Array;
   /** Frames per second of both tracks. */
   fps: number;
   /** The transition's first and last frame indices (the last is the first frame of the found clip). */
@@ -254,8 +254,8 @@ export interface QualityInput {
 export function measureResponseQuality(def: CharacterDefinition, input: QualityInput): Quality {
   const { recipientPoses: rp, attackerPoses: ap, fps, t0, t1, delay } = input;
   const n = rp.length / POSE_STRIDE;
-  if (!Number.isInteger(n) || ap.length !== rp.length) {
-    throw new Error(`Burst.Quality: expected two tracks of whole frames of equal length, got ${rp.length} and ${ap.length} floats (POSE_STRIDE ${POSE_STRIDE})`);
+  if (!Number.isInteger(n) || (ap && ap.length !== rp.length)) {
+    throw new Error(`Burst.Quality: expected two tracks of whole frames of equal length, got ${rp.length} and ${ap?.length} floats (POSE_STRIDE ${POSE_STRIDE})`);
   }
   if (!(Number.isInteger(t0) && Number.isInteger(t1) && t0 >= 0 && t0 <= t1 && t1 < n)) {
     throw new Error(`Burst.Quality: transition frames [${t0}, ${t1}] are not inside the ${n} frames`);
@@ -265,8 +265,11 @@ export function measureResponseQuality(def: CharacterDefinition, input: QualityI
     rb = new Float32Array(n * BODY_FRAME_STRIDE);
     computeBodyTransforms(def, rp, n, rb);
   }
-  const ab = new Float32Array(n * BODY_FRAME_STRIDE);
-  computeBodyTransforms(def, ap, n, ab);
+  let ab: Float32Array | null = null;
+  if (ap) {
+    ab = new Float32Array(n * BODY_FRAME_STRIDE);
+    computeBodyTransforms(def, ap, n, ab);
+  }
   const peak = peakSpeeds(rp, t0, Math.min(t1 + 1, n - 1), fps);
   const c0 = [0, 0, 0], c1 = [0, 0, 0];
   centreOfMass(def, rb, c0, t0 * BODY_FRAME_STRIDE);
@@ -278,8 +281,8 @@ export function measureResponseQuality(def: CharacterDefinition, input: QualityI
     spliceOut: seamAcross(rp, n, t1, fps),
     peakJointSpeed: peak.joint,
     peakRootSpeed: peak.root,
-    characterPenetrationCm: characterPenetration(def, rb, ab, n) * 100,
-    groundPenetrationCm: Math.max(groundPenetration(def, rb, n), groundPenetration(def, ab, n)) * 100,
+    characterPenetrationCm: ab ? characterPenetration(def, rb, ab, n) * 100 : 0,
+    groundPenetrationCm: Math.max(groundPenetration(def, rb, n), ab ? groundPenetration(def, ab, n) : 0) * 100,
     footSkateCm: footSkate(def, rb, t0, t1, fps) * 100,
     comShift: [c1[0]! - c0[0]!, c1[1]! - c0[1]!, c1[2]! - c0[2]!],
     fell,
@@ -287,68 +290,3 @@ export function measureResponseQuality(def: CharacterDefinition, input: QualityI
   };
 }
 
-/**
- * measureQuality's seam at frame `i` of `poses` (fps): the pose error against `reference` (the pose
- * the source motion has there), the jump between the root velocity into frame i and out of it
- * (m/s), and jointSpeedJump as seamAcross measures it at frame i.
- * @deprecated compares against the frames the blend copied (always 0 at the splice-out); use seamAcross.
- */
-export function seamQuality(poses: Float32Array, i: number, fps: number, reference: Float32Array, refOffset: number): SpliceQuality {
-  const n = poses.length / POSE_STRIDE;
-  const poseDeg = poseErrorDeg(poses, i * POSE_STRIDE, reference, refOffset);
-  let rootVelocityJump = 0;
-  if (i >= 1 && i + 1 < n) {
-    const a = (i - 1) * POSE_STRIDE, b = i * POSE_STRIDE, c = (i + 1) * POSE_STRIDE;
-    let s = 0;
-    for (let k = 0; k < 3; k++) {
-      const vin = (poses[b + k]! - poses[a + k]!) * fps;
-      const vout = (poses[c + k]! - poses[b + k]!) * fps;
-      s += (vout - vin) ** 2;
-    }
-    rootVelocityJump = Math.sqrt(s);
-  }
-  return { poseDeg, rootVelocityJump, jointSpeedJump: i >= 1 && i + 1 < n ? rotationVelocityJump(poses, i, fps) : null };
-}
-
-/**
- * The quality figures of a recipient track alone, as the pipeline computed them before
- * measureResponseQuality. `bodies` are the track's body transforms (one frame per pose), the
- * transition spans frames [t0, t1], `clipStart` holds the pose the source motion has at t0 (the
- * recipient's clip at the impact) and `clipEnd` the found clip's frame at t1. Without the attacker
- * and the delay, characterPenetrationCm is NaN and activeTime is the whole transition; the seams'
- * poseDeg and rootVelocityJump keep seamQuality's meaning, and maxPenetrationCm is filled.
- * @deprecated use measureResponseQuality.
- */
-export function measureQuality(
-  def: CharacterDefinition,
-  poses: Float32Array,
-  bodies: Float32Array,
-  fps: number,
-  t0: number,
-  t1: number,
-  clipStart: Float32Array,
-  clipEnd: Float32Array,
-): Quality {
-  const n = poses.length / POSE_STRIDE;
-  let low = Infinity;
-  for (let k = t0; k <= t1; k++) low = Math.min(low, frameLowestY(def, bodies, k * BODY_FRAME_STRIDE));
-  const c0 = [0, 0, 0], c1 = [0, 0, 0];
-  centreOfMass(def, bodies, c0, t0 * BODY_FRAME_STRIDE);
-  centreOfMass(def, bodies, c1, t1 * BODY_FRAME_STRIDE);
-  const peak = peakSpeeds(poses, t0, Math.min(t1 + 1, n - 1), fps);
-  let fell = false;
-  for (let k = t0; k < n && !fell; k++) fell = bodies[k * BODY_FRAME_STRIDE + 1]! < FELL_PELVIS_HEIGHT;
-  return {
-    spliceIn: seamQuality(poses, t0, fps, clipStart, 0),
-    spliceOut: seamQuality(poses, t1, fps, clipEnd, 0),
-    peakJointSpeed: peak.joint,
-    peakRootSpeed: peak.root,
-    characterPenetrationCm: NaN,
-    groundPenetrationCm: groundPenetration(def, bodies, n) * 100,
-    footSkateCm: footSkate(def, bodies, t0, t1, fps) * 100,
-    maxPenetrationCm: Math.max(0, -low) * 100,
-    comShift: [c1[0]! - c0[0]!, c1[1]! - c0[1]!, c1[2]! - c0[2]!],
-    fell,
-    activeTime: (t1 - t0) / fps,
-  };
-}

@@ -19,8 +19,18 @@ export interface Scenario {
   friction?: number;
   /** Root-to-root horizontal distance at the start, metres. Default: the distance at which the strike lands on the recipient's trunk. */
   distance?: number;
-  /** Strike strength: the attacker's playback speed multiplier (1 = as captured). Default 1. */
+  /**
+   * Strike strength, 0.25 to 4: a factor on the striking limb's mass and inertia (the upper arm,
+   * forearm and hand of a punch; thigh, shin and foot of a kick), so the blow carries that many
+   * times the momentum of the captured strike at the captured speed and timing. Default 1.
+   */
   strength?: number;
+  /**
+   * Sideways offset of the recipient across the strike direction at the strike's moment, metres
+   * (+: to the strike's left). Default: 0, or whatever offset the placement needs for the strike
+   * to land first (the resolved scenario says which).
+   */
+  lateral?: number;
   /** Time in the attacker clip where the scene starts, seconds. Default 0. */
   attackerStart?: number;
   /** Time in the recipient clip where the scene starts, seconds. Default 0. */
@@ -117,11 +127,6 @@ export interface Quality {
    * footSkate; PLANTED_HEIGHT says when a foot is planted).
    */
   footSkateCm: number;
-  /**
-   * Deepest any recipient body goes below the ground during the transition only, centimetres.
-   * @deprecated filled only by the old measureQuality; see groundPenetrationCm.
-   */
-  maxPenetrationCm?: number;
   /** The recipient's centre-of-mass displacement from the impact to the end of the transition, metres, world [x, y, z]. */
   comShift: [number, number, number];
   /** The pelvis goes below FELL_PELVIS_HEIGHT at any frame from the impact on. */
