@@ -54,19 +54,19 @@ describe('issue 10 on the 24-strike grid, from the frames', () => {
     }
   });
 
-  test.skipIf(!strict)('pushed the right way: root and centre of mass farther from the attacker than without the hit, 0.5 s after impact, at all 8 facings', () => {
+  test('pushed the right way: root and centre of mass farther from the attacker than without the hit, 0.5 s after impact, at all 8 facings', () => {
     expect(failing(grid, 'pushAway')).toEqual([]);
   });
 
-  test.skipIf(!strict)(`no pops: no joint faster than ${RULES.maxJointSpeed} rad/s inside the transition (unless the found clip's own frames are)`, () => {
+  test(`no pops: no joint faster than ${RULES.maxJointSpeed} rad/s inside the transition (unless the found clip's own frames are)`, () => {
     expect(failing(grid, 'jointSpeed')).toEqual([]);
   });
 
-  test.skipIf(!strict)(`no pops: no root faster than ${RULES.maxRootSpeed} m/s inside the transition (unless the found clip's own frames are)`, () => {
+  test(`no pops: no root faster than ${RULES.maxRootSpeed} m/s inside the transition (unless the found clip's own frames are)`, () => {
     expect(failing(grid, 'rootSpeed')).toEqual([]);
   });
 
-  test.skipIf(!strict)(`out of the ground: no body of either character more than ${RULES.maxGroundPenetrationCm} cm below it, anywhere in the result`, () => {
+  test(`out of the ground: no body of either character more than ${RULES.maxGroundPenetrationCm} cm below it, anywhere in the result`, () => {
     expect(failing(grid, 'groundPenetration')).toEqual([]);
   });
 

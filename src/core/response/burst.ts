@@ -3,7 +3,7 @@
  * to return to, simulation 2 with the controller tracking a slerp toward that clip after the
  * reaction delay, and the final blend of simulation 2 over the found clip.
  */
-import { BODY_COUNT, BODY_FRAME_STRIDE, JOINT_COUNT, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, JOINT_COUNT, POSE_ROOT_ROT, POSE_STRIDE, SUPPORT_BODIES } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Clip } from '../motion/clip.ts';
 import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
@@ -12,11 +12,12 @@ import type { SearchMatch } from '../search/search.ts';
 import { blendTransition } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { lockFeet } from './feet.ts';
+import { liftSwingFeet } from './swing.ts';
 import { resolveClip, type ResponseContext, type ResponseOptions } from './options.ts';
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
-import { headingOf, placementFor, placePose, type Placement } from './placement.ts';
+import { headingOf, placePose, wrapAngle, type Placement } from './placement.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
-import { frameLowestY } from './quality.ts';
+import { bodyLowestY, footSkate, frameLowestY } from './quality.ts';
 import { STRIKE_CONTACT_WINDOW, trackPose, trackPoses, type Track } from './scene.ts';
 import { strikingLimb } from './strike.ts';
 
@@ -137,28 +138,60 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   });
   const tD = now();
 
-  // Final blend: the found clip placed on simulation 2's last frame, its horizontal centre of mass
-  // on simulation 2's and its heading on the pelvis's. (Lining up the centres of mass rather than
-  // the roots keeps the displacement the physics gave the body: the clip's pose may carry its
-  // pelvis several centimetres off its centre of mass.)
-  const sim2 = rec2.recipientPoses;
+  // Final blend: the found clip placed on simulation 2's last frame (footPlacement).
   const clipAt = new Float32Array(POSE_STRIDE);
   samplePose(mClip, m.clipTime, clipAt);
-  const clipBodies = new Float32Array(BODY_FRAME_STRIDE);
-  computeBodyTransforms(def, clipAt, 1, clipBodies);
-  const cClip = [0, 0, 0], cSim = [0, 0, 0];
-  centreOfMass(def, clipBodies, cClip);
-  centreOfMass(def, rec2.recipientBodies, cSim, K * BODY_FRAME_STRIDE);
-  const placement: Placement = placementFor(
-    cClip[0]!, cClip[2]!, headingOf(clipAt, POSE_ROOT_ROT),
-    cSim[0]!, cSim[2]!, headingOf(sim2, K * POSE_STRIDE + POSE_ROOT_ROT),
-  );
-  const { clipFrames, transition, feet } = blendOnto(def, sim2, mClip, m.clipTime, K, placement);
+  const placement = footPlacement(def, clipAt, rec2.recipientPoses, rec2.recipientBodies, K);
+  const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement);
 
+  if (process.env.BURST_DEBUG) {
+    const tb = new Float32Array((K + 1) * BODY_FRAME_STRIDE);
+    computeBodyTransforms(def, transition, K + 1, tb);
+    const cb = new Float32Array((K + 1) * BODY_FRAME_STRIDE);
+    computeBodyTransforms(def, clipFrames, K + 1, cb);
+    console.log('skate sim2', (footSkate(def, rec2.recipientBodies, 0, K, fps) * 100).toFixed(1), 'clip', (footSkate(def, cb, 0, K, fps) * 100).toFixed(1), 'blend+lock', (footSkate(def, tb, 0, K, fps) * 100).toFixed(1), 'K', K, 'locked', feet.lockedFrames);
+  }
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
   return { K, T, m, mClip, placement, transition, clipFrames, feet, rec1, rec2, found, frames1, warnings, times: { tA, tB, tC, tD } };
+}
+
+/** A foot counts as planted for the placement while its sole is this close to the ground, metres. */
+export const PLACEMENT_PLANT_HEIGHT = 0.04;
+
+/**
+ * Where the found clip goes: its heading on the pelvis's at simulation 2's last frame (K), and its
+ * support foot (the lower one at the match frame, if it stands on the ground) on simulation 2's
+ * same foot, when that one stands on the ground too; otherwise its horizontal centre of mass on
+ * simulation 2's. The planted foot then stays where the physics put it across the blend, instead
+ * of sliding by the difference; the centre-of-mass fallback keeps the displacement the physics gave
+ * the body when no foot is down (the clip's pelvis may sit several centimetres off its centre of mass).
+ */
+export function footPlacement(def: CharacterDefinition, clipAt: Float32Array, sim2: Float32Array, sim2Bodies: Float32Array, K: number): Placement {
+  const clipBodies = new Float32Array(BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, clipAt, 1, clipBodies);
+  const yaw = wrapAngle(headingOf(sim2, K * POSE_STRIDE + POSE_ROOT_ROT) - headingOf(clipAt, POSE_ROOT_ROT));
+  const so = K * BODY_FRAME_STRIDE;
+  let foot = -1, low = Infinity;
+  for (const b of SUPPORT_BODIES) {
+    const lc = bodyLowestY(def, clipBodies, 0, b), ls = bodyLowestY(def, sim2Bodies, so, b);
+    if (lc < PLACEMENT_PLANT_HEIGHT && ls < PLACEMENT_PLANT_HEIGHT && lc < low) {
+      low = lc; foot = b;
+    }
+  }
+  let cx: number, cz: number, sx: number, sz: number;
+  if (foot >= 0) {
+    cx = clipBodies[foot * BODY_STRIDE]!; cz = clipBodies[foot * BODY_STRIDE + 2]!;
+    sx = sim2Bodies[so + foot * BODY_STRIDE]!; sz = sim2Bodies[so + foot * BODY_STRIDE + 2]!;
+  } else {
+    const cClip = [0, 0, 0], cSim = [0, 0, 0];
+    centreOfMass(def, clipBodies, cClip);
+    centreOfMass(def, sim2Bodies, cSim, so);
+    cx = cClip[0]!; cz = cClip[2]!; sx = cSim[0]!; sz = cSim[2]!;
+  }
+  const c = Math.cos(yaw), sn = Math.sin(yaw);
+  return { yaw, x: sx - (c * cx + sn * cz), z: sz - (-sn * cx + c * cz) };
 }
 
 /**
@@ -176,8 +209,12 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   }
   const transition = new Float32Array((K + 1) * POSE_STRIDE);
   blendTransition(def, sim2, clipFrames, K + 1, transition);
-  // The blend slides planted feet (the root error is spread over the transition): hold them with IK.
-  const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });
+  // The blend drags feet the clip lifts along the ground, and slides the ones it plants (the root
+  // error is spread over the transition): lift the first to the clip's swing, hold the others.
+  liftSwingFeet(def, transition, clipFrames, K + 1);
+  // Plants found in the clip first (its anchors at the end), then any slow plant left in the result.
+  const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, detectFrom: clipFrames });
+  lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });
   return { clipFrames, transition, feet };
 }
 
