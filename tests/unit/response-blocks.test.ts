@@ -3,7 +3,7 @@ import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STR
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { quatFromAxisAngle, quatNormalize } from '../../src/core/motion/quat.ts';
-import { blendAttacker, blendTransition } from '../../src/core/response/blend.ts';
+import { blendAttacker, blendTransition, limitRotationSpeed } from '../../src/core/response/blend.ts';
 import { headingOf, placementFor, placePose, placePoint } from '../../src/core/response/placement.ts';
 import { capsuleProxies, segmentDistanceSq } from '../../src/core/response/proxies.ts';
 import { bodyLowestY, poseErrorDeg } from '../../src/core/response/quality.ts';
@@ -113,6 +113,27 @@ describe('final blend', () => {
       // The lowest point blends from the lying body's to the standing one's (both on the ground, within 1 mm).
       expect(Math.abs(l - (1 - k / (frames - 1)) * simLow), `frame ${k}`).toBeLessThan(1e-3);
     }
+  });
+
+  test('the rotation speed limit leaves no step faster than the limit, and the first and last frames as they were', () => {
+    const frames = 13;
+    const poses = new Float32Array(frames * POSE_STRIDE);
+    const j = POSE_JOINT_ROT + 4 * 3; // right shoulder: flips by 170 degrees between frames 6 and 7
+    for (let k = 0; k < frames; k++) {
+      const o = k * POSE_STRIDE;
+      poses[o + POSE_ROOT_ROT + 3] = 1;
+      for (let q = 0; q < JOINT_COUNT; q++) poses[o + POSE_JOINT_ROT + 4 * q + 3] = 1;
+      quatFromAxisAngle(0, 0, 1, k <= 6 ? 0.02 * k : (170 * Math.PI) / 180, poses, o + j);
+    }
+    const first = poses.slice(0, POSE_STRIDE), last = poses.slice((frames - 1) * POSE_STRIDE);
+    const max = 0.5;
+    expect(limitRotationSpeed(poses, frames, max)).toBeGreaterThan(2.5);
+    for (let k = 1; k < frames; k++) {
+      const a = poses.slice((k - 1) * POSE_STRIDE, k * POSE_STRIDE), b = poses.slice(k * POSE_STRIDE, (k + 1) * POSE_STRIDE);
+      expect(poseErrorDeg(a, 0, b, 0), `step ${k}`).toBeLessThanOrEqual((max * 180) / Math.PI + 1e-3);
+    }
+    expect(Array.from(poses.subarray(0, POSE_STRIDE))).toEqual(Array.from(first));
+    expect(Array.from(poses.subarray((frames - 1) * POSE_STRIDE))).toEqual(Array.from(last));
   });
 
   test('the attacker follows its simulation, then returns to its clip', () => {

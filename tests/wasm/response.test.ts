@@ -265,3 +265,22 @@ test('every strike against a walking and a running recipient, at every facing, g
   // A pass that diverges is reported and held at its last good frame; it must stay the exception.
   expect(diverged).toBeLessThanOrEqual(3);
 });
+
+describe('strength is force', () => {
+  // Strength scales the striking limb's mass with the clip played as captured: the same strike
+  // lands at the same moment, and the blow the physics delivers carries more momentum.
+  const strikes = ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick'];
+  test.each(strikes)('%s: strength 2 delivers a larger impulse than strength 1 at every facing, with the strike at the same moment', async (attackerClip) => {
+    for (let f = 0; f < 360; f += 45) {
+      const soft = await computeResponse(ctx, { attackerClip, ...STAND, facingDeg: f, strength: 1 });
+      const hard = await computeResponse(ctx, { attackerClip, ...STAND, facingDeg: f, strength: 2 });
+      const where = `${attackerClip} at ${f}`;
+      expect(hard.impactTime, where).toBe(soft.impactTime);
+      // The attacker's frames up to the impact are the same clip at the same speed.
+      const n = Math.round(soft.impactTime * soft.fps) * POSE_STRIDE;
+      expect(Array.from(hard.attacker.poses.subarray(0, n)), where).toEqual(Array.from(soft.attacker.poses.subarray(0, n)));
+      const mag = (r: ResponseResult) => Math.hypot(...r.blow!.impulse);
+      expect(mag(hard), where).toBeGreaterThan(mag(soft));
+    }
+  });
+});

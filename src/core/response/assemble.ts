@@ -76,30 +76,31 @@ export function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Floa
  * (from `placement`) come into the attacker's frames `ap` (from frame `at`) by more than
  * maxCharacterOverlap, or when PUSH_CHECK_TIME after the impact its centre of mass is nearer the
  * attacker than the no-hit motion's (`push`), the placement is moved away from the attacker, 2 cm
- * at a time up to 1 m, until neither holds; the blend spreads the move over the transition.
+ * at a time up to maxMove, until neither holds; the blend spreads the move over the transition.
  * Returns the placement used and the frames (clip frames and transition) for it.
  */
 export function moveClearOfAttacker(
-  def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array, at: number, afterFrames: number,
+  def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array | null, at: number, afterFrames: number,
   push?: { from: [number, number]; noHitDistance: number },
 ): Pick<Burst, 'placement' | 'clipFrames' | 'transition' | 'feet'> & { moved: number } {
   const { K, m, mClip, rec2 } = b;
   const fps = RECORD_RATE;
   const proxies = capsuleProxies(def);
-  const n = Math.min(ap.length / POSE_STRIDE - at, K + 1 + afterFrames);
+  const n = ap ? Math.min(ap.length / POSE_STRIDE - at, K + 1 + afterFrames) : Math.min(K + 1 + afterFrames, Math.round(PUSH_CHECK_TIME * fps) + 1);
   const aSeg = new Float64Array(n * 6 * BODY_COUNT);
   const bodies = new Float32Array(BODY_FRAME_STRIDE);
-  for (let k = 0; k < n; k++) {
+  for (let k = 0; ap && k < n; k++) {
     computeBodyTransforms(def, ap.subarray((at + k) * POSE_STRIDE, (at + k + 1) * POSE_STRIDE), 1, bodies);
     worldSegments(proxies, bodies, 0, aSeg.subarray(k * 6 * BODY_COUNT));
   }
   const rSeg = new Float64Array(6 * BODY_COUNT);
   const pose = new Float32Array(POSE_STRIDE);
-  // Away: from the attacker's root at the hand-over toward the recipient's centre-of-mass placement.
+  // Away: from the attacker's root at the hand-over (or the push's origin) toward the found clip's root.
   const ak = Math.min(n - 1, K) * POSE_STRIDE + at * POSE_STRIDE;
   samplePose(mClip, m.clipTime, pose);
   placePose(b.placement, pose);
-  let dx = pose[0]! - ap[ak]!, dz = pose[2]! - ap[ak + 2]!;
+  const ox = ap ? ap[ak]! : push?.from[0] ?? pose[0]!, oz = ap ? ap[ak + 2]! : push?.from[1] ?? pose[2]!;
+  let dx = pose[0]! - ox, dz = pose[2]! - oz;
   const len = Math.hypot(dx, dz) || 1;
   dx /= len;
   dz /= len;
@@ -113,6 +114,7 @@ export function moveClearOfAttacker(
         placePose(pl, pose);
       }
       if (push && k === pushFrame) shortfall = Math.max(0, push.noHitDistance - comDistance(def, pose, push.from[0], push.from[1]));
+      if (!ap) continue;
       computeBodyTransforms(def, pose, 1, bodies);
       worldSegments(proxies, bodies, 0, rSeg);
       worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * 6 * BODY_COUNT, (k + 1) * 6 * BODY_COUNT), rSeg).depth);
@@ -121,7 +123,7 @@ export function moveClearOfAttacker(
   };
   let best = { placement: b.placement, clipFrames: b.clipFrames, transition: b.transition, feet: b.feet, moved: 0 };
   let bestOverlap = overlapWith(b.placement, b.transition);
-  for (let s = 0.02; bestOverlap > 0 && s <= 1 + 1e-9; s += 0.02) {
+  for (let s = 0.02; bestOverlap > 0 && s <= o.maxMove + 1e-9; s += 0.02) {
     const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
     const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl);
     const ov = overlapWith(pl, f.transition);

@@ -16,7 +16,7 @@
 import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_POS, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
-import { quatSlerpArc } from '../motion/quat.ts';
+import { quatAngleBetween, quatSlerp, quatSlerpArc } from '../motion/quat.ts';
 import { frameLowestY } from './quality.ts';
 
 /** Offsets in a pose of its 1 + JOINT_COUNT quaternions: the root's, then each joint's. */
@@ -129,4 +129,28 @@ export function blendAttacker(sim: Float32Array, clip: Float32Array, frames: num
     for (let a = 0; a < 3; a++) out[o + a] = (1 - w) * s[o + a]! + w * c[o + a]!;
     for (const q of POSE_QUATS) quatSlerpArc(s, o + q, c, o + q, w, out, o + q);
   }
+}
+
+/**
+ * Limits, in place, how fast any rotation of `frames` poses turns between consecutive frames to
+ * `maxStep` radians (the fastest a viewer should see: a limb that a blow whips faster reads as a
+ * pop): a forward pass pulls each frame toward the one before, a backward pass toward the one
+ * after, so the first and last frames stay exact. Returns the largest step it found, radians.
+ */
+export function limitRotationSpeed(poses: Float32Array, frames: number, maxStep: number): number {
+  let worst = 0;
+  const step = (a: number, b: number, q: number, fix: number) => {
+    const ang = quatAngleBetween(poses, a * POSE_STRIDE + q, poses, b * POSE_STRIDE + q);
+    worst = Math.max(worst, ang);
+    if (ang > maxStep) quatSlerp(poses, a * POSE_STRIDE + q, poses, fix * POSE_STRIDE + q, maxStep / ang, poses, fix * POSE_STRIDE + q);
+  };
+  for (const q of POSE_QUATS) {
+    for (let k = 1; k < frames - 1; k++) step(k - 1, k, q, k);
+    for (let k = frames - 2; k >= 1; k--) {
+      // toward the frame after: slerp from k + 1 to k
+      const ang = quatAngleBetween(poses, (k + 1) * POSE_STRIDE + q, poses, k * POSE_STRIDE + q);
+      if (ang > maxStep) quatSlerp(poses, (k + 1) * POSE_STRIDE + q, poses, k * POSE_STRIDE + q, maxStep / ang, poses, k * POSE_STRIDE + q);
+    }
+  }
+  return worst;
 }

@@ -9,7 +9,7 @@ import type { Clip } from '../motion/clip.ts';
 import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
-import { blendTransition } from './blend.ts';
+import { blendTransition, limitRotationSpeed } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { lockFeet } from './feet.ts';
 import { liftSwingFeet } from './swing.ts';
@@ -17,7 +17,7 @@ import { resolveClip, type ResponseContext, type ResponseOptions } from './optio
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
 import { headingOf, placePose, wrapAngle, type Placement } from './placement.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
-import { bodyLowestY, footSkate, frameLowestY } from './quality.ts';
+import { bodyLowestY, frameLowestY } from './quality.ts';
 import { STRIKE_CONTACT_WINDOW, trackPose, trackPoses, type Track } from './scene.ts';
 import { strikingLimb } from './strike.ts';
 
@@ -106,7 +106,6 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     coarseAfter: o.coarseAfter,
   });
   const tB = now();
-  if (process.env.BURST_DEBUG) console.log("sim1 contactEnd", rec1.contactEnd.toFixed(3), "impulse", rec1.impulse.map((x) => x.toFixed(1)).join(","), "strikeAt", a?.strikeAt.toFixed(3));
 
   // Search: simulation 1 from the impact, the hand-over no earlier than the end of contact, the
   // strike's moment and the delay plus the controller's least time to act.
@@ -115,7 +114,16 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   searchOpts.earliest = Math.min(latestAllowed, Math.max(o.search.earliest ?? 0.1, args.delay + o.minActiveTime, (a?.strikeAt ?? 0) + 0.1));
   const found = await ctx.search.query({ bodies: rec1.recipientBodies, rate: fps, contactEndTime: rec1.contactEnd }, searchOpts);
   const tC = now();
-  const m = args.constraints ? chooseMatch(def, ctx, [found.best, ...found.alternatives], args.constraints, o) : found.best;
+  // The response keeps at least the push the impact gave simulation 1: PUSH_CHECK_TIME after the
+  // impact its centre of mass is no nearer the attacker than simulation 1's, nor than the no-hit motion's.
+  let constraints = args.constraints;
+  if (constraints) {
+    const f = Math.min(frames1 - 1, Math.round(PUSH_CHECK_TIME * fps));
+    centreOfMass(def, rec1.recipientBodies, _c, f * BODY_FRAME_STRIDE);
+    const sim1Distance = Math.hypot(_c[0]! - constraints.from[0], _c[2]! - constraints.from[1]);
+    constraints = { ...constraints, noHitDistance: Math.max(constraints.noHitDistance, sim1Distance - o.pushSlack) };
+  }
+  const m = constraints ? chooseMatch(def, ctx, [found.best, ...found.alternatives], constraints, o) : found.best;
   const mClip = resolveClip(ctx.library, m.clipName, 'match');
   const K = Math.max(1, Math.round(m.handoverTime * fps));
   const T = K / fps;
@@ -135,6 +143,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets: desired, passiveTicks: 0, gainScales: legs },
     attacker: attackerSpec(),
     impulse: args.impulse,
+    blowWindow: (a?.strikeAt ?? 0) + BLOW_WINDOW,
   });
   const tD = now();
 
@@ -144,18 +153,14 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const placement = footPlacement(def, clipAt, rec2.recipientPoses, rec2.recipientBodies, K);
   const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement);
 
-  if (process.env.BURST_DEBUG) {
-    const tb = new Float32Array((K + 1) * BODY_FRAME_STRIDE);
-    computeBodyTransforms(def, transition, K + 1, tb);
-    const cb = new Float32Array((K + 1) * BODY_FRAME_STRIDE);
-    computeBodyTransforms(def, clipFrames, K + 1, cb);
-    console.log('skate sim2', (footSkate(def, rec2.recipientBodies, 0, K, fps) * 100).toFixed(1), 'clip', (footSkate(def, cb, 0, K, fps) * 100).toFixed(1), 'blend+lock', (footSkate(def, tb, 0, K, fps) * 100).toFixed(1), 'K', K, 'locked', feet.lockedFrames);
-  }
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
-  return { K, T, m, mClip, placement, transition, clipFrames, feet, rec1, rec2, found, frames1, warnings, times: { tA, tB, tC, tD } };
+  return { K, T, m, mClip, placement, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD } };
 }
+
+/** No rotation of the transition turns faster than this between frames, rad/s (blend.ts limitRotationSpeed). */
+export const MAX_ROTATION_SPEED = 35;
 
 /** A foot counts as planted for the placement while its sole is this close to the ground, metres. */
 export const PLACEMENT_PLANT_HEIGHT = 0.04;
@@ -215,6 +220,7 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   // Plants found in the clip first (its anchors at the end), then any slow plant left in the result.
   const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, detectFrom: clipFrames });
   lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });
+  limitRotationSpeed(transition, K + 1, MAX_ROTATION_SPEED / fps);
   return { clipFrames, transition, feet };
 }
 
@@ -224,6 +230,9 @@ const _bb = new Float32Array(BODY_FRAME_STRIDE);
 const _sa = new Float64Array(6 * BODY_COUNT);
 const _sb = new Float64Array(6 * BODY_COUNT);
 const _c = [0, 0, 0];
+
+/** The blow (ResponseResult.blow) is the contacts' impulse up to this long after the strike's moment, seconds. */
+export const BLOW_WINDOW = 0.1;
 
 /** Seconds after the impact at which a response must have carried the body away from the attacker. */
 export const PUSH_CHECK_TIME = 0.5;
@@ -237,7 +246,8 @@ export function comDistance(def: CharacterDefinition, pose: Float32Array, x: num
 
 /** What a match must respect: the attacker's clip (not to walk into) and the no-hit motion (not to come back against the blow). */
 export interface MatchConstraints {
-  attacker: Track;
+  /** The attacker's clip from attackerStart (none for a game's own hit). */
+  attacker?: Track;
   attackerStart: number;
   /** The attacker's root at the impact (x, z) and the no-hit motion's centre-of-mass distance from it PUSH_CHECK_TIME after the impact. */
   from: [number, number];
@@ -265,11 +275,11 @@ function chooseMatch(def: CharacterDefinition, ctx: ResponseContext, candidates:
     }
     const rest = Math.min(o.afterTime, clipDuration(clip) - c.clipTime);
     let worst = -Infinity;
-    for (let t = 0; t <= rest + 1e-9 && worst + shortfall <= least; t += 1 / 30) {
+    for (let t = 0; k.attacker && t <= rest + 1e-9 && worst + shortfall <= least; t += 1 / 30) {
       samplePose(clip, c.clipTime + t, _pa);
       placePose(c.alignment, _pa);
       computeBodyTransforms(def, _pa, 1, _bb);
-      trackPose(k.attacker, k.attackerStart + c.handoverTime + t, _pa);
+      trackPose(k.attacker!, k.attackerStart + c.handoverTime + t, _pa);
       computeBodyTransforms(def, _pa, 1, _ba);
       worldSegments(proxies, _ba, 0, _sa);
       worldSegments(proxies, _bb, 0, _sb);

@@ -7,7 +7,9 @@ import { POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import { DEFAULT_RESPONSE_OPTIONS, finishRecipient, resolveClip, runBurst, type ResponseContext } from './pipeline.ts';
 import { headingOf, placementFor } from './placement.ts';
 import { RECORD_RATE } from './passes.ts';
-import type { Track } from './scene.ts';
+import { trackPose, type Track } from './scene.ts';
+import { comDistance, PUSH_CHECK_TIME } from './burst.ts';
+import { afterFramesOf, moveClearOfAttacker } from './assemble.ts';
 import { samplePose } from '../motion/sample.ts';
 import type { ImpulseScenario, ResponseResult } from './types.ts';
 import { measureResponseQuality } from './quality.ts';
@@ -22,7 +24,7 @@ function checkVector(name: string, v: unknown, n: number): void {
 
 export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseScenario): Promise<ResponseResult> {
   const t0 = performance.now();
-  const o = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options };
+  const o = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options, search: { ...DEFAULT_RESPONSE_OPTIONS.search, ...ctx.options?.search } };
   const prevClip = resolveClip(ctx.library, s.recipientClip, 'recipientClip');
   if (!(s.pose instanceof Float32Array) || s.pose.length !== POSE_STRIDE) throw new Error(`${E}: pose: expected a Float32Array of ${POSE_STRIDE} numbers`);
   if (!(s.velocity instanceof Float32Array) || s.velocity.length !== VEL_STRIDE) throw new Error(`${E}: velocity: expected a Float32Array of ${VEL_STRIDE} numbers`);
@@ -43,7 +45,14 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
   samplePose(prevClip, s.recipientTime, at);
   const placement = placementFor(at[0]!, at[2]!, headingOf(at, 3), s.pose[0]!, s.pose[2]!, headingOf(s.pose, 3));
   const previous: Track = { clip: prevClip, start: s.recipientTime, speed: 1, placement };
+  // The match must not carry the body back against the blow: measured from a point 1 m behind the
+  // hit, against the impulse's horizontal direction, as from an attacker standing there.
+  const ih = Math.hypot(s.impulse[0], s.impulse[2]);
+  const from: [number, number] = ih > 1e-9 ? [s.point[0] - s.impulse[0] / ih, s.point[2] - s.impulse[2] / ih] : [s.pose[0]!, s.pose[2]!];
+  const ahead = new Float32Array(POSE_STRIDE);
+  trackPose(previous, PUSH_CHECK_TIME, ahead);
   const b = await runBurst(ctx, o, {
+    constraints: ih > 1e-9 ? { attackerStart: 0, from, noHitDistance: comDistance(ctx.character, ahead, from[0], from[1]) } : undefined,
     recipient: { pose: s.pose, vel: s.velocity },
     previous,
     previousStart: 0,
@@ -51,6 +60,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     friction,
     impulse: { body: s.body, point: s.point, impulse: s.impulse },
   });
+  if (b.constraints) Object.assign(b, moveClearOfAttacker(ctx.character, o, b, null, 0, afterFramesOf(o, b), b.constraints));
   const out = finishRecipient(ctx.character, o, b, new Float32Array(0));
   const { tA, tB, tC, tD } = b.times;
   const tE = performance.now();
@@ -81,6 +91,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
       alternatives: b.found.alternatives.map((m) => ({ clip: m.clipName, clipTime: m.clipTime, handoverTime: m.handoverTime, alignment: m.alignment, distance: m.distance, breakdown: m.breakdown })),
     },
     transition: { start: 0, end: b.T },
+    blow: null,
     trajectories: out.trajectories,
     timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0 },
     quality: measureResponseQuality(ctx.character, { recipientPoses: out.poses, fps: RECORD_RATE, t0: 0, t1: b.K, delay, recipientBodies: out.bodies }),

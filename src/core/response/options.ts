@@ -50,7 +50,11 @@ export interface ResponseOptions {
   afterTime: number;
   /** Ground friction of simulation 1 (the paper's 1.0). */
   sim1Friction: number;
-  /** Options passed to the search (hand-over range, weights, alternatives). */
+  /**
+   * Options passed to the search (hand-over range, weights, alternatives). The response asks for
+   * 10 alternatives within 3 times the best's distance, for chooseMatch (burst.ts) to pass over
+   * matches that walk into the attacker or back against the blow.
+   */
   search: Partial<SearchOptions>;
   /**
    * The controller's least time to act: the earliest hand-over is at least the reaction delay plus
@@ -59,6 +63,17 @@ export interface ResponseOptions {
   minActiveTime: number;
   /** The found clip's frames may come into the attacker's by at most this much, metres; beyond, it is moved away. */
   maxCharacterOverlap: number;
+  /**
+   * Half a second after the impact the response's centre of mass may be nearer the attacker than
+   * simulation 1's by at most this, metres (the push the impact gave is kept; burst.ts).
+   */
+  pushSlack: number;
+  /**
+   * The found clip is moved away from the attacker by at most this much, metres: the move is spread
+   * over the transition as a slide, so a large one would skate the feet (a match that needs more is
+   * better passed over: see burst.ts chooseMatch).
+   */
+  maxMove: number;
   /** At most this many bursts in one response: later hits each start a new one (1: the paper's single burst). */
   maxBursts: number;
   /** A new contact counts as another hit only this long after the last burst's contact ended, seconds. */
@@ -84,9 +99,11 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   attackerBlendTime: 0.25,
   afterTime: 2,
   sim1Friction: 1.0,
-  search: {},
+  search: { alternatives: 10, alternativeBand: 3 },
   minActiveTime: 0.15,
   maxCharacterOverlap: 0.01,
+  pushSlack: 0.05,
+  maxMove: 1,
   maxBursts: 4,
   nextHitGap: 0.1,
   nextHitSpeed: 1.5,

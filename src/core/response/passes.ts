@@ -72,6 +72,8 @@ export interface PassSpec {
   coarseAfter?: number;
   /** A game's hit: an impulse on a recipient body at the first substep. */
   impulse?: { body: number; point: [number, number, number]; impulse: [number, number, number] };
+  /** PassRecord.blowImpulse sums the contacts of the pass's first this-many seconds (default: none). */
+  blowWindow?: number;
 }
 
 export interface PassRecord {
@@ -89,6 +91,8 @@ export interface PassRecord {
   touched: boolean;
   /** Total impulse the attacker's contacts gave the recipient over the pass, N s, world (x, y, z). */
   impulse: [number, number, number];
+  /** The same over the spec's blowWindow: the blow itself, without the pressing that may follow it. */
+  blowImpulse: [number, number, number];
   /** Null, or the divergence message; frames after it repeat the last good frame. */
   diverged: string | null;
 }
@@ -146,6 +150,7 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
     contactEnd: 0,
     touched: false,
     impulse: [0, 0, 0],
+    blowImpulse: [0, 0, 0],
     diverged: null,
   };
   world.set({ friction: spec.friction });
@@ -204,6 +209,7 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
           rec.contactEnd = Math.max(rec.contactEnd, t + (cs[i + CONTACT_SUBSTEP]! + 1) * SIM_DT * stepTicks);
           const sign = cs[i + CONTACT_CHAR_A] === rc.handle ? 1 : -1;
           for (let a = 0; a < 3; a++) rec.impulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
+          if (t < (spec.blowWindow ?? 0)) for (let a = 0; a < 3; a++) rec.blowImpulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
         }
       }
       tick += stepTicks;

@@ -46,7 +46,7 @@ interface LaterBurst {
 /** Computes the response to a scenario. */
 export async function computeResponse(ctx: ResponseContext, scenario: Scenario): Promise<ResponseResult> {
   const t0 = now();
-  const o: ResponseOptions = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options };
+  const o: ResponseOptions = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options, search: { ...DEFAULT_RESPONSE_OPTIONS.search, ...ctx.options?.search } };
   const def = ctx.character;
   const s = resolveScenario(ctx.library, scenario);
   const aClip = resolveClip(ctx.library, s.attackerClip, 'attackerClip');
@@ -77,6 +77,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
       attacker: { poses: ap },
       match: null,
       transition: null,
+      blow: null,
       trajectories: null,
       timings: { sim1Ms: 0, searchMs: 0, sim2Ms: 0, blendMs: 0, totalMs: now() - t0 },
       quality: null,
@@ -113,7 +114,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   const before = trackPoses(scene.recipient, 0, fps, nBefore);
   let ap = trackPoses(scene.attacker, 0, fps, nBefore + K + 1 + afterFramesOf(o, b));
   blendAttackerInto(o, ap, rec2, nBefore, K, Math.round(strikeAt * fps));
-  Object.assign(b, moveClearOfAttacker(def, o, b, ap, nBefore, afterFramesOf(o, b), push));
+  Object.assign(b, moveClearOfAttacker(def, o, b, ap, nBefore, afterFramesOf(o, b), b.constraints));
   const out = finishRecipient(def, o, b, before);
 
   // Later hits (a one-two punch, which the paper could not handle): each starts a new burst from
@@ -157,7 +158,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     const apN = trackPoses(scene.attacker, 0, fps, k + bn.K + 1 + afterFramesOf(o, bn));
     apN.set(ap.subarray(0, Math.min(ap.length, k * POSE_STRIDE)), 0);
     blendAttackerInto(o, apN, bn.rec2, k, bn.K);
-    Object.assign(bn, moveClearOfAttacker(def, o, bn, apN, k, afterFramesOf(o, bn), push2));
+    Object.assign(bn, moveClearOfAttacker(def, o, bn, apN, k, afterFramesOf(o, bn), bn.constraints));
     const outN = finishRecipient(def, o, bn, rp.slice(0, k * POSE_STRIDE));
     outN.segment.set(seg.subarray(0, k), 0);
     rp = outN.poses;
@@ -194,6 +195,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     attacker: { poses: ap },
     match: { ...toCandidate(m), alternatives: [found.best, ...found.alternatives].filter((x) => x !== m).map(toCandidate) },
     transition: { start: ts, end: ts + T },
+    blow: { impulse: [...rec2.blowImpulse], contactTime: rec2.contactEnd },
     trajectories: out.trajectories,
     timings: stageTimes(t0, tE, [b, ...later.map((l) => l.burst)]),
     quality: quality(nBefore, K),

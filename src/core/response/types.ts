@@ -172,6 +172,13 @@ export interface ResponseResult {
   /** Scene times of the transition, seconds. */
   transition: { start: number; end: number } | null;
   /**
+   * The blow as simulation 2 delivered it: the impulse of the attacker's contacts on the recipient
+   * up to 0.1 s after the strike's moment (N s, world [x, y, z]; what presses on after it is not
+   * the blow), and the time from the impact to the end of the contact (s).
+   * Null without contact, and for a game's own hit (whose impulse is the one it gave).
+   */
+  blow: { impulse: [number, number, number]; contactTime: number } | null;
+  /**
    * Trajectories for the plots, sampled at `fps` from the impact: the waist (abdomen joint) height of
    * simulation 1, simulation 2 and the final blend, metres; and simulation 2's applied torque norm
    * (N m, summed over joints) per frame.
