@@ -5,7 +5,7 @@
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
-import { computeBodyTransforms } from '../motion/fk.ts';
+import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
 import { quatSlerp } from '../motion/quat.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import { blendAttacker } from './blend.ts';
@@ -13,7 +13,7 @@ import { blendOnto, comDistance, PUSH_CHECK_TIME, type Burst } from './burst.ts'
 import { sweptFirstContact, type BodySource } from './contact.ts';
 import type { ResponseOptions } from './options.ts';
 import { RECORD_RATE, type PassRecord } from './passes.ts';
-import { placePose, type Placement } from './placement.ts';
+import { placePose } from './placement.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
 import { frameLowestY } from './quality.ts';
 import { STRIKING_BODIES } from './strike.ts';
@@ -105,30 +105,73 @@ export function moveClearOfAttacker(
   dx /= len;
   dz /= len;
   const pushFrame = Math.round(PUSH_CHECK_TIME * fps);
-  const overlapWith = (pl: Placement, transition: Float32Array): number => {
+  const stride = 6 * BODY_COUNT;
+  // The after frames move with the placement as a whole: their proxies and centres of mass are
+  // computed once, and a move only offsets them.
+  const after = Math.max(0, n - (K + 1));
+  const afterSeg = new Float64Array(after * stride);
+  const afterCom = new Float64Array(after * 2);
+  const c = [0, 0, 0];
+  for (let i = 0; i < after; i++) {
+    samplePose(mClip, m.clipTime + (i + 1) / fps, pose);
+    placePose(b.placement, pose);
+    computeBodyTransforms(def, pose, 1, bodies);
+    worldSegments(proxies, bodies, 0, afterSeg.subarray(i * stride));
+    centreOfMass(def, bodies, c);
+    afterCom[2 * i] = c[0]!;
+    afterCom[2 * i + 1] = c[2]!;
+  }
+  const moved = new Float64Array(stride);
+  const shortfallAt = (x: number, z: number) => (push ? Math.max(0, push.noHitDistance - Math.hypot(x - push.from[0], z - push.from[1])) : 0);
+  /** How far a move of s metres leaves the after frames from the rules: overlap beyond the allowance plus the push's shortfall. */
+  const afterMiss = (s: number): number => {
     let worst = -Infinity, shortfall = 0;
-    for (let k = 0; k < n; k++) {
-      if (k <= K) pose.set(transition.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
-      else {
-        samplePose(mClip, m.clipTime + (k - K) / fps, pose);
-        placePose(pl, pose);
+    for (let i = 0; i < after; i++) {
+      const k = K + 1 + i;
+      if (k === pushFrame) shortfall = shortfallAt(afterCom[2 * i]! + dx * s, afterCom[2 * i + 1]! + dz * s);
+      if (!ap) continue;
+      for (let e = 0; e < stride; e += 3) {
+        moved[e] = afterSeg[i * stride + e]! + dx * s;
+        moved[e + 1] = afterSeg[i * stride + e + 1]!;
+        moved[e + 2] = afterSeg[i * stride + e + 2]! + dz * s;
       }
+      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), moved).depth);
+    }
+    return Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
+  };
+  /** The same for the transition's frames, which a move re-blends. */
+  const transitionMiss = (transition: Float32Array): number => {
+    let worst = -Infinity, shortfall = 0;
+    for (let k = 0; k <= K && k < n; k++) {
+      pose.set(transition.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
       if (push && k === pushFrame) shortfall = Math.max(0, push.noHitDistance - comDistance(def, pose, push.from[0], push.from[1]));
       if (!ap) continue;
       computeBodyTransforms(def, pose, 1, bodies);
       worldSegments(proxies, bodies, 0, rSeg);
-      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * 6 * BODY_COUNT, (k + 1) * 6 * BODY_COUNT), rSeg).depth);
+      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), rSeg).depth);
     }
     return Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
   };
   let best = { placement: b.placement, clipFrames: b.clipFrames, transition: b.transition, feet: b.feet, moved: 0 };
-  let bestOverlap = overlapWith(b.placement, b.transition);
-  for (let s = 0.02; bestOverlap > 0 && s <= o.maxMove + 1e-9; s += 0.02) {
+  let bestMiss = afterMiss(0) + transitionMiss(b.transition);
+  if (bestMiss === 0) return best;
+  // The smallest move that clears the after frames (cheap), then onward while the re-blended
+  // transition still misses.
+  let s = 0.02, leastAfter = Infinity, sLeast = 0.02;
+  for (let t = 0.02; t <= o.maxMove + 1e-9; t += 0.02) {
+    const miss = afterMiss(t);
+    if (miss < leastAfter) {
+      leastAfter = miss; sLeast = t;
+    }
+    if (miss === 0) break;
+  }
+  s = sLeast;
+  for (; bestMiss > 0 && s <= o.maxMove + 1e-9; s += 0.02) {
     const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
     const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl);
-    const ov = overlapWith(pl, f.transition);
-    if (ov < bestOverlap) {
-      bestOverlap = ov;
+    const miss = afterMiss(s) + transitionMiss(f.transition);
+    if (miss < bestMiss) {
+      bestMiss = miss;
       best = { placement: pl, ...f, moved: s };
     }
   }

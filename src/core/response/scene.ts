@@ -249,7 +249,10 @@ export function placeSceneApart(
   // the mocap and reported).
   for (const lateral of offsets) {
     for (const depth of depths) {
-      const r = placeApartAt(def, attackerClip, recipientClip, { ...opts, lateral, depth }, free ? GRAZE_DEPTH : 0);
+      // The first placement is checked to the end of the clip (a miss is a result); the others only
+      // until just after the strike, which they must land.
+      const r = placeApartAt(def, attackerClip, recipientClip, { ...opts, lateral, depth }, free ? GRAZE_DEPTH : 0, first ? STRIKE_CONTACT_WINDOW + 0.1 : Infinity);
+      if (first && r.contact === null) continue;
       first ??= r;
       const struck = r.contact === null || isStrikeContact(r.scene, r.contact);
       if (struck && r.grazed.contact === null) return { ...r, warnings: shallowWarning(r.scene) };
@@ -281,13 +284,13 @@ function shallowWarning(scene: PlacedScene): string[] {
     : [];
 }
 
-function placeApartAt(def: CharacterDefinition, attackerClip: Clip, recipientClip: Clip, opts: SceneOptions, graze: number) {
+function placeApartAt(def: CharacterDefinition, attackerClip: Clip, recipientClip: Clip, opts: SceneOptions, graze: number, afterStrike: number) {
   let { attackerStart, recipientStart } = opts;
   const dt = 1 / CONTACT_CHECK_RATE;
   for (;;) {
     const scene = placeScene(def, attackerClip, recipientClip, { ...opts, attackerStart, recipientStart });
     const grazed = { depth: 0, contact: null as KinematicContact | null };
-    const contact = firstContact(def, scene, Infinity, graze, grazed);
+    const contact = firstContact(def, scene, scene.strikeTime + afterStrike, graze, grazed);
     if (contact === null || contact.time > 0 || scene.strikeTime <= dt) return { scene, contact, attackerStart, recipientStart, grazed };
     attackerStart += dt;
     if (!opts.recipientHold) recipientStart += dt;
