@@ -16,7 +16,7 @@ export interface Controls {
   recipientClip: string;
   /** Root-to-root distance at the start, metres; 0 means automatic (the strike lands on the trunk). */
   distance: number;
-  /** Strike strength: the attacker's playback speed multiplier. */
+  /** Strike strength: a factor on the striking limb's mass (the blow's momentum), the clip played as captured. */
   strength: number;
   /** The recipient holds its first pose (stands still) instead of playing its clip on. */
   hold: boolean;
@@ -34,7 +34,7 @@ export const NUMERIC: Record<'facingDeg' | 'delay' | 'friction' | 'distance' | '
   delay: { key: 'delay', min: 0, max: 0.5, step: 0.01, unit: 's', label: 'reaction delay' },
   friction: { key: 'friction', min: 0, max: 1.5, step: 0.05, unit: 'mu', label: 'friction (pass 2)' },
   distance: { key: 'distance', min: 0, max: 3, step: 0.01, unit: 'm', label: 'distance (0 = auto)' },
-  strength: { key: 'strength', min: 0.5, max: 2, step: 0.05, unit: 'x', label: 'strike strength' },
+  strength: { key: 'strength', min: 0.5, max: 3, step: 0.05, unit: 'x', label: 'strike strength (limb mass)' },
   speed: { key: 'speed', min: 0.05, max: 1, step: 0.05, unit: 'x', label: 'playback speed' },
 };
 

@@ -112,10 +112,10 @@ function placeBodies(bodies: Float32Array, yaw: number, x: number, z: number): v
 
 /** A clip's body frames resampled to `fps` for `frames` frames (clamping at its end), placed so
  * that its first root sits at (x, z) with heading `heading`. */
-function placedClip(clip: Clip, fps: number, frames: number, x: number, z: number, heading: number, rate = 1): Float32Array {
+function placedClip(clip: Clip, fps: number, frames: number, x: number, z: number, heading: number): Float32Array {
   const out = new Float32Array(frames * BODY_FRAME_STRIDE);
   for (let i = 0; i < frames; i++) {
-    const f = Math.min(clip.frameCount - 1, Math.round(((i / fps) * rate) * clip.fps));
+    const f = Math.min(clip.frameCount - 1, Math.round((i / fps) * clip.fps));
     out.set(clip.bodies.subarray(f * BODY_FRAME_STRIDE, (f + 1) * BODY_FRAME_STRIDE), i * BODY_FRAME_STRIDE);
   }
   const p = clip.poses;
@@ -136,7 +136,7 @@ export function shownFromPreview(attackerClip: Clip, recipientClip: Clip, c: Con
   const seconds = Math.min(6, Math.max(1, (recipientClip.frameCount - 1) / recipientClip.fps));
   const n = Math.round(seconds * fps) + 1;
   const d = c.distance > 0 ? c.distance : 1.4;
-  const attacker = placedClip(attackerClip, fps, n, 0, 0, 0, c.strength);
+  const attacker = placedClip(attackerClip, fps, n, 0, 0, 0);
   const recipient = placedClip(recipientClip, fps, n, 0, d, Math.PI - (c.facingDeg * Math.PI) / 180);
   const segment = new Uint8Array(n);
   const plot: PlotData = {

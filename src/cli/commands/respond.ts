@@ -19,7 +19,8 @@ starts after the reaction delay (seconds, 0 to 0.5; default 0.15), on ground fri
 (default 0.5), and the final blend lands on the found clip.
 
   --distance M   root-to-root distance at the strike (default: where it lands on the trunk)
-  --strength X   the attacker's playback speed (default 1; faster hits harder)
+  --strength X   the blow's strength, 0.25 to 4: a factor on the striking limb's mass, the
+                 attacker's clip played as captured (default 1)
   --hold         the recipient holds its clip's first frame (a standing recipient)
   --library DIR  a library folder (default: the shipped library)
   --json         print the result summary as JSON (scenario, match, transition, timings, quality)
