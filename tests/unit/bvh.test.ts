@@ -74,7 +74,10 @@ describe('parseBvh', () => {
     const err = (lines: string[] | string) => () => parseBvh(typeof lines === 'string' ? lines : text(lines), 'bad.bvh');
 
     it('truncated motion', () => {
-      expect(err(edit(17, 'Frames: 3'))).toThrow('Burst.BVH: bad.bvh: line 21: truncated motion: expected 3 frames of 9 values, got 2');
+      // Fewer rows than declared: the rows decide (issue 11), with a warning naming the header's line.
+      const fewer = parseBvh(text(edit(17, 'Frames: 3')), 'bad.bvh');
+      expect(fewer.frameCount).toBe(2);
+      expect(fewer.warnings).toEqual(['Burst.BVH: bad.bvh: line 17: "Frames:" declares 3 frames, the motion has 2 rows; read 2']);
       // Cut mid-line, without a final line end: the short line is the error.
       expect(err(text(LINES).slice(0, -8))).toThrow('Burst.BVH: bad.bvh: line 20: truncated motion: frame 2 of 2 ends after 7 of 9 values');
     });
@@ -105,7 +108,9 @@ describe('parseBvh', () => {
     });
 
     it('more frames than declared, a missing MOTION, an unclosed joint', () => {
-      expect(err(edit(17, 'Frames: 1'))).toThrow('Burst.BVH: bad.bvh: line 20: expected 1 frames as declared by "Frames:", found more');
+      const more = parseBvh(text(edit(17, 'Frames: 1')), 'bad.bvh');
+      expect([more.frameCount, more.motion.length]).toEqual([2, 18]);
+      expect(more.warnings[0]).toBe('Burst.BVH: bad.bvh: line 17: "Frames:" declares 1 frames, the motion has 2 rows; read 2');
       expect(err(LINES.slice(0, 15))).toThrow('Burst.BVH: bad.bvh: line 16: unexpected end of file: expected "MOTION"');
       expect(err(LINES.slice(0, 13))).toThrow('joint "B" (line 6) is not closed with "}"');
     });

@@ -4,8 +4,16 @@
  * frames. It scans character codes once, with its own number parser (no regex, no split per line).
  *
  * The result keeps the file's units and degrees; bvh-retarget.ts converts to Burst's metres and
- * radians. Errors are thrown as `Burst.BVH: FILE: line N: what was expected, what was found`.
+ * radians. Errors are thrown as `Burst.BVH: FILE: line N: what was expected, what was found`; text
+ * echoed from the file is capped (echo.ts).
+ *
+ * Bounds (limits.ts): Frame Time from 1 / MAX_FPS to 1 / MIN_FPS seconds (1 ms to 1 s), at most
+ * MAX_CLIP_FRAMES rows and MAX_CLIP_SECONDS of motion, joint names of at most MAX_NAME characters,
+ * OFFSET and End Site components of at most MAX_OFFSET file units in magnitude, MOTION values
+ * within the float32 range (they are stored as float32). The hierarchy may nest to any depth.
  */
+import { ECHO_LIMIT, echo } from '../echo.ts';
+import { MAX_CLIP_FRAMES, MAX_CLIP_SECONDS, MAX_FPS, MIN_FPS } from './limits.ts';
 
 /** Channel codes, in the order of CHANNEL_NAMES. */
 export const X_POSITION = 0, Y_POSITION = 1, Z_POSITION = 2, X_ROTATION = 3, Y_ROTATION = 4, Z_ROTATION = 5;
@@ -38,7 +46,19 @@ export interface Bvh {
   channelCount: number;
   /** frameCount * channelCount values, frame-major, file units and degrees. Owned by this object. */
   motion: Float32Array;
+  /**
+   * What was read despite a fault, each as `Burst.BVH: FILE: line N: ...` (a `Frames:` header that
+   * disagrees with the motion rows: the rows decide the frame count).
+   */
+  warnings: string[];
 }
+
+/** Longest joint name, characters. */
+export const MAX_NAME = 256;
+/** Largest OFFSET or End Site component, file units (a kilometre in millimetres). */
+export const MAX_OFFSET = 1e6;
+/** Largest float32. */
+const FLOAT32_MAX = 3.4028234663852886e38;
 
 const POW10 = [1, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22];
 
@@ -93,13 +113,19 @@ class Reader {
     return this.s.slice(this.start, this.end);
   }
 
+  /** The current token for a message, capped (echo.ts). */
+  shown(): string {
+    const n = this.end - this.start;
+    return n <= ECHO_LIMIT ? this.token() : `${this.s.slice(this.start, this.start + ECHO_LIMIT)}... (${n} characters)`;
+  }
+
   is(word: string): boolean {
     return this.end - this.start === word.length && this.s.startsWith(word, this.start);
   }
 
   expect(word: string, context: string): void {
     if (!this.next()) this.fail(`unexpected end of file: expected "${word}" ${context}`);
-    if (!this.is(word)) this.fail(`expected "${word}" ${context}, got "${this.token()}"`);
+    if (!this.is(word)) this.fail(`expected "${word}" ${context}, got "${this.shown()}"`);
   }
 
   /** Parses the current token as a number, NaN if it is not one. */
@@ -110,7 +136,14 @@ class Reader {
   number(what: string): number {
     if (!this.next()) this.fail(`unexpected end of file: expected ${what}`);
     const v = this.numberHere();
-    if (!Number.isFinite(v)) this.fail(`expected ${what} (a finite number), got "${this.token()}"`);
+    if (!Number.isFinite(v)) this.fail(`expected ${what} (a finite number), got "${this.shown()}"`);
+    return v;
+  }
+
+  /** An OFFSET or End Site component: a number of at most MAX_OFFSET in magnitude. */
+  offset(what: string): number {
+    const v = this.number(what);
+    if (Math.abs(v) > MAX_OFFSET) this.fail(`${what} ${this.shown()} is out of range (at most ${MAX_OFFSET} file units in magnitude)`);
     return v;
   }
 }
@@ -174,20 +207,20 @@ export function parseNumber(s: string, start: number, end: number): number {
 
 function channelCode(r: Reader): number {
   for (let k = 0; k < 6; k++) if (r.is(CHANNEL_NAMES[k]!)) return k;
-  return r.fail(`unknown channel "${r.token()}" (expected one of ${CHANNEL_NAMES.join(', ')})`);
+  return r.fail(`unknown channel "${r.shown()}" (expected one of ${CHANNEL_NAMES.join(', ')})`);
 }
 
 /** Parses BVH text. `file` names the file in error messages. */
 export function parseBvh(text: string, file = 'BVH'): Bvh {
   const r = new Reader(text, file);
-  if (!r.next() || !r.is('HIERARCHY')) r.fail(`expected "HIERARCHY" at the start of the file${r.end > r.start ? `, got "${r.token()}"` : ''}`);
+  if (!r.next() || !r.is('HIERARCHY')) r.fail(`expected "HIERARCHY" at the start of the file${r.end > r.start ? `, got "${r.shown()}"` : ''}`);
   const joints: BvhJoint[] = [];
   let channelCount = 0;
-  if (!r.next() || !r.is('ROOT')) r.fail(`expected "ROOT" after HIERARCHY${r.end > r.start ? `, got "${r.token()}"` : ''}`);
+  if (!r.next() || !r.is('ROOT')) r.fail(`expected "ROOT" after HIERARCHY${r.end > r.start ? `, got "${r.shown()}"` : ''}`);
   const names = new Set<string>();
 
-  // Iterative descent: a stack of open joints; each "{...}" holds OFFSET, CHANNELS, then children.
-  const readJoint = (parent: number): void => {
+  // Reads a joint's name, "{", OFFSET and CHANNELS (after its ROOT or JOINT keyword) and adds it.
+  const openJoint = (parent: number): number => {
     const line = r.line;
     // The name is the rest of the line: 3ds Max Biped names hold spaces ("Bip01 L Thigh"). A "{"
     // on the same line opens the joint.
@@ -198,13 +231,14 @@ export function parseBvh(text: string, file = 'BVH'): Bvh {
       opened = true;
     }
     if (name === '') r.fail('expected a joint name after ROOT or JOINT');
+    if (name.length > MAX_NAME) r.fail(`a joint name of ${name.length} characters is too long (at most ${MAX_NAME}): "${echo(name)}"`);
     if (names.has(name)) r.fail(`duplicate joint name "${name}"`);
     names.add(name);
     if (!opened) r.expect('{', `after joint "${name}"`);
     r.expect('OFFSET', `in joint "${name}"`);
-    const offset: [number, number, number] = [r.number('OFFSET x'), r.number('OFFSET y'), r.number('OFFSET z')];
+    const offset: [number, number, number] = [r.offset('OFFSET x'), r.offset('OFFSET y'), r.offset('OFFSET z')];
     if (!r.next()) r.fail(`unexpected end of file in joint "${name}"`);
-    if (!r.is('CHANNELS')) r.fail(`joint "${name}" has no CHANNELS (expected "CHANNELS" after its OFFSET, got "${r.token()}")`);
+    if (!r.is('CHANNELS')) r.fail(`joint "${name}" has no CHANNELS (expected "CHANNELS" after its OFFSET, got "${r.shown()}")`);
     const count = r.number(`the channel count of joint "${name}"`);
     if (!Number.isInteger(count) || count < 1 || count > 6) r.fail(`joint "${name}": expected 1 to 6 channels, got ${count}`);
     const channels = new Uint8Array(count);
@@ -217,52 +251,73 @@ export function parseBvh(text: string, file = 'BVH'): Bvh {
       seen |= 1 << code;
       channels[k] = code;
     }
-    const index = joints.length;
     joints.push({ name, parent, offset, channels, channelStart: channelCount, endSite: null, line });
     channelCount += count;
-    for (;;) {
-      if (!r.next()) r.fail(`unexpected end of file: joint "${name}" (line ${line}) is not closed with "}"`);
-      if (r.is('}')) return;
-      if (r.is('JOINT')) {
-        readJoint(index);
-      } else if (r.is('End')) {
-        r.expect('Site', 'after "End"');
-        r.expect('{', 'after "End Site"');
-        r.expect('OFFSET', 'in End Site');
-        const site: [number, number, number] = [r.number('End Site x'), r.number('End Site y'), r.number('End Site z')];
-        r.expect('}', 'closing End Site');
-        if (joints[index]!.endSite === null) joints[index]!.endSite = site;
-      } else if (r.is('CHANNELS')) {
-        r.fail(`joint "${name}": a second CHANNELS line`);
-      } else if (r.is('ROOT')) {
-        r.fail('a second ROOT is not supported (expected one skeleton)');
-      } else {
-        r.fail(`joint "${name}": expected "JOINT", "End Site" or "}", got "${r.token()}"`);
-      }
-    }
+    return joints.length - 1;
   };
-  readJoint(-1);
+
+  // Iterative descent over an explicit stack of open joints (any depth; no recursion): each
+  // "{...}" holds OFFSET, CHANNELS, then children and End Sites.
+  const open: number[] = [openJoint(-1)];
+  while (open.length > 0) {
+    const index = open[open.length - 1]!;
+    const joint = joints[index]!;
+    const name = joint.name;
+    if (!r.next()) r.fail(`unexpected end of file: joint "${name}" (line ${joint.line}) is not closed with "}"`);
+    if (r.is('}')) {
+      open.pop();
+    } else if (r.is('JOINT')) {
+      open.push(openJoint(index));
+    } else if (r.is('End')) {
+      r.expect('Site', 'after "End"');
+      r.expect('{', 'after "End Site"');
+      r.expect('OFFSET', 'in End Site');
+      const site: [number, number, number] = [r.offset('End Site x'), r.offset('End Site y'), r.offset('End Site z')];
+      r.expect('}', 'closing End Site');
+      if (joint.endSite === null) joint.endSite = site;
+    } else if (r.is('CHANNELS')) {
+      r.fail(`joint "${name}": a second CHANNELS line`);
+    } else if (r.is('ROOT')) {
+      r.fail('a second ROOT is not supported (expected one skeleton)');
+    } else {
+      r.fail(`joint "${name}": expected "JOINT", "End Site" or "}", got "${r.shown()}"`);
+    }
+  }
 
   if (!r.next()) r.fail('unexpected end of file: expected "MOTION"');
   if (r.is('ROOT')) r.fail('a second ROOT is not supported (expected one skeleton)');
-  if (!r.is('MOTION')) r.fail(`expected "MOTION", got "${r.token()}"`);
-  if (!r.next() || !(r.is('Frames:') || r.is('Frames'))) r.fail(`expected "Frames:" after MOTION${r.end > r.start ? `, got "${r.token()}"` : ''}`);
+  if (!r.is('MOTION')) r.fail(`expected "MOTION", got "${r.shown()}"`);
+  if (!r.next() || !(r.is('Frames:') || r.is('Frames'))) r.fail(`expected "Frames:" after MOTION${r.end > r.start ? `, got "${r.shown()}"` : ''}`);
   if (r.is('Frames')) r.expect(':', 'after "Frames"');
-  const frameCount = r.number('the frame count after "Frames:"');
-  if (!Number.isInteger(frameCount) || frameCount < 1) r.fail(`expected a positive whole frame count, got ${frameCount}`);
+  const declared = r.number('the frame count after "Frames:"');
+  const framesLine = r.line;
+  if (!Number.isInteger(declared) || declared < 1) r.fail(`expected a positive whole frame count, got ${r.shown()}`);
   r.expect('Frame', 'after the frame count ("Frame Time:")');
   if (!r.next() || !(r.is('Time:') || r.is('Time'))) r.fail('expected "Frame Time:"');
   if (r.is('Time')) r.expect(':', 'after "Frame Time"');
   const frameTime = r.number('the frame time (seconds) after "Frame Time:"');
-  if (!(frameTime > 0)) r.fail(`expected a positive frame time, got ${frameTime}`);
+  if (!(frameTime >= 1 / MAX_FPS && frameTime <= 1 / MIN_FPS)) {
+    r.fail(`Frame Time ${r.shown()} s is out of range (${1 / MAX_FPS} to ${1 / MIN_FPS} s, ${MIN_FPS} to ${MAX_FPS} fps)`);
+  }
 
-  const motion = new Float32Array(frameCount * channelCount);
-  readMotion(r, motion, frameCount, channelCount);
-  return { file, joints, frameCount, frameTime, channelCount, motion };
+  const { motion, frameCount } = readMotion(r, declared, channelCount);
+  const warnings: string[] = [];
+  if (frameCount !== declared) {
+    warnings.push(`Burst.BVH: ${file}: line ${framesLine}: "Frames:" declares ${declared} frames, the motion has ${frameCount} rows; read ${frameCount}`);
+  }
+  if ((frameCount - 1) * frameTime > MAX_CLIP_SECONDS) {
+    r.fail(`${frameCount} frames at a Frame Time of ${frameTime} s last ${((frameCount - 1) * frameTime).toFixed(1)} s, longer than ${MAX_CLIP_SECONDS} s`, framesLine);
+  }
+  return { file, joints, frameCount, frameTime, channelCount, motion, warnings };
 }
 
-/** Reads frameCount lines of channelCount numbers each, starting after the Frame Time value. */
-function readMotion(r: Reader, out: Float32Array, frameCount: number, channelCount: number): void {
+/**
+ * Reads the motion rows after the Frame Time value, channelCount numbers each, up to the end of the
+ * text: the rows decide the frame count, not the `Frames:` header. The first allocation is bounded
+ * by the text that is left (a row of n values takes at least 2n characters), so a huge declared
+ * count with few rows allocates nothing big.
+ */
+function readMotion(r: Reader, declared: number, channelCount: number): { motion: Float32Array; frameCount: number } {
   const s = r.s;
   const n = s.length;
   let i = r.i;
@@ -270,18 +325,27 @@ function readMotion(r: Reader, out: Float32Array, frameCount: number, channelCou
   // Skip to the end of the Frame Time line.
   while (i < n && s.charCodeAt(i) !== 10) {
     const c = s.charCodeAt(i);
-    if (c !== 32 && c !== 9 && c !== 13) r.fail(`unexpected "${s.slice(i, s.indexOf('\n', i) < 0 ? n : s.indexOf('\n', i)).trim()}" after the frame time`, line);
+    if (c !== 32 && c !== 9 && c !== 13) {
+      const e = s.indexOf('\n', i);
+      r.fail(`unexpected "${echo(s.slice(i, e < 0 ? n : e).trim())}" after the frame time`, line);
+    }
     i++;
   }
+  let rows = Math.max(1, Math.min(declared, MAX_CLIP_FRAMES, Math.floor((n - i) / (2 * channelCount)) + 1));
+  let out = new Float32Array(rows * channelCount);
   let f = 0;
   let o = 0;
-  while (f < frameCount) {
-    if (i >= n) {
-      r.fail(`truncated motion: expected ${frameCount} frames of ${channelCount} values, got ${f}`, line + (s.charCodeAt(n - 1) === 10 ? 0 : 1));
-    }
-    // i is at a '\n' (or the end): start the next line.
+  while (i < n) {
+    // i is at a '\n': start the next line.
     i++;
     line++;
+    if (f === rows) {
+      if (rows >= MAX_CLIP_FRAMES) r.fail(`more than ${MAX_CLIP_FRAMES} frames (the most a clip may hold)`, line);
+      rows = Math.min(MAX_CLIP_FRAMES, rows * 2);
+      const grown = new Float32Array(rows * channelCount);
+      grown.set(out);
+      out = grown;
+    }
     let values = 0;
     for (;;) {
       let c = 0;
@@ -290,25 +354,22 @@ function readMotion(r: Reader, out: Float32Array, frameCount: number, channelCou
       const start = i;
       while (i < n && (c = s.charCodeAt(i)) !== 32 && c !== 9 && c !== 13 && c !== 10) i++;
       if (values === channelCount) {
-        r.fail(`expected ${channelCount} values, got more ("${s.slice(start, i)}" is value ${values + 1})`, line);
+        r.fail(`expected ${channelCount} values, got more ("${echo(s.slice(start, Math.min(i, start + 1000)))}" is value ${values + 1})`, line);
       }
       const v = parseNumber(s, start, i);
-      if (!Number.isFinite(v)) r.fail(`value ${values + 1}: expected a finite number, got "${s.slice(start, i)}"`, line);
+      if (!Number.isFinite(v)) r.fail(`value ${values + 1}: expected a finite number, got "${echo(s.slice(start, Math.min(i, start + 1000)))}"`, line);
+      if (Math.abs(v) > FLOAT32_MAX) r.fail(`value ${values + 1}: ${s.slice(start, i)} is beyond the float32 range (at most ${FLOAT32_MAX.toPrecision(5)} in magnitude)`, line);
       out[o + values] = v;
       values++;
     }
     if (values === 0) continue; // blank line
     if (values !== channelCount) {
-      if (i >= n) r.fail(`truncated motion: frame ${f + 1} of ${frameCount} ends after ${values} of ${channelCount} values`, line);
+      if (i >= n) r.fail(`truncated motion: frame ${f + 1} of ${declared} ends after ${values} of ${channelCount} values`, line);
       r.fail(`expected ${channelCount} values, got ${values}`, line);
     }
     o += channelCount;
     f++;
   }
-  // Only whitespace may follow.
-  for (; i < n; i++) {
-    const c = s.charCodeAt(i);
-    if (c === 10) line++;
-    else if (c !== 32 && c !== 9 && c !== 13) r.fail(`expected ${frameCount} frames as declared by "Frames:", found more`, line);
-  }
+  if (f === 0) r.fail(`no motion: expected ${declared} rows of ${channelCount} values after "Frame Time:"`, line);
+  return { motion: f === rows ? out : out.slice(0, f * channelCount), frameCount: f };
 }

@@ -28,6 +28,7 @@ import { type Bvh, parseBvh, X_ROTATION, Z_POSITION } from './bvh-parse.ts';
 import { type BvhMap, chooseBvhMap, resolveBvhMap } from './bvh-maps.ts';
 import type { Clip } from './clip.ts';
 import { makeClip } from './clip-ops.ts';
+import { echo } from '../echo.ts';
 import { quatFromBasis, quatFromUnitVectors, quatMul, quatMulConjA, quatRotate } from './quat.ts';
 
 export const BVH_UNITS = { m: 1, cm: 0.01, mm: 0.001, in: 0.0254 } as const;
@@ -125,11 +126,21 @@ export function bvhRestAlignment(bvh: Bvh, jb: Int32Array, def: CharacterDefinit
   const rp = bvhRestPositions(bvh);
   const L = jb[13]!, R = jb[10]!;
   const c = [0, 1, 2].map((k) => (rp[3 * L + k]! + rp[3 * R + k]!) / 2);
+  const jl = bvh.joints[L]!, jr = bvh.joints[R]!;
+  // A rest skeleton without a left-right axis or an up axis (all-zero OFFSETs) has no body frame.
+  if (!(dist(rp, L, R) > 1e-6)) {
+    throw new Error(`Burst.BVH: ${bvh.file}: line ${jl.line}: joints "${echo(jl.name)}" and "${echo(jr.name)}" (line ${jr.line}) share one rest position (check their OFFSETs): the skeleton has no left-right axis`);
+  }
   const left = normalized([0, 1, 2].map((k) => rp[3 * L + k]! - rp[3 * R + k]!));
   const upJoint = jb[2]! >= 0 ? jb[2]! : jb[3]! >= 0 ? jb[3]! : jb[1]!;
   let up = upJoint >= 0 ? [0, 1, 2].map((k) => rp[3 * upJoint + k]! - c[k]!) : [0, 1, 0];
   const along = up[0]! * left[0]! + up[1]! * left[1]! + up[2]! * left[2]!;
-  up = normalized(up.map((v, k) => v - along * left[k]!));
+  up = up.map((v, k) => v - along * left[k]!);
+  if (!(Math.hypot(up[0]!, up[1]!, up[2]!) > 1e-6)) {
+    const ju = bvh.joints[upJoint]!;
+    throw new Error(`Burst.BVH: ${bvh.file}: line ${ju.line}: joint "${echo(ju.name)}" lies on the line through the thigh joints at rest (check the OFFSETs): the skeleton has no up axis`);
+  }
+  up = normalized(up);
   const fwd = [left[1]! * up[2]! - left[2]! * up[1]!, left[2]! * up[0]! - left[0]! * up[2]!, left[0]! * up[1]! - left[1]! * up[0]!];
   const F = new Float64Array(4);
   quatFromBasis(left, 0, up, 0, fwd, 0, F, 0);

@@ -8,6 +8,9 @@ import type { CharacterDefinition } from '../character/types.ts';
 import type { Clip } from './clip.ts';
 import { bodyTransformsOf } from './fk.ts';
 import { clipDuration, samplePose } from './sample.ts';
+import { echo } from '../echo.ts';
+import { MAX_CLIP_FRAMES, MAX_CLIP_SECONDS, MAX_FPS, MIN_FPS } from './limits.ts';
+import { poseFault } from './validate.ts';
 
 /** Suffix of a mirrored clip's name. */
 export const MIRRORED_SUFFIX = ' (mirrored)';
@@ -15,9 +18,26 @@ export const MIRRORED_SUFFIX = ' (mirrored)';
 /** Joint j mirrors to MIRROR_JOINT[j] (from MIRROR_BODY: joint j attaches body j + 1). */
 export const MIRROR_JOINT: readonly number[] = Array.from({ length: JOINT_COUNT }, (_, j) => MIRROR_BODY[j + 1]! - 1);
 
+/** Throws `Burst.Clip: NAME: ...` unless fps lies in [MIN_FPS, MAX_FPS] (limits.ts). */
+function checkFps(name: string, fps: number): void {
+  if (!(fps >= MIN_FPS && fps <= MAX_FPS)) throw new Error(`Burst.Clip: ${echo(name)}: fps ${fps} is out of range (${MIN_FPS} to ${MAX_FPS})`);
+}
+
+/** Throws `Burst.Clip: NAME: ...` when frameCount frames at fps exceed MAX_CLIP_FRAMES or MAX_CLIP_SECONDS. */
+function checkLength(name: string, fps: number, frameCount: number): void {
+  if (frameCount > MAX_CLIP_FRAMES) throw new Error(`Burst.Clip: ${echo(name)}: ${frameCount} frames, more than ${MAX_CLIP_FRAMES} (the most a clip may hold)`);
+  const seconds = (frameCount - 1) / fps;
+  if (seconds > MAX_CLIP_SECONDS) {
+    throw new Error(`Burst.Clip: ${echo(name)}: ${frameCount} frames at ${fps} fps is ${Number(seconds.toFixed(3))} s, longer than ${MAX_CLIP_SECONDS} s`);
+  }
+}
+
 /**
  * Makes a clip from poses (frameCount * POSE_STRIDE floats, which the clip then owns), computing its
- * bodies by forward kinematics of `def` (HUMANOID by default).
+ * bodies by forward kinematics of `def` (HUMANOID by default). Refuses (`Burst.Clip: NAME: ...`) a
+ * frame rate outside [MIN_FPS, MAX_FPS], more than MAX_CLIP_FRAMES frames or MAX_CLIP_SECONDS
+ * (limits.ts), and any pose that fails validate.ts's poseFault (a non-finite value, a root beyond
+ * 100 km, a quaternion that is not of unit norm), naming the frame and value.
  */
 export function makeClip(
   name: string,
@@ -25,11 +45,14 @@ export function makeClip(
   poses: Float32Array,
   opts: { mirrored?: boolean; source?: string; def?: CharacterDefinition } = {},
 ): Clip {
-  if (!(fps > 0) || !Number.isFinite(fps)) throw new Error(`Burst.Clip: ${name}: expected a positive fps, got ${fps}`);
+  checkFps(name, fps);
   if (poses.length === 0 || poses.length % POSE_STRIDE !== 0) {
-    throw new Error(`Burst.Clip: ${name}: expected a positive multiple of ${POSE_STRIDE} floats, got ${poses.length}`);
+    throw new Error(`Burst.Clip: ${echo(name)}: expected a positive multiple of ${POSE_STRIDE} floats, got ${poses.length}`);
   }
   const frameCount = poses.length / POSE_STRIDE;
+  checkLength(name, fps, frameCount);
+  const fault = poseFault(poses, frameCount);
+  if (fault !== null) throw new Error(`Burst.Clip: ${echo(name)}: ${fault}`);
   return {
     name,
     fps,
@@ -113,11 +136,16 @@ function mirrorRootQuat(src: Float32Array, so: number, out: Float32Array, oo: nu
   out[oo + 3] = hc * aw - hs * ay;
 }
 
-/** Resamples a clip onto `fps` frames per second over the same duration (slerp between frames). */
+/**
+ * Resamples a clip onto `fps` frames per second over the same duration (slerp between frames).
+ * fps must lie in [MIN_FPS, MAX_FPS] and the result within MAX_CLIP_FRAMES (limits.ts); both are
+ * checked before anything is allocated.
+ */
 export function resampleClip(clip: Clip, fps: number, def: CharacterDefinition = HUMANOID): Clip {
-  if (!(fps > 0) || !Number.isFinite(fps)) throw new Error(`Burst.Clip: ${clip.name}: expected a positive fps, got ${fps}`);
+  checkFps(clip.name, fps);
   const duration = clipDuration(clip);
   const n = Math.max(1, Math.floor(duration * fps + 1e-6) + 1);
+  checkLength(clip.name, fps, n);
   const poses = new Float32Array(n * POSE_STRIDE);
   for (let i = 0; i < n; i++) samplePose(clip, i / fps, poses, i * POSE_STRIDE);
   return makeClip(clip.name, fps, poses, { mirrored: clip.mirrored, source: clip.source, def });
