@@ -9,7 +9,7 @@
 import { BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
-import { twoBoneIk, type Leg } from './feet.ts';
+import { twoBoneIk, type Leg } from './ik.ts';
 import { bodyLowestY } from './quality.ts';
 
 /** A clip's foot is in its swing while its sole is higher than this above the ground, metres. */
