@@ -4,7 +4,7 @@
  *
  * Layout (all integers u32 little-endian, offsets in bytes from the start of the file):
  *   0   magic "BURSTLIB" (8 ASCII bytes)
- *   8   version (1)
+ *   8   version (2; version 1 files, which lack the checksum, are still read)
  *   12  clip count C
  *   16  pose stride (floats a frame; must be POSE_STRIDE = 67)
  *   20  body frame stride (must be BODY_FRAME_STRIDE = 112)
@@ -15,22 +15,44 @@
  *   32 + 24 C   the UTF-8 strings: name 0, source 0, name 1, source 1, ...; zero padding up to D
  *   D   poses of clip 0, clip 1, ... (frameCount * 67 floats each, frame-major, layout.ts), then,
  *       when flag bit 0 is set, the body transforms of clip 0, clip 1, ... (frameCount * 112 floats)
+ *   end - 4   version 2 only: CRC-32 (crc32.ts) of every byte before it, u32
  * When body transforms are absent, parseLibrary computes them by forward kinematics.
+ *
+ * What loading checks (and writing refuses), each with the file, the clip and the field named: the
+ * checksum; fps within [MIN_FPS, MAX_FPS], at most MAX_CLIP_FRAMES frames and MAX_CLIP_SECONDS
+ * (limits.ts); names of at most MAX_CLIP_NAME bytes; every pose and stored body transform finite,
+ * within 100 km of the origin, with unit quaternions (validate.ts).
  */
 import { HUMANOID } from '../character/humanoid.ts';
 import { BODY_FRAME_STRIDE, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Clip, MotionLibrary } from './clip.ts';
 import { bodyTransformsOf } from './fk.ts';
+import { echo } from '../echo.ts';
+import { crc32 } from './crc32.ts';
+import { MAX_CLIP_FRAMES, MAX_CLIP_SECONDS, MAX_FPS, MIN_FPS } from './limits.ts';
+import { bodyFault, poseFault } from './validate.ts';
 
 export const LIBRARY_MAGIC = 'BURSTLIB';
-export const LIBRARY_VERSION = 1;
+export const LIBRARY_VERSION = 2;
+/** Longest clip name or source, bytes of UTF-8. */
+export const MAX_CLIP_NAME = 1024;
 /** File name extension of library files. */
 export const LIBRARY_EXTENSION = '.burstlib';
 const HEADER_BYTES = 32;
 const ENTRY_BYTES = 24;
 const FLAG_BODIES = 1;
 const CLIP_MIRRORED = 1;
+const CHECKSUM_BYTES = 4;
+
+/** The fault of a clip's fps and frame count against limits.ts, or null. */
+function lengthFault(fps: number, frameCount: number): string | null {
+  if (!(fps >= MIN_FPS && fps <= MAX_FPS)) return `fps ${fps} is out of range (${MIN_FPS} to ${MAX_FPS})`;
+  if (frameCount < 1) return `expected at least 1 frame, got ${frameCount}`;
+  if (frameCount > MAX_CLIP_FRAMES) return `${frameCount} frames, more than ${MAX_CLIP_FRAMES} (the most a clip may hold)`;
+  if ((frameCount - 1) / fps > MAX_CLIP_SECONDS) return `${frameCount} frames at ${fps} fps last longer than ${MAX_CLIP_SECONDS} s`;
+  return null;
+}
 
 const littleEndian = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
 
@@ -39,7 +61,10 @@ export interface SerializeOptions {
   bodies?: boolean;
 }
 
-/** Serialises a library to the bytes of a .burstlib file (a new Uint8Array the caller owns). */
+/**
+ * Serialises a library to the bytes of a .burstlib file, version 2 (a new Uint8Array the caller
+ * owns). Refuses (`Burst.Library: clip "NAME": ...`) a clip that loading would refuse.
+ */
 export function serializeLibrary(lib: MotionLibrary, options: SerializeOptions = {}): Uint8Array {
   const withBodies = options.bodies ?? false;
   const enc = new TextEncoder();
@@ -49,20 +74,31 @@ export function serializeLibrary(lib: MotionLibrary, options: SerializeOptions =
   let stringBytes = 0;
   let floats = 0;
   lib.clips.forEach((c, i) => {
-    if (seen.has(c.name)) throw new Error(`Burst.Library: clip ${i}: duplicate name "${c.name}"`);
+    const fail = (what: string): never => {
+      throw new Error(`Burst.Library: clip "${echo(c.name)}": ${what}`);
+    };
+    if (seen.has(c.name)) throw new Error(`Burst.Library: clip ${i}: duplicate name "${echo(c.name)}"`);
     seen.add(c.name);
+    if (names[i]!.length > MAX_CLIP_NAME) fail(`a name of ${names[i]!.length} bytes is too long (at most ${MAX_CLIP_NAME})`);
+    if (sources[i]!.length > MAX_CLIP_NAME) fail(`a source of ${sources[i]!.length} bytes is too long (at most ${MAX_CLIP_NAME})`);
+    const length = lengthFault(c.fps, c.frameCount);
+    if (length !== null) fail(length);
     if (c.poses.length !== c.frameCount * POSE_STRIDE) {
-      throw new Error(`Burst.Library: clip "${c.name}": poses hold ${c.poses.length} floats, expected ${c.frameCount} * ${POSE_STRIDE}`);
+      fail(`poses hold ${c.poses.length} floats, expected ${c.frameCount} * ${POSE_STRIDE}`);
     }
     if (withBodies && c.bodies.length !== c.frameCount * BODY_FRAME_STRIDE) {
-      throw new Error(`Burst.Library: clip "${c.name}": bodies hold ${c.bodies.length} floats, expected ${c.frameCount} * ${BODY_FRAME_STRIDE}`);
+      fail(`bodies hold ${c.bodies.length} floats, expected ${c.frameCount} * ${BODY_FRAME_STRIDE}`);
     }
+    const pose = poseFault(c.poses, c.frameCount);
+    if (pose !== null) fail(pose);
+    const body = withBodies ? bodyFault(c.bodies, c.frameCount) : null;
+    if (body !== null) fail(body);
     stringBytes += names[i]!.length + sources[i]!.length;
     floats += c.frameCount * (POSE_STRIDE + (withBodies ? BODY_FRAME_STRIDE : 0));
   });
   const tableEnd = HEADER_BYTES + ENTRY_BYTES * lib.clips.length + stringBytes;
   const dataOffset = Math.ceil(tableEnd / 16) * 16;
-  const bytes = new Uint8Array(dataOffset + 4 * floats);
+  const bytes = new Uint8Array(dataOffset + 4 * floats + CHECKSUM_BYTES);
   const view = new DataView(bytes.buffer);
   for (let k = 0; k < 8; k++) bytes[k] = LIBRARY_MAGIC.charCodeAt(k);
   view.setUint32(8, LIBRARY_VERSION, true);
@@ -92,6 +128,7 @@ export function serializeLibrary(lib: MotionLibrary, options: SerializeOptions =
   };
   for (const c of lib.clips) put(c.poses);
   if (withBodies) for (const c of lib.clips) put(c.bodies);
+  view.setUint32(o, crc32(bytes, 0, o), true);
   return bytes;
 }
 
@@ -119,7 +156,8 @@ export function parseLibrary(bytes: Uint8Array | ArrayBuffer, options: ParseOpti
   for (let k = 0; k < 8; k++) magic += String.fromCharCode(b[k]!);
   if (magic !== LIBRARY_MAGIC) fail(`expected magic "${LIBRARY_MAGIC}", got "${magic.replace(/[^\x20-\x7e]/g, '?')}"`);
   const version = view.getUint32(8, true);
-  if (version !== LIBRARY_VERSION) fail(`unsupported version ${version} (this reader knows version ${LIBRARY_VERSION})`);
+  if (version !== LIBRARY_VERSION && version !== 1) fail(`unsupported version ${version} (this reader knows versions 1 and ${LIBRARY_VERSION})`);
+  const trailer = version >= 2 ? CHECKSUM_BYTES : 0;
   const count = view.getUint32(12, true);
   const poseStride = view.getUint32(16, true);
   const bodyStride = view.getUint32(20, true);
@@ -141,6 +179,7 @@ export function parseLibrary(bytes: Uint8Array | ArrayBuffer, options: ParseOpti
     const fps = view.getFloat64(e + 8, true);
     const nl = view.getUint32(e + 16, true);
     const sl = view.getUint32(e + 20, true);
+    if (nl > MAX_CLIP_NAME || sl > MAX_CLIP_NAME) fail(`clip ${i}: a name of ${nl} bytes or a source of ${sl} bytes is too long (at most ${MAX_CLIP_NAME})`);
     if (s + nl + sl > dataOffset) fail(`clip ${i}: its name and source run past the data offset ${dataOffset}`);
     let name: string, source: string;
     try {
@@ -150,12 +189,12 @@ export function parseLibrary(bytes: Uint8Array | ArrayBuffer, options: ParseOpti
       return fail(`clip ${i}: name or source is not valid UTF-8`);
     }
     s += nl + sl;
-    if (frameCount < 1) fail(`clip ${i} ("${name}"): expected at least 1 frame, got 0`);
-    if (!(fps > 0) || !Number.isFinite(fps)) fail(`clip ${i} ("${name}"): expected a positive fps, got ${fps}`);
+    const length = lengthFault(fps, frameCount);
+    if (length !== null) fail(`clip ${i} ("${echo(name)}"): ${length}`);
     heads.push({ frameCount, mirrored, fps, name, source });
     floats += frameCount * (POSE_STRIDE + (withBodies ? BODY_FRAME_STRIDE : 0));
   }
-  const need = dataOffset + 4 * floats;
+  const need = dataOffset + 4 * floats + trailer;
   if (b.length !== need) fail(`expected ${need} bytes for ${count} clips, got ${b.length}${b.length < need ? ' (truncated)' : ''}`);
   let o = dataOffset;
   const take = (n: number): Float32Array => {
@@ -168,13 +207,25 @@ export function parseLibrary(bytes: Uint8Array | ArrayBuffer, options: ParseOpti
   const posesOf = heads.map((h) => take(h.frameCount * POSE_STRIDE));
   const bodiesOf = withBodies ? heads.map((h) => take(h.frameCount * BODY_FRAME_STRIDE)) : null;
   const names = new Set<string>();
-  const clips: Clip[] = heads.map((h, i) => {
-    if (names.has(h.name)) fail(`clip ${i}: duplicate name "${h.name}"`);
+  heads.forEach((h, i) => {
+    if (names.has(h.name)) fail(`clip ${i}: duplicate name "${echo(h.name)}"`);
     names.add(h.name);
-    const poses = posesOf[i]!;
-    for (let k = 0; k < poses.length; k++) {
-      if (!Number.isFinite(poses[k]!)) fail(`clip "${h.name}": frame ${Math.floor(k / POSE_STRIDE)}: value ${k % POSE_STRIDE} is ${poses[k]}`);
+    const pose = poseFault(posesOf[i]!, h.frameCount);
+    if (pose !== null) fail(`clip "${echo(h.name)}": ${pose}`);
+    const body = bodiesOf ? bodyFault(bodiesOf[i]!, h.frameCount) : null;
+    if (body !== null) fail(`clip "${echo(h.name)}": ${body}`);
+  });
+  // The checksum last: a fault that the checks above can name is named; any other change is damage.
+  if (trailer > 0) {
+    const stored = view.getUint32(b.length - trailer, true);
+    const actual = crc32(b, 0, b.length - trailer);
+    if (stored !== actual) {
+      const hex = (v: number) => v.toString(16).padStart(8, '0');
+      fail(`checksum ${hex(stored)} in the last 4 bytes does not match the contents (${hex(actual)}): the file is damaged or truncated`);
     }
+  }
+  const clips: Clip[] = heads.map((h, i) => {
+    const poses = posesOf[i]!;
     return {
       name: h.name,
       fps: h.fps,
@@ -202,7 +253,7 @@ export function mergeLibraries(libs: MotionLibrary[]): MotionLibrary {
   const clips: Clip[] = [];
   for (const l of libs) {
     for (const c of l.clips) {
-      if (seen.has(c.name)) throw new Error(`Burst.Library: duplicate clip name "${c.name}"`);
+      if (seen.has(c.name)) throw new Error(`Burst.Library: duplicate clip name "${echo(c.name)}"`);
       seen.add(c.name);
       clips.push(c);
     }
