@@ -69,13 +69,16 @@ describe('library file', () => {
     expect(() => serializeLibrary(lib(['a', 'a']))).toThrow('Burst.Library: clip 1: duplicate name "a"');
   });
 
-  it('reads a directory of library files as one library, and refuses names repeated across files', () => {
+  it('reads a directory of library files as one library, and skips a file that repeats a clip name of an earlier file', () => {
     const dir = mkdtempSync(join(tmpdir(), 'burst-lib-'));
     writeLibraryFile(join(dir, 'b.burstlib'), lib(['kick']));
     writeLibraryFile(join(dir, 'a.burstlib'), lib(['walk', 'run']));
     writeFileSync(join(dir, 'notes.txt'), 'ignored');
     expect(readLibraryDir(dir).clips.map((c) => c.name)).toEqual(['walk', 'run', 'kick']);
     writeLibraryFile(join(dir, 'c.burstlib'), lib(['run']));
-    expect(() => readLibraryDir(dir)).toThrow('Burst.Library: duplicate clip name "run"');
+    // A later file that repeats a name is skipped and named; the others still load (issue 13).
+    const skipped: string[] = [];
+    expect(readLibraryDir(dir, { onSkip: (_f, m) => skipped.push(m) }).clips.map((c) => c.name)).toEqual(['walk', 'run', 'kick']);
+    expect(skipped).toEqual([`Burst.Library: ${join(dir, 'c.burstlib')}: clip "run" is already in ${join(dir, 'a.burstlib')}`]);
   });
 });

@@ -3,13 +3,16 @@
  * so browser code must import shipped.ts / library-file.ts instead.
  *
  * A library directory holds one or more .burstlib files (library-file.ts); loading a directory
- * reads every such file in name order and merges their clips (names must be unique across files).
+ * reads every such file in name order and merges their clips. A file that cannot be read, or whose
+ * clip names repeat an earlier file's, is skipped and named (readLibraryDir's onSkip), so that one
+ * bad file never makes the whole folder unreadable.
  */
-import { existsSync, readdirSync, readFileSync, writeFileSync, mkdirSync } from 'node:fs';
+import { existsSync, mkdirSync, readdirSync, readFileSync, renameSync, rmSync, statSync, writeFileSync } from 'node:fs';
 import { dirname, join, resolve } from 'node:path';
 import { fileURLToPath } from 'node:url';
-import type { MotionLibrary } from './clip.ts';
-import { LIBRARY_EXTENSION, mergeLibraries, parseLibrary, serializeLibrary, type SerializeOptions } from './library-file.ts';
+import { echo } from '../echo.ts';
+import type { Clip, MotionLibrary } from './clip.ts';
+import { LIBRARY_EXTENSION, parseLibrary, serializeLibrary, type SerializeOptions } from './library-file.ts';
 import { SHIPPED_LIBRARY_FILE } from './shipped.ts';
 
 /** Reads and parses one .burstlib file. */
@@ -23,10 +26,57 @@ export function readLibraryFile(path: string): MotionLibrary {
   return parseLibrary(bytes, { file: path });
 }
 
-/** Serialises `lib` and writes it to `path` (creating its directory). */
+const codeOf = (e: unknown) => (e as NodeJS.ErrnoException).code ?? (e as Error).message;
+
+/**
+ * Creates directory `dir` and its missing parents, one level at a time from the nearest existing
+ * ancestor (Node 20's recursive mkdirSync never returns for some targets, such as /proc/x). Throws
+ * `Burst.Library: DIR: ...` naming the directory that cannot be made, or an existing non-directory.
+ */
+export function makeDirectory(dir: string): void {
+  if (dir === '') throw new Error('Burst.Library: expected a directory, got an empty path');
+  const missing: string[] = [];
+  let d = resolve(dir);
+  for (;;) {
+    let isDir: boolean | null = null;
+    try {
+      isDir = statSync(d).isDirectory();
+    } catch (e) {
+      if ((e as NodeJS.ErrnoException).code !== 'ENOENT') throw new Error(`Burst.Library: ${d}: cannot use as a directory (${codeOf(e)})`);
+    }
+    if (isDir === true) break;
+    if (isDir === false) throw new Error(`Burst.Library: ${d}: exists and is not a directory`);
+    missing.push(d);
+    const up = dirname(d);
+    if (up === d) break;
+    d = up;
+  }
+  for (let k = missing.length - 1; k >= 0; k--) {
+    try {
+      mkdirSync(missing[k]!);
+    } catch (e) {
+      if ((e as NodeJS.ErrnoException).code !== 'EEXIST') throw new Error(`Burst.Library: ${missing[k]}: cannot create the directory (${codeOf(e)})`);
+    }
+  }
+}
+
+/**
+ * Serialises `lib` and writes it to `path` (creating its directory) atomically: into
+ * `PATH.tmp-PID`, then renamed over `path`, so a reader sees the old file or the new one, never a
+ * part. On failure the temporary file is removed and the error names `path`:
+ * `Burst.Library: PATH: cannot write (ENOSPC)`. serializeLibrary's refusals come first, before any file is touched.
+ */
 export function writeLibraryFile(path: string, lib: MotionLibrary, options: SerializeOptions = {}): void {
-  mkdirSync(dirname(resolve(path)), { recursive: true });
-  writeFileSync(path, serializeLibrary(lib, options));
+  const bytes = serializeLibrary(lib, options);
+  makeDirectory(dirname(resolve(path)));
+  const tmp = `${path}.tmp-${process.pid}`;
+  try {
+    writeFileSync(tmp, bytes);
+    renameSync(tmp, path);
+  } catch (e) {
+    rmSync(tmp, { force: true });
+    throw new Error(`Burst.Library: ${path}: cannot write (${codeOf(e)})`);
+  }
 }
 
 /** The .burstlib files of a directory, full paths, in name order. */
@@ -40,11 +90,48 @@ export function listLibraryFiles(dir: string): string[] {
   return names.filter((n) => n.endsWith(LIBRARY_EXTENSION)).sort().map((n) => join(dir, n));
 }
 
-/** Reads every .burstlib file of a directory and merges them. Throws if there are none. */
-export function readLibraryDir(dir: string): MotionLibrary {
+export interface ReadDirOptions {
+  /**
+   * Called for each file that is skipped, with its path and why (the reader's error message).
+   * Default: console.warn(`Burst.Library: skipped FILE: MESSAGE`).
+   */
+  onSkip?: (file: string, message: string) => void;
+}
+
+/**
+ * Reads every .burstlib file of a directory, in name order, and merges their clips. A file that
+ * fails to read, or that holds a clip name an earlier file holds, is skipped and passed to
+ * `onSkip`; the rest load. Throws when the directory holds no such file, or none that reads.
+ */
+export function readLibraryDir(dir: string, options: ReadDirOptions = {}): MotionLibrary {
   const files = listLibraryFiles(dir);
   if (files.length === 0) throw new Error(`Burst.Library: ${dir}: no ${LIBRARY_EXTENSION} files`);
-  return mergeLibraries(files.map(readLibraryFile));
+  const onSkip = options.onSkip ?? ((file: string, message: string) => console.warn(`Burst.Library: skipped ${file}: ${message}`));
+  const clips: Clip[] = [];
+  const owner = new Map<string, string>();
+  const skipped: string[] = [];
+  for (const file of files) {
+    let lib: MotionLibrary;
+    try {
+      lib = readLibraryFile(file);
+    } catch (e) {
+      skipped.push(file);
+      onSkip(file, (e as Error).message);
+      continue;
+    }
+    const clash = lib.clips.find((c) => owner.has(c.name));
+    if (clash) {
+      skipped.push(file);
+      onSkip(file, `Burst.Library: ${file}: clip "${echo(clash.name)}" is already in ${owner.get(clash.name)}`);
+      continue;
+    }
+    for (const c of lib.clips) {
+      owner.set(c.name, file);
+      clips.push(c);
+    }
+  }
+  if (clips.length === 0) throw new Error(`Burst.Library: ${dir}: no readable ${LIBRARY_EXTENSION} file (skipped ${skipped.join(', ')})`);
+  return { clips };
 }
 
 /**
