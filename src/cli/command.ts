@@ -41,7 +41,7 @@ export function parseArgs(
     const eq = a.indexOf('=');
     const name = eq >= 0 ? a.slice(2, eq) : a.slice(2);
     const kind = spec[name];
-    if (kind === undefined) throw new CliError(`unknown flag --${name}`);
+    if (kind === undefined) throw new CliError(`unknown flag --${shownArg(name)}`);
     if (kind === 'boolean') {
       if (eq >= 0) throw new CliError(`flag --${name} takes no value`);
       flags[name] = true;
@@ -56,11 +56,31 @@ export function parseArgs(
   return { flags, positional };
 }
 
-/** Reads a finite number flag, or throws a CliError naming the flag and the value. */
+const DECIMAL = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
+
+/**
+ * Parses a decimal number as written on a command line: an optional sign, digits with an optional
+ * point, an optional exponent (`-45`, `0.15`, `.5`, `1e3`). NaN for anything else: the empty
+ * string, spaces, hexadecimal, binary or octal (`0x10`), `Infinity`, digit separators, and values
+ * that overflow to infinity.
+ */
+export function parseDecimal(text: string): number {
+  if (!DECIMAL.test(text)) return NaN;
+  const n = Number(text);
+  return Number.isFinite(n) ? n : NaN;
+}
+
+/** Caps echoed command-line text (a 100 KB argument must not make a 100 KB message). */
+export const shownArg = (v: string) => (v.length <= 200 ? v : `${v.slice(0, 200)}... (${v.length} characters)`);
+
+/**
+ * Reads a number flag, a decimal number (parseDecimal), or throws a CliError naming the flag and
+ * the value: `--delay '' ` or `--facing 0x10` are refused, never read as 0 or 16.
+ */
 export function numberFlag(flags: Record<string, string | boolean>, name: string, fallback: number): number {
   const v = flags[name];
   if (v === undefined) return fallback;
-  const n = typeof v === 'string' ? Number(v) : NaN;
-  if (!Number.isFinite(n)) throw new CliError(`--${name}: expected a number, got "${String(v)}"`);
+  const n = typeof v === 'string' ? parseDecimal(v) : NaN;
+  if (!Number.isFinite(n)) throw new CliError(`--${name}: expected a number, got "${shownArg(String(v))}" (a decimal number such as 0.15, -45 or 1e3)`);
   return n;
 }

@@ -40,6 +40,13 @@ function help(): string {
   return lines.join('\n');
 }
 
+/**
+ * An error message as printed: at most MESSAGE_LIMIT characters, so that no input echoed by any
+ * command's message (a 100 KB clip name, a 10 MB argument) floods the terminal.
+ */
+const MESSAGE_LIMIT = 1000;
+const capped = (m: string) => (m.length <= MESSAGE_LIMIT ? m : `${m.slice(0, MESSAGE_LIMIT)}... (${m.length} characters)`);
+
 /** Runs the CLI; resolves to the process exit code. */
 export async function main(argv: string[]): Promise<number> {
   const [first, ...rest] = argv;
@@ -52,12 +59,12 @@ export async function main(argv: string[]): Promise<number> {
     return 0;
   }
   if (first.startsWith('-')) {
-    console.error(`burst: unknown flag ${first}\n\n${help()}`);
+    console.error(`burst: unknown flag ${capped(first)}\n\n${help()}`);
     return 2;
   }
   const entry = COMMANDS[first];
   if (entry === undefined) {
-    console.error(`burst: unknown command "${first}" (commands: ${Object.keys(COMMANDS).join(', ')})`);
+    console.error(`burst: unknown command "${capped(first)}" (commands: ${Object.keys(COMMANDS).join(', ')})`);
     return 2;
   }
   let command: Command;
@@ -75,10 +82,10 @@ export async function main(argv: string[]): Promise<number> {
     return await command.run(rest);
   } catch (err) {
     if (err instanceof CliError) {
-      console.error(`burst ${first}: ${err.message}\n\n${command.usage}`);
+      console.error(`burst ${first}: ${capped(err.message)}\n\n${command.usage}`);
       return 2;
     }
-    console.error(`burst ${first}: ${(err as Error).message}`);
+    console.error(`burst ${first}: ${capped(String((err as Error)?.message ?? err))}`);
     return 1;
   }
 }

@@ -3,16 +3,18 @@
  * Burst motion library file in DIR. All files are read and converted first; if any fails, nothing
  * is written and DIR's existing libraries are left as they were.
  */
-import { existsSync, readFileSync, renameSync } from 'node:fs';
-import { basename, join } from 'node:path';
+import { existsSync, readFileSync, statSync } from 'node:fs';
+import { basename, dirname, join, resolve } from 'node:path';
 import { mirrorClip, resampleClip } from '../../core/motion/clip-ops.ts';
 import type { Clip } from '../../core/motion/clip.ts';
 import { BVH_PRESETS, parseBvhMap, type BvhMap } from '../../core/motion/bvh-maps.ts';
-import { BVH_UNITS, bvhToClip, type BvhUnits } from '../../core/motion/bvh-retarget.ts';
+import { parseBvh } from '../../core/motion/bvh-parse.ts';
+import { BVH_UNITS, retargetBvh, type BvhUnits } from '../../core/motion/bvh-retarget.ts';
+import { MAX_FPS, MIN_FPS } from '../../core/motion/limits.ts';
 import { parseDeepMimic } from '../../core/motion/deepmimic.ts';
 import { LIBRARY_EXTENSION } from '../../core/motion/library-file.ts';
 import { listLibraryFiles, readLibraryFile, writeLibraryFile } from '../../core/motion/node-library.ts';
-import { CliError, numberFlag, parseArgs, type Command } from '../command.ts';
+import { CliError, numberFlag, parseArgs, shownArg, type Command } from '../command.ts';
 
 const usage = `usage: burst import FILE.bvh... --out DIR [--map NAME|FILE.json] [--units auto|cm|m|mm|in]
                     [--up y|z] [--fps N] [--name NAME] [--no-mirror] [--force]
@@ -25,13 +27,39 @@ Converts motion-capture files into a Burst motion library file, DIR/NAME${LIBRAR
                 leftForearm, leftHand, leftThigh, leftShin, leftFoot, right...) to BVH joint names
   --units       BVH file units; auto (default) guesses from the skeleton's height
   --up          the BVH file's up axis (default y)
-  --fps N       resample every clip to N frames per second (default: keep each file's rate)
+  --fps N       resample every clip to N frames per second, ${MIN_FPS} to ${MAX_FPS} (default: keep each file's rate)
   --name NAME   library file name (default: the first file's name, or "imported" for several)
   --no-mirror   do not add a left-right mirrored copy of each clip (added by default)
   --force       replace DIR/NAME${LIBRARY_EXTENSION} if it exists
 
 A library directory holds one or more ${LIBRARY_EXTENSION} files; \`burst library DIR\` lists them all.
-Clip names are the file names without extension; they must be unique across the directory.`;
+Clip names are the file names without extension; they must be unique across the directory. A
+library file in DIR that cannot be read is skipped (and named) in that check.`;
+
+/**
+ * Refuses an --out target that cannot be a library directory before anything is computed: the
+ * empty path (it would write into the current directory), an existing file, or a path under an
+ * ancestor that is not a writable directory. Missing directories are created later, one level at
+ * a time (node-library.ts makeDirectory; Node 20's recursive mkdir never returns for /proc/x).
+ */
+function checkOutDir(dir: string): void {
+  if (dir === '') throw new CliError('--out: expected a directory, got an empty path');
+  let d = resolve(dir);
+  for (;;) {
+    let st;
+    try {
+      st = statSync(d);
+    } catch (e) {
+      if ((e as NodeJS.ErrnoException).code !== 'ENOENT') throw new CliError(`--out: ${shownArg(d)}: ${(e as NodeJS.ErrnoException).code ?? (e as Error).message}`);
+      const up = dirname(d);
+      if (up === d) break;
+      d = up;
+      continue;
+    }
+    if (!st.isDirectory()) throw new CliError(`--out: ${shownArg(d)} is not a directory`);
+    break;
+  }
+}
 
 function readMap(value: string | boolean | undefined): string | BvhMap {
   if (value === undefined) return 'auto';
@@ -55,6 +83,13 @@ function readUnits(value: string | boolean | undefined): 'auto' | BvhUnits {
   throw new CliError(`--units: expected auto, ${Object.keys(BVH_UNITS).join(', ')}, got "${String(value)}"`);
 }
 
+/** Parses and retargets one BVH file, printing the parser's warnings (burst import: ...) on stderr. */
+function bvhClip(text: string, file: string, options: Parameters<typeof retargetBvh>[1]): Clip {
+  const bvh = parseBvh(text, file);
+  for (const w of bvh.warnings) console.error(`burst import: warning: ${w}`);
+  return retargetBvh(bvh, options);
+}
+
 const command: Command = {
   name: 'import',
   summary: 'convert BVH files into a Burst motion library',
@@ -70,10 +105,13 @@ const command: Command = {
     const up = flags.up ?? 'y';
     if (up !== 'y' && up !== 'z') throw new CliError(`--up: expected y or z, got "${String(up)}"`);
     const fps = numberFlag(flags, 'fps', 0);
-    if (flags.fps !== undefined && !(fps > 0)) throw new CliError(`--fps: expected a positive number, got "${String(flags.fps)}"`);
+    if (flags.fps !== undefined && !(fps >= MIN_FPS && fps <= MAX_FPS)) {
+      throw new CliError(`--fps: expected ${MIN_FPS} to ${MAX_FPS} frames per second, got ${shownArg(String(flags.fps))}`);
+    }
     const outDir = flags.out;
+    checkOutDir(outDir);
     const name = typeof flags.name === 'string' ? flags.name : positional.length === 1 ? basename(positional[0]!).replace(/\.[^.]*$/, '') : 'imported';
-    if (!/^[\w.-]+$/.test(name)) throw new CliError(`--name: "${name}" must be letters, digits, "_", "-" or "."`);
+    if (!/^[\w.-]+$/.test(name) || name.length > 200) throw new CliError(`--name: "${shownArg(name)}" must be at most 200 letters, digits, "_", "-" or "."`);
     const outFile = join(outDir, name + LIBRARY_EXTENSION);
 
     const clips: Clip[] = [];
@@ -87,7 +125,7 @@ const command: Command = {
       const clipName = basename(file).replace(/\.[^.]*$/, '');
       let clip = /\.(txt|json)$/i.test(file)
         ? parseDeepMimic(text, clipName, file, `DeepMimic ${basename(file)}`)
-        : bvhToClip(text, file, { map, units, up, name: clipName, source: `BVH ${basename(file)}` });
+        : bvhClip(text, file, { map, units, up, name: clipName, source: `BVH ${basename(file)}` });
       if (fps > 0) clip = resampleClip(clip, fps);
       clips.push(clip);
       if (flags['no-mirror'] !== true) clips.push(mirrorClip(clip));
@@ -100,7 +138,14 @@ const command: Command = {
           if (flags.force !== true) throw new Error(`${outFile} exists (pass --force to replace it, or --name for another file)`);
           continue;
         }
-        for (const c of readLibraryFile(f).clips) taken.set(c.name, f);
+        let lib;
+        try {
+          lib = readLibraryFile(f);
+        } catch (e) {
+          console.error(`burst import: skipped ${f} in the name check: ${(e as Error).message}`);
+          continue;
+        }
+        for (const c of lib.clips) taken.set(c.name, f);
       }
     }
     const seen = new Set<string>();
@@ -110,9 +155,7 @@ const command: Command = {
       const other = taken.get(c.name);
       if (other) throw new Error(`clip "${c.name}" is already in ${other} (rename the input file or import into another DIR)`);
     }
-    const tmp = `${outFile}.tmp-${process.pid}`;
-    writeLibraryFile(tmp, { clips });
-    renameSync(tmp, outFile);
+    writeLibraryFile(outFile, { clips });
     for (const c of clips) console.log(`${c.name}\t${c.frameCount} frames\t${c.fps} fps${c.mirrored ? '\tmirrored' : ''}`);
     console.error(`burst import: wrote ${outFile} (${clips.length} clips)`);
     return 0;

@@ -7,7 +7,7 @@ import type { Clip } from '../../core/motion/clip.ts';
 import { LIBRARY_EXTENSION } from '../../core/motion/library-file.ts';
 import { listLibraryFiles, readLibraryFile, shippedLibraryPath } from '../../core/motion/node-library.ts';
 import { clipDuration } from '../../core/motion/sample.ts';
-import { CliError, parseArgs, type Command } from '../command.ts';
+import { CliError, parseArgs, shownArg, type Command } from '../command.ts';
 
 const usage = `usage: burst library [DIR|FILE${LIBRARY_EXTENSION}] [--json]
 
@@ -26,24 +26,49 @@ export interface ClipListing {
   file: string;
 }
 
-/** The listing of every clip in `target` (a directory or a file; default the shipped library). */
+/**
+ * The listing of every clip in `target` (a directory or a file; default the shipped library). In a
+ * directory, a file that cannot be read is skipped and named on stderr (`burst library: skipped
+ * FILE: why`); a single FILE that cannot be read is an error.
+ */
 export function listClips(target?: string): ClipListing[] {
   let files: string[];
+  let dir = false;
   if (target === undefined) files = [shippedLibraryPath()];
   else {
-    let dir = false;
     try {
       dir = statSync(target).isDirectory();
     } catch (e) {
-      throw new CliError(`${target}: ${(e as NodeJS.ErrnoException).code === 'ENOENT' ? 'no such file or directory' : (e as Error).message}`);
+      throw new CliError(`${shownArg(target)}: ${(e as NodeJS.ErrnoException).code === 'ENOENT' ? 'no such file or directory' : (e as Error).message}`);
     }
     files = dir ? listLibraryFiles(target) : [target];
     if (files.length === 0) throw new CliError(`${target}: no ${LIBRARY_EXTENSION} files`);
   }
   const out: ClipListing[] = [];
+  const owner = new Map<string, string>();
   for (const file of files) {
-    for (const c of readLibraryFile(file).clips) out.push(listing(c, file));
+    if (!dir) {
+      for (const c of readLibraryFile(file).clips) out.push(listing(c, file));
+      break;
+    }
+    let clips: Clip[];
+    try {
+      clips = readLibraryFile(file).clips;
+    } catch (e) {
+      console.error(`burst library: skipped ${file}: ${(e as Error).message}`);
+      continue;
+    }
+    const clash = clips.find((c) => owner.has(c.name));
+    if (clash) {
+      console.error(`burst library: skipped ${file}: clip "${shownArg(clash.name)}" is already in ${owner.get(clash.name)}`);
+      continue;
+    }
+    for (const c of clips) {
+      owner.set(c.name, file);
+      out.push(listing(c, file));
+    }
   }
+  if (dir && out.length === 0) throw new Error(`${target}: no readable ${LIBRARY_EXTENSION} file`);
   return out;
 }
 

@@ -15,7 +15,7 @@ import { MotionSearcher } from '../../core/search/search.ts';
 import type { SearchMatch } from '../../core/search/search.ts';
 import { BODY_GROUPS } from '../../core/search/weights.ts';
 import type { Command } from '../command.ts';
-import { CliError, numberFlag, parseArgs } from '../command.ts';
+import { CliError, numberFlag, parseArgs, parseDecimal, shownArg } from '../command.ts';
 
 const usage = `usage: burst search --clip NAME --time T [--yaw DEG] [--offset X,Z] [--noise METRES]
                     [--seed N] [--matches N] [--library DIR|FILE] [--json]
@@ -36,7 +36,7 @@ function readLibrary(path: string): MotionLibrary {
   try {
     dir = statSync(path).isDirectory();
   } catch {
-    throw new CliError(`--library: no such file or folder "${path}"`);
+    throw new CliError(`--library: no such file or folder "${shownArg(path)}"`);
   }
   return dir ? readLibraryDir(path) : readLibraryFile(path);
 }
@@ -44,10 +44,10 @@ function readLibrary(path: string): MotionLibrary {
 function parseOffset(v: string | boolean | undefined): [number, number] {
   if (v === undefined) return [0, 0];
   const parts = typeof v === 'string' ? v.split(',') : [];
-  const x = Number(parts[0]);
-  const z = Number(parts[1]);
-  if (parts.length !== 2 || parts[0]!.trim() === '' || parts[1]!.trim() === '' || !Number.isFinite(x) || !Number.isFinite(z)) {
-    throw new CliError(`--offset: expected X,Z in metres, e.g. --offset 1.5,-2, got "${String(v)}"`);
+  const x = parseDecimal(parts[0] ?? '');
+  const z = parseDecimal(parts[1] ?? '');
+  if (parts.length !== 2 || !Number.isFinite(x) || !Number.isFinite(z)) {
+    throw new CliError(`--offset: expected X,Z in metres (decimal numbers), e.g. --offset 1.5,-2, got "${shownArg(String(v))}"`);
   }
   return [x, z];
 }
