@@ -5,12 +5,15 @@
  * the caller prefixes the file and clip.
  *
  * A pose (layout.ts): every value finite, the root within MAX_ROOT_DISTANCE metres of the origin
- * on each axis, every quaternion of unit norm to NORM_TOLERANCE. Body transforms alike.
+ * on each axis, every quaternion of unit norm to NORM_TOLERANCE. Body transforms alike, within
+ * MAX_BODY_DISTANCE.
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
 
 /** Largest |root position| (and |body position|) component, metres: 100 km. */
 export const MAX_ROOT_DISTANCE = 1e5;
+/** Largest |body position| component, metres: the root's bound and room for the body around it. */
+export const MAX_BODY_DISTANCE = MAX_ROOT_DISTANCE + 100;
 /** Largest accepted | |q| - 1 | of a stored quaternion (float32 rounding is about 1e-7). */
 export const NORM_TOLERANCE = 1e-3;
 
@@ -54,7 +57,7 @@ export function bodyFault(bodies: Float32Array, frameCount: number): string | nu
       for (let k = 0; k < BODY_STRIDE; k++) {
         const v = bodies[o + k]!;
         if (!Number.isFinite(v)) return `frame ${f}: body ${b} value ${k} is ${v}`;
-        if (k < 3 && Math.abs(v) > MAX_ROOT_DISTANCE) return `frame ${f}: body ${b} position is ${fmt(v)} m from the origin (at most ${MAX_ROOT_DISTANCE} m)`;
+        if (k < 3 && Math.abs(v) > MAX_BODY_DISTANCE) return `frame ${f}: body ${b} position is ${fmt(v)} m from the origin (at most ${MAX_BODY_DISTANCE} m)`;
       }
       const n = badNorm(bodies, o + 3);
       if (n >= 0) return `frame ${f}: body ${b} rotation has norm ${fmt(n)} (expected 1)`;
