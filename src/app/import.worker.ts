@@ -26,6 +26,8 @@ addEventListener('message', (e: MessageEvent<ImportRequest>) => {
     const clip = bvhToClip(text, file, { map, name, source: `${file} (dropped on the page)` });
     postMessage({ id, ok: true, clip } satisfies ImportReply, [clip.poses.buffer, clip.bodies.buffer]);
   } catch (err) {
-    postMessage({ id, ok: false, message: err instanceof Error ? err.message : String(err) } satisfies ImportReply);
+    const message = err instanceof Error ? err.message : String(err);
+    // Every message names the dropped file (makeClip's name the clip, which may differ from it).
+    postMessage({ id, ok: false, message: message.includes(file) ? message : `Burst.App: ${file}: ${message}` } satisfies ImportReply);
   }
 });
