@@ -12,6 +12,7 @@ import importCommand from '../../src/cli/commands/import.ts';
 import { listClips } from '../../src/cli/commands/library.ts';
 import { main } from '../../src/cli/main.ts';
 import { POSE_STRIDE } from '../../src/core/character/layout.ts';
+import { parseBvhMap } from '../../src/core/motion/bvh-maps.ts';
 import { parseBvh } from '../../src/core/motion/bvh-parse.ts';
 import { bvhToClip } from '../../src/core/motion/bvh-retarget.ts';
 import { makeClip, resampleClip } from '../../src/core/motion/clip-ops.ts';
@@ -300,6 +301,18 @@ describe('10. echoed input is capped', () => {
     const token = CMU.replace('MOTION', `MOTION ${'x'.repeat(1_000_000)}`);
     try { parseBvh(token, 't.bvh'); } catch (e) { msg = (e as Error).message; }
     expect(msg.length).toBeLessThan(600);
+  });
+
+  it('a joint map listing 100,000 candidates (a 1.6 MB joint list) or a 100 KB body name is not echoed whole', () => {
+    const candidates = Array.from({ length: 100_000 }, (_, i) => `NoSuchJoint${i}`);
+    let msg = '';
+    try { bvhToClip(CMU, 'm.bvh', { map: { pelvis: candidates } }); } catch (e) { msg = (e as Error).message; }
+    expect(msg).toMatch(/^Burst\.BVH: m\.bvh: map "user map": body pelvis needs one of the joints "NoSuchJoint0"/);
+    expect(msg.length).toBeLessThan(1000);
+    expect(msg).toContain('100000 candidates');
+    try { parseBvhMap(JSON.stringify({ ['b'.repeat(100_000)]: 'Hips' }), 'map.json'); } catch (e) { msg = (e as Error).message; }
+    expect(msg).toMatch(/^Burst\.BVH: map map\.json: unknown body "b+\.\.\. \(100000 characters\)"/);
+    expect(msg.length).toBeLessThan(1000);
   });
 
   it('a 100 KB clip name is refused on write and at load, and capped in the message', () => {

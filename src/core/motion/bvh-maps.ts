@@ -9,6 +9,11 @@
  */
 import { BODY_NAMES, type BodyName } from '../character/layout.ts';
 import type { Bvh } from './bvh-parse.ts';
+import { echo } from '../echo.ts';
+
+/** Candidates listed as `"A", "B", ...`: at most 8 names, each capped (a map may list thousands). */
+const listed = (names: string[]) =>
+  names.slice(0, 8).map((c) => `"${echo(c, 80)}"`).join(', ') + (names.length > 8 ? `, ... (${names.length} candidates)` : '');
 
 export type BvhMap = Partial<Record<BodyName, string | string[]>>;
 
@@ -96,7 +101,7 @@ function resolveDetailed(bvh: Bvh, map: BvhMap, mapName: string): { joints: Int3
   });
   for (const key of Object.keys(map)) {
     if (!(BODY_NAMES as readonly string[]).includes(key)) {
-      throw new Error(`Burst.BVH: ${bvh.file}: map "${mapName}": unknown body "${key}" (expected one of ${BODY_NAMES.join(', ')})`);
+      throw new Error(`Burst.BVH: ${bvh.file}: map "${mapName}": unknown body "${echo(key)}" (expected one of ${BODY_NAMES.join(', ')})`);
     }
   }
   const out = new Int32Array(BODY_NAMES.length).fill(-1);
@@ -114,8 +119,8 @@ function resolveDetailed(bvh: Bvh, map: BvhMap, mapName: string): { joints: Int3
     }
     if (out[b] === -1 && REQUIRED_BODIES.includes(body)) {
       throw new Error(
-        `Burst.BVH: ${bvh.file}: map "${mapName}": body ${body} needs one of the joints ${candidates.map((c) => `"${c}"`).join(', ') || '(none given)'}, ` +
-          `none is in the file (joints: ${bvh.joints.slice(0, 12).map((j) => j.name).join(', ')}${bvh.joints.length > 12 ? ', ...' : ''})`,
+        `Burst.BVH: ${bvh.file}: map "${mapName}": body ${body} needs one of the joints ${listed(candidates) || '(none given)'}, ` +
+          `none is in the file (joints: ${bvh.joints.slice(0, 12).map((j) => echo(j.name, 80)).join(', ')}${bvh.joints.length > 12 ? ', ...' : ''})`,
       );
     }
   });
@@ -157,7 +162,7 @@ export function chooseBvhMap(bvh: Bvh, map: string | BvhMap = 'auto'): { map: Bv
   if (bestScore < 0) {
     throw new Error(
       `Burst.BVH: ${bvh.file}: no preset map (${Object.keys(BVH_PRESETS).join(', ')}) fits the joints ` +
-        `${bvh.joints.slice(0, 12).map((j) => j.name).join(', ')}${bvh.joints.length > 12 ? ', ...' : ''}; pass a map file`,
+        `${bvh.joints.slice(0, 12).map((j) => echo(j.name, 80)).join(', ')}${bvh.joints.length > 12 ? ', ...' : ''}; pass a map file`,
     );
   }
   return { map: BVH_PRESETS[best]!, name: best };
@@ -177,10 +182,10 @@ export function parseBvhMap(text: string, file: string): BvhMap {
   if (typeof doc !== 'object' || doc === null || Array.isArray(doc)) throw new Error(`Burst.BVH: map ${file}: expected an object from body names to joint names`);
   const out: BvhMap = {};
   for (const [k, v] of Object.entries(doc as Record<string, unknown>)) {
-    if (!(BODY_NAMES as readonly string[]).includes(k)) throw new Error(`Burst.BVH: map ${file}: unknown body "${k}" (expected one of ${BODY_NAMES.join(', ')})`);
+    if (!(BODY_NAMES as readonly string[]).includes(k)) throw new Error(`Burst.BVH: map ${file}: unknown body "${echo(k)}" (expected one of ${BODY_NAMES.join(', ')})`);
     if (typeof v === 'string') out[k as BodyName] = v;
     else if (Array.isArray(v) && v.every((x) => typeof x === 'string')) out[k as BodyName] = v as string[];
-    else throw new Error(`Burst.BVH: map ${file}: body "${k}": expected a joint name or a list of joint names`);
+    else throw new Error(`Burst.BVH: map ${file}: body "${echo(k)}": expected a joint name or a list of joint names`);
   }
   return out;
 }
