@@ -2,12 +2,13 @@
  * Issue 13: every bad input a clear error, a bad file never poisons a library folder, bounded
  * memory. Each test reproduces one finding of the issue.
  */
-import { spawnSync } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { mkdirSync, mkdtempSync, readFileSync, readdirSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { afterEach, describe, expect, it, vi } from 'vitest';
 import { CliError, numberFlag, parseDecimal } from '../../src/cli/command.ts';
+import { LOCK_FILE } from '../../src/cli/dir-lock.ts';
 import importCommand from '../../src/cli/commands/import.ts';
 import { listClips } from '../../src/cli/commands/library.ts';
 import { main } from '../../src/cli/main.ts';
@@ -270,6 +271,42 @@ describe('7. a failed write cleans up and names the path', () => {
     expect(() => writeLibraryFile(target, lib(['a']))).toThrow(`Burst.Library: ${target}: cannot write`);
     expect(readdirSync(dir)).toEqual(['x.burstlib']);
   });
+});
+
+describe('8. imports into one folder take turns', () => {
+  it('an import waits for a live lock holder and then refuses, naming it; a dead holder\'s lock is taken over', async () => {
+    quiet();
+    const dir = tmp('lock');
+    const bvh = join(dir, 'cmu.bvh');
+    writeFileSync(bvh, CMU);
+    const holder = spawn('sleep', ['30']);
+    try {
+      writeFileSync(join(dir, LOCK_FILE), String(holder.pid));
+      const t0 = Date.now();
+      await expect(importCommand.run([bvh, '--out', dir])).rejects.toThrow(`${join(dir, LOCK_FILE)}: another import (process ${holder.pid}) is writing into ${dir}`);
+      expect(Date.now() - t0).toBeGreaterThan(1000); // it waited for the holder first
+      expect(readdirSync(dir).sort()).toEqual([LOCK_FILE, 'cmu.bvh']);
+    } finally {
+      holder.kill();
+    }
+    await new Promise((r) => holder.once('exit', r));
+    // The holder is gone: its lock is stale, taken over and removed after the write.
+    expect(await importCommand.run([bvh, '--out', dir])).toBe(0);
+    expect(readdirSync(dir).sort()).toEqual(['cmu.burstlib', 'cmu.bvh']);
+  }, 20_000);
+
+  it('two concurrent imports of the same clip into one folder: exactly one writes', async () => {
+    const dir = tmp('race');
+    const bvh = join(dir, 'walk.bvh');
+    writeFileSync(bvh, CMU);
+    const run = (name: string) => new Promise<number>((resolve) => {
+      const p = spawn(process.execPath, ['bin/burst.js', 'import', bvh, '--out', dir, '--name', name], { cwd: root, stdio: 'ignore' });
+      p.on('exit', (code) => resolve(code ?? -1));
+    });
+    const codes = await Promise.all([run('a'), run('b')]);
+    expect(codes.sort()).toEqual([0, 1]);
+    expect(readdirSync(dir).filter((f) => f.endsWith('.burstlib'))).toHaveLength(1);
+  }, 60_000);
 });
 
 describe('9. bad --out targets are refused before mkdir', () => {

@@ -13,7 +13,8 @@ import { BVH_UNITS, retargetBvh, type BvhUnits } from '../../core/motion/bvh-ret
 import { MAX_FPS, MIN_FPS } from '../../core/motion/limits.ts';
 import { parseDeepMimic } from '../../core/motion/deepmimic.ts';
 import { LIBRARY_EXTENSION } from '../../core/motion/library-file.ts';
-import { listLibraryFiles, readLibraryFile, writeLibraryFile } from '../../core/motion/node-library.ts';
+import { listLibraryFiles, makeDirectory, readLibraryFile, writeLibraryFile } from '../../core/motion/node-library.ts';
+import { withDirLock } from '../dir-lock.ts';
 import { CliError, numberFlag, parseArgs, shownArg, type Command } from '../command.ts';
 
 const usage = `usage: burst import FILE.bvh... --out DIR [--map NAME|FILE.json] [--units auto|cm|m|mm|in]
@@ -130,9 +131,11 @@ const command: Command = {
       clips.push(clip);
       if (flags['no-mirror'] !== true) clips.push(mirrorClip(clip));
     }
-    // Names must stay unique across the directory (other than the file being replaced).
-    const taken = new Map<string, string>();
-    if (existsSync(outDir)) {
+    // The name check and the write hold the directory's lock: two imports cannot both pass it.
+    makeDirectory(outDir);
+    withDirLock(outDir, () => {
+      // Names must stay unique across the directory (other than the file being replaced).
+      const taken = new Map<string, string>();
       for (const f of listLibraryFiles(outDir)) {
         if (f === outFile) {
           if (flags.force !== true) throw new Error(`${outFile} exists (pass --force to replace it, or --name for another file)`);
@@ -147,15 +150,15 @@ const command: Command = {
         }
         for (const c of lib.clips) taken.set(c.name, f);
       }
-    }
-    const seen = new Set<string>();
-    for (const c of clips) {
-      if (seen.has(c.name)) throw new Error(`two inputs give the clip name "${c.name}"`);
-      seen.add(c.name);
-      const other = taken.get(c.name);
-      if (other) throw new Error(`clip "${c.name}" is already in ${other} (rename the input file or import into another DIR)`);
-    }
-    writeLibraryFile(outFile, { clips });
+      const seen = new Set<string>();
+      for (const c of clips) {
+        if (seen.has(c.name)) throw new Error(`two inputs give the clip name "${c.name}"`);
+        seen.add(c.name);
+        const other = taken.get(c.name);
+        if (other) throw new Error(`clip "${c.name}" is already in ${other} (rename the input file or import into another DIR)`);
+      }
+      writeLibraryFile(outFile, { clips });
+    });
     for (const c of clips) console.log(`${c.name}\t${c.frameCount} frames\t${c.fps} fps${c.mirrored ? '\tmirrored' : ''}`);
     console.error(`burst import: wrote ${outFile} (${clips.length} clips)`);
     return 0;
