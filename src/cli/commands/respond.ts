@@ -40,17 +40,23 @@ const command: Command = {
     if (typeof flags.recipient !== 'string') throw new CliError('--recipient CLIP is required');
     const out = typeof flags.out === 'string' ? flags.out : undefined;
     if (out !== undefined && !/\.(json|bvh)$/i.test(out)) throw new CliError(`--out: expected a .json or .bvh file, got "${out}"`);
+    // Numbers first: a bad flag is refused before the library and the physics load.
+    const facingDeg = numberFlag(flags, 'facing', 0);
+    const delay = numberFlag(flags, 'delay', 0.15);
+    const friction = numberFlag(flags, 'friction', 0.5);
+    const distance = flags.distance === undefined ? undefined : numberFlag(flags, 'distance', 0);
+    const strength = numberFlag(flags, 'strength', 1);
     const library: MotionLibrary = typeof flags.library === 'string' ? readLibraryDir(flags.library) : await loadShippedLibrary();
     const responder = createLocalResponder({ library, character: HUMANOID });
     try {
       const result = await responder.respond({
         attackerClip: flags.attacker,
         recipientClip: flags.recipient,
-        facingDeg: numberFlag(flags, 'facing', 0),
-        delay: numberFlag(flags, 'delay', 0.15),
-        friction: numberFlag(flags, 'friction', 0.5),
-        distance: flags.distance === undefined ? undefined : numberFlag(flags, 'distance', 0),
-        strength: numberFlag(flags, 'strength', 1),
+        facingDeg,
+        delay,
+        friction,
+        distance,
+        strength,
         recipientHold: flags.hold === true,
       });
       const summary = summarizeResult(result);
