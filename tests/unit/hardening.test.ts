@@ -121,11 +121,12 @@ describe('2. frame rates and durations are bounded at every entry', () => {
     }
   });
 
-  it('a BVH clip longer than the bound is refused before its frames are allocated', () => {
-    const t = MAX_CLIP_SECONDS; // one second a frame: 2 frames already exceed nothing, so ask for many
-    const text = CMU.replace(/Frame Time:[^\n]*/, `Frame Time: ${1 / MIN_FPS}`).replace(/Frames:[^\n]*/, `Frames: ${t * 10}`);
-    // The rows decide the count: 20 rows at 1 fps is 19 s, well within the bound.
-    expect(parseBvh(text, 'f.bvh').frameCount).toBe(20);
+  it('a BVH clip longer than the bound is refused, naming the Frames line', () => {
+    const head = ['HIERARCHY', 'ROOT A', '{', 'OFFSET 0 0 0', 'CHANNELS 3 Xposition Yposition Zposition', '}', 'MOTION'];
+    const rows = (n: number) => Array.from({ length: n }, () => '0 0 0');
+    const at = (n: number, t: number) => [...head, `Frames: ${n}`, `Frame Time: ${t}`, ...rows(n)].join('\n');
+    expect(parseBvh(at(MAX_CLIP_SECONDS + 1, 1), 'f.bvh').frameCount).toBe(MAX_CLIP_SECONDS + 1); // exactly the bound
+    expect(() => parseBvh(at(MAX_CLIP_SECONDS + 2, 1), 'f.bvh')).toThrow(`Burst.BVH: f.bvh: line 8: ${MAX_CLIP_SECONDS + 2} frames at a Frame Time of 1 s last ${MAX_CLIP_SECONDS + 1}.0 s, longer than ${MAX_CLIP_SECONDS} s`);
   });
 
   it('a .burstlib fps out of range is refused naming the clip and the fps field', () => {
@@ -312,7 +313,6 @@ describe('8. imports into one folder take turns', () => {
 describe('9. bad --out targets are refused before mkdir', () => {
   it('--out "" is refused', async () => {
     quiet();
-    writeFileSync(join(tmp('out'), 'unused'), '');
     await expect(importCommand.run(['tests/fixtures/bvh/cmu-tpose.bvh', '--out', ''])).rejects.toThrow('--out: expected a directory, got an empty path');
   });
 
