@@ -179,6 +179,53 @@ export function moveClearOfAttacker(
 }
 
 /**
+ * The transition kept out of the attacker: the blend computes no collisions, and pulling the
+ * recipient toward the found clip can push an arm into a foot that simulation 2 had just touched.
+ * Where a transition frame comes into the attacker's frame (`ap` from frame `at`) by more than
+ * maxCharacterOverlap, its joints are turned back toward simulation 2's own frame (which respected
+ * the contact), as little as does, found by bisection; the root stays (moving it back would make
+ * it jump). The caller then limits the rotation speeds this gives. The first and last frames are not changed.
+ * Returns how many frames it moved.
+ */
+export function yieldToAttacker(def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array, at: number): number {
+  const { K, transition } = b;
+  const sim = b.rec2.recipientPoses;
+  const proxies = capsuleProxies(def);
+  const bodies = new Float32Array(BODY_FRAME_STRIDE);
+  const aSeg = new Float64Array(6 * BODY_COUNT), rSeg = new Float64Array(6 * BODY_COUNT);
+  const pose = new Float32Array(POSE_STRIDE), blended = new Float32Array(POSE_STRIDE);
+  const overlap = (p: Float32Array) => {
+    computeBodyTransforms(def, p, 1, bodies);
+    worldSegments(proxies, bodies, 0, rSeg);
+    return deepestOverlap(proxies, aSeg, rSeg).depth;
+  };
+  const mix = (k: number, u: number) => {
+    const so = k * POSE_STRIDE;
+    // The root stays where the blend put it (moving it back would make it jump); the joints turn back.
+    for (let c = 0; c < 7; c++) pose[c] = blended[c]!;
+    for (let q = 7; q < POSE_STRIDE; q += 4) quatSlerp(sim, so + q, blended, q, u, pose, q);
+  };
+  let moved = 0;
+  for (let k = 1; k < K && at + k < ap.length / POSE_STRIDE; k++) {
+    computeBodyTransforms(def, ap.subarray((at + k) * POSE_STRIDE, (at + k + 1) * POSE_STRIDE), 1, bodies);
+    worldSegments(proxies, bodies, 0, aSeg);
+    blended.set(transition.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
+    if (overlap(blended) <= o.maxCharacterOverlap) continue;
+    let lo = 0, hi = 1;
+    for (let i = 0; i < 12; i++) {
+      const u = (lo + hi) / 2;
+      mix(k, u);
+      if (overlap(pose) <= o.maxCharacterOverlap) lo = u;
+      else hi = u;
+    }
+    mix(k, lo);
+    transition.set(pose, k * POSE_STRIDE);
+    moved++;
+  }
+  return moved;
+}
+
+/**
  * Raises, in place, the root of every frame of a track whose bodies go below the ground (captured
  * clips dip up to 8 cm in places; the blend computes no collisions), by a smooth envelope of the
  * sinking: a tent of `reach` frames either side of each frame's sinking, so the lift itself moves

@@ -154,3 +154,19 @@ export function limitRotationSpeed(poses: Float32Array, frames: number, maxStep:
   }
   return worst;
 }
+
+/**
+ * Limits, in place, how far the root moves between consecutive frames of `frames` poses to
+ * `maxStep` metres, by the same forward and backward passes as limitRotationSpeed: the first and
+ * last frames stay exact.
+ */
+export function limitRootSpeed(poses: Float32Array, frames: number, maxStep: number): void {
+  const pull = (from: number, to: number) => {
+    const a = from * POSE_STRIDE, b = to * POSE_STRIDE;
+    const d = Math.hypot(poses[b]! - poses[a]!, poses[b + 1]! - poses[a + 1]!, poses[b + 2]! - poses[a + 2]!);
+    if (d <= maxStep) return;
+    for (let c = 0; c < 3; c++) poses[b + c] = poses[a + c]! + ((poses[b + c]! - poses[a + c]!) * maxStep) / d;
+  };
+  for (let k = 1; k < frames - 1; k++) pull(k - 1, k);
+  for (let k = frames - 2; k >= 1; k--) pull(k + 1, k);
+}

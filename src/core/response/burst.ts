@@ -9,7 +9,7 @@ import type { Clip } from '../motion/clip.ts';
 import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
-import { blendTransition, limitRotationSpeed } from './blend.ts';
+import { blendTransition, limitRootSpeed, limitRotationSpeed } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { lockFeet } from './feet.ts';
 import { liftSwingFeet } from './swing.ts';
@@ -143,7 +143,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets: desired, passiveTicks: 0, gainScales: legs },
     attacker: attackerSpec(),
     impulse: args.impulse,
-    blowWindow: (a?.strikeAt ?? 0) + BLOW_WINDOW,
+    blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
   });
   const tD = now();
 
@@ -161,6 +161,8 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
 
 /** No rotation of the transition turns faster than this between frames, rad/s (blend.ts limitRotationSpeed). */
 export const MAX_ROTATION_SPEED = 35;
+/** ... and no root moves faster than this, m/s (blend.ts limitRootSpeed). */
+export const MAX_ROOT_SPEED = 4.5;
 
 /** A foot counts as planted for the placement while its sole is this close to the ground, metres. */
 export const PLACEMENT_PLANT_HEIGHT = 0.04;
@@ -221,6 +223,7 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, detectFrom: clipFrames });
   lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });
   limitRotationSpeed(transition, K + 1, MAX_ROTATION_SPEED / fps);
+  limitRootSpeed(transition, K + 1, MAX_ROOT_SPEED / fps);
   return { clipFrames, transition, feet };
 }
 
@@ -232,7 +235,8 @@ const _sb = new Float64Array(6 * BODY_COUNT);
 const _c = [0, 0, 0];
 
 /** The blow (ResponseResult.blow) is the contacts' impulse up to this long after the strike's moment, seconds. */
-export const BLOW_WINDOW = 0.1;
+export const BLOW_WINDOW = 0.2;
+const ALL_BODIES: readonly number[] = Array.from({ length: BODY_COUNT }, (_, b) => b);
 
 /** Seconds after the impact at which a response must have carried the body away from the attacker. */
 export const PUSH_CHECK_TIME = 0.5;

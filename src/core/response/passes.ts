@@ -10,7 +10,7 @@
 import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Character } from '../physics/character.ts';
-import { CONTACT_CHAR_A, CONTACT_CHARACTER, CONTACT_IMPULSE, CONTACT_KIND, CONTACT_STRIDE, CONTACT_SUBSTEP } from '../physics/constants.ts';
+import { CONTACT_BODY_A, CONTACT_BODY_B, CONTACT_CHAR_A, CONTACT_CHARACTER, CONTACT_IMPULSE, CONTACT_KIND, CONTACT_STRIDE, CONTACT_SUBSTEP } from '../physics/constants.ts';
 import type { World } from '../physics/world.ts';
 
 /** The simulation's fixed step, seconds: the paper's 0.5 ms, as 1/2040 s so that 1/60 s is exactly 34 substeps. */
@@ -72,8 +72,11 @@ export interface PassSpec {
   coarseAfter?: number;
   /** A game's hit: an impulse on a recipient body at the first substep. */
   impulse?: { body: number; point: [number, number, number]; impulse: [number, number, number] };
-  /** PassRecord.blowImpulse sums the contacts of the pass's first this-many seconds (default: none). */
-  blowWindow?: number;
+  /**
+   * PassRecord.blowImpulse sums the contacts of the pass's first `window` seconds (default: none)
+   * made by the attacker's `bodies` (the striking limb).
+   */
+  blow?: { window: number; bodies: readonly number[] };
 }
 
 export interface PassRecord {
@@ -91,7 +94,7 @@ export interface PassRecord {
   touched: boolean;
   /** Total impulse the attacker's contacts gave the recipient over the pass, N s, world (x, y, z). */
   impulse: [number, number, number];
-  /** The same over the spec's blowWindow: the blow itself, without the pressing that may follow it. */
+  /** The same over the spec's blow window and bodies: the strike itself, without any other pressing. */
   blowImpulse: [number, number, number];
   /** Null, or the divergence message; frames after it repeat the last good frame. */
   diverged: string | null;
@@ -209,7 +212,8 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
           rec.contactEnd = Math.max(rec.contactEnd, t + (cs[i + CONTACT_SUBSTEP]! + 1) * SIM_DT * stepTicks);
           const sign = cs[i + CONTACT_CHAR_A] === rc.handle ? 1 : -1;
           for (let a = 0; a < 3; a++) rec.impulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
-          if (t < (spec.blowWindow ?? 0)) for (let a = 0; a < 3; a++) rec.blowImpulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
+          const by = cs[i + (sign > 0 ? CONTACT_BODY_B : CONTACT_BODY_A)]!;
+          if (spec.blow && t < spec.blow.window && spec.blow.bodies.includes(by)) for (let a = 0; a < 3; a++) rec.blowImpulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
         }
       }
       tick += stepTicks;

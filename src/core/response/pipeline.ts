@@ -9,8 +9,9 @@
 import { POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import { poseVelocity } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
-import { afterFramesOf, blendAttackerInto, finishRecipient, keepAboveGround, moveClearOfAttacker, nextContact, stageTimes } from './assemble.ts';
-import { comDistance, PUSH_CHECK_TIME, runBurst, type Burst } from './burst.ts';
+import { afterFramesOf, blendAttackerInto, finishRecipient, keepAboveGround, moveClearOfAttacker, nextContact, stageTimes, yieldToAttacker } from './assemble.ts';
+import { limitRotationSpeed } from './blend.ts';
+import { comDistance, MAX_ROTATION_SPEED, PUSH_CHECK_TIME, runBurst, type Burst } from './burst.ts';
 import { DEFAULT_RESPONSE_OPTIONS, resolveClip, resolveScenario, type ResponseContext, type ResponseOptions } from './options.ts';
 import { RECORD_RATE } from './passes.ts';
 import { placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
@@ -115,6 +116,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   let ap = trackPoses(scene.attacker, 0, fps, nBefore + K + 1 + afterFramesOf(o, b));
   blendAttackerInto(o, ap, rec2, nBefore, K, Math.round(strikeAt * fps));
   Object.assign(b, moveClearOfAttacker(def, o, b, ap, nBefore, afterFramesOf(o, b), b.constraints));
+  if (yieldToAttacker(def, o, b, ap, nBefore) > 0) limitRotationSpeed(b.transition, K + 1, MAX_ROTATION_SPEED / fps);
   const out = finishRecipient(def, o, b, before);
 
   // Later hits (a one-two punch, which the paper could not handle): each starts a new burst from
@@ -159,6 +161,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     apN.set(ap.subarray(0, Math.min(ap.length, k * POSE_STRIDE)), 0);
     blendAttackerInto(o, apN, bn.rec2, k, bn.K);
     Object.assign(bn, moveClearOfAttacker(def, o, bn, apN, k, afterFramesOf(o, bn), bn.constraints));
+    if (yieldToAttacker(def, o, bn, apN, k) > 0) limitRotationSpeed(bn.transition, bn.K + 1, MAX_ROTATION_SPEED / fps);
     const outN = finishRecipient(def, o, bn, rp.slice(0, k * POSE_STRIDE));
     outN.segment.set(seg.subarray(0, k), 0);
     rp = outN.poses;

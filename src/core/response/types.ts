@@ -173,7 +173,7 @@ export interface ResponseResult {
   transition: { start: number; end: number } | null;
   /**
    * The blow as simulation 2 delivered it: the impulse of the attacker's contacts on the recipient
-   * up to 0.1 s after the strike's moment (N s, world [x, y, z]; what presses on after it is not
+   * up to 0.2 s after the strike's moment (N s, world [x, y, z]; what presses on after it is not
    * the blow), and the time from the impact to the end of the contact (s).
    * Null without contact, and for a game's own hit (whose impulse is the one it gave).
    */
