@@ -1,3 +1,6 @@
+import { accessSync, constants, renameSync, rmSync, statSync, writeFileSync } from 'node:fs';
+import { dirname, resolve } from 'node:path';
+
 /**
  * One `burst` subcommand. src/cli/main.ts lists them; each lives in src/cli/commands/NAME.ts and
  * default-exports a Command.
@@ -83,4 +86,66 @@ export function numberFlag(flags: Record<string, string | boolean>, name: string
   const n = typeof v === 'string' ? parseDecimal(v) : NaN;
   if (!Number.isFinite(n)) throw new CliError(`--${name}: expected a number, got "${shownArg(String(v))}" (a decimal number such as 0.15, -45 or 1e3)`);
   return n;
+}
+
+const codeOf = (e: unknown) => (e as NodeJS.ErrnoException).code ?? (e as Error).message;
+
+/**
+ * Refuses an output file before anything is computed: the empty path, an existing directory, or a
+ * path whose directory is missing, is not a directory or is not writable. Throws a CliError naming
+ * `flag` and the path.
+ */
+export function checkOutFile(path: string, flag = '--out'): void {
+  if (path === '') throw new CliError(`${flag}: expected a file, got an empty path`);
+  const full = resolve(path);
+  try {
+    if (statSync(full).isDirectory()) throw new CliError(`${flag}: ${shownArg(path)} is a directory, not a file`);
+  } catch (e) {
+    if (e instanceof CliError) throw e;
+    // A missing file is the usual case; a missing or non-directory parent is named below.
+    const code = (e as NodeJS.ErrnoException).code;
+    if (code !== 'ENOENT' && code !== 'ENOTDIR') throw new CliError(`${flag}: ${shownArg(path)}: ${codeOf(e)}`);
+  }
+  const dir = dirname(full);
+  let st;
+  try {
+    st = statSync(dir);
+  } catch (e) {
+    throw new CliError(`${flag}: ${shownArg(path)}: its directory ${shownArg(dir)} ${(e as NodeJS.ErrnoException).code === 'ENOENT' ? 'does not exist' : `cannot be read (${codeOf(e)})`}`);
+  }
+  if (!st.isDirectory()) throw new CliError(`${flag}: ${shownArg(path)}: ${shownArg(dir)} is not a directory`);
+  try {
+    accessSync(dir, constants.W_OK);
+  } catch (e) {
+    throw new CliError(`${flag}: ${shownArg(path)}: its directory ${shownArg(dir)} is not writable (${codeOf(e)})`);
+  }
+}
+
+/** The file operations writeFileAtomic uses (a test may pass failing ones). */
+export interface AtomicWriteIo {
+  writeFileSync(path: string, data: string | Uint8Array): void;
+  renameSync(from: string, to: string): void;
+  rmSync(path: string, options: { force: true }): void;
+}
+const NODE_IO: AtomicWriteIo = { writeFileSync, renameSync, rmSync };
+
+/**
+ * Writes `data` to `path` atomically: into `PATH.tmp-PID` in the same directory, then renamed over
+ * `path`, so `path` holds the old contents or the new, never a part (a full disk leaves the old
+ * file). On failure the temporary file is removed and the error names `path`:
+ * `PATH: cannot write (ENOSPC)`.
+ */
+export function writeFileAtomic(path: string, data: string | Uint8Array, io: AtomicWriteIo = NODE_IO): void {
+  const tmp = `${path}.tmp-${process.pid}`;
+  try {
+    io.writeFileSync(tmp, data);
+    io.renameSync(tmp, path);
+  } catch (e) {
+    try {
+      io.rmSync(tmp, { force: true });
+    } catch {
+      // The write's own error is the one to report.
+    }
+    throw new Error(`${shownArg(path)}: cannot write (${codeOf(e)})`);
+  }
 }

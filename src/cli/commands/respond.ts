@@ -1,4 +1,3 @@
-import { writeFileSync } from 'node:fs';
 import { HUMANOID } from '../../core/character/humanoid.ts';
 import type { MotionLibrary } from '../../core/motion/clip.ts';
 import { loadShippedLibrary, readLibraryDir } from '../../core/motion/node-library.ts';
@@ -6,7 +5,7 @@ import { createLocalResponder } from '../../core/response/local.ts';
 import { summarizeResult } from '../../core/response/summary.ts';
 import { writeResultBvh } from '../../core/response/export.ts';
 import type { Command } from '../command.ts';
-import { CliError, numberFlag, parseArgs } from '../command.ts';
+import { checkOutFile, CliError, numberFlag, parseArgs, shownArg, writeFileAtomic } from '../command.ts';
 
 const usage = `usage: burst respond --attacker CLIP --recipient CLIP [--facing DEG] [--delay S]
                      [--friction MU] [--distance M] [--strength X] [--hold] [--library DIR]
@@ -39,7 +38,9 @@ const command: Command = {
     if (typeof flags.attacker !== 'string') throw new CliError('--attacker CLIP is required');
     if (typeof flags.recipient !== 'string') throw new CliError('--recipient CLIP is required');
     const out = typeof flags.out === 'string' ? flags.out : undefined;
-    if (out !== undefined && !/\.(json|bvh)$/i.test(out)) throw new CliError(`--out: expected a .json or .bvh file, got "${out}"`);
+    if (out !== undefined && !/\.(json|bvh)$/i.test(out)) throw new CliError(`--out: expected a .json or .bvh file, got "${shownArg(out)}"`);
+    // The target is checked before anything is computed (a bad path must not cost a response).
+    if (out !== undefined) checkOutFile(out);
     // Numbers first: a bad flag is refused before the library and the physics load.
     const facingDeg = numberFlag(flags, 'facing', 0);
     const delay = numberFlag(flags, 'delay', 0.15);
@@ -61,9 +62,9 @@ const command: Command = {
       });
       const summary = summarizeResult(result);
       if (out?.toLowerCase().endsWith('.json')) {
-        writeFileSync(out, JSON.stringify({ ...summary, frames: framesOf(result) }, null, 1));
+        writeFileAtomic(out, JSON.stringify({ ...summary, frames: framesOf(result) }, null, 1));
       } else if (out) {
-        writeFileSync(out, writeResultBvh(result, HUMANOID));
+        writeFileAtomic(out, writeResultBvh(result, HUMANOID));
       }
       if (flags.json) {
         console.log(JSON.stringify(summary, null, 2));
