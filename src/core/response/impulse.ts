@@ -10,9 +10,10 @@ import { RECORD_RATE } from './passes.ts';
 import { trackPose, type Track } from './scene.ts';
 import { comDistance, PUSH_CHECK_TIME } from './burst.ts';
 import { afterFramesOf, moveClearOfAttacker } from './assemble.ts';
-import { samplePose } from '../motion/sample.ts';
+import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { ImpulseScenario, ResponseResult } from './types.ts';
 import { measureResponseQuality } from './quality.ts';
+import { validateResponseOptions } from './validate-options.ts';
 
 const E = 'Burst.Respond: impulse';
 
@@ -24,8 +25,13 @@ function checkVector(name: string, v: unknown, n: number): void {
 
 export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseScenario): Promise<ResponseResult> {
   const t0 = performance.now();
+  validateResponseOptions(ctx.options);
   const o = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options, search: { ...DEFAULT_RESPONSE_OPTIONS.search, ...ctx.options?.search } };
   const prevClip = resolveClip(ctx.library, s.recipientClip, 'recipientClip');
+  const prevDuration = clipDuration(prevClip);
+  if (typeof s.recipientTime !== 'number' || !Number.isFinite(s.recipientTime) || s.recipientTime < 0 || s.recipientTime > prevDuration + 1e-9) {
+    throw new Error(`${E}: recipientTime: expected a time in "${prevClip.name}" from 0 to ${prevDuration.toFixed(3)} s, got ${String(s.recipientTime)}`);
+  }
   if (!(s.pose instanceof Float32Array) || s.pose.length !== POSE_STRIDE) throw new Error(`${E}: pose: expected a Float32Array of ${POSE_STRIDE} numbers`);
   if (!(s.velocity instanceof Float32Array) || s.velocity.length !== VEL_STRIDE) throw new Error(`${E}: velocity: expected a Float32Array of ${VEL_STRIDE} numbers`);
   for (let i = 0; i < POSE_STRIDE; i++) if (!Number.isFinite(s.pose[i]!)) throw new Error(`${E}: pose[${i}]: expected a finite number, got ${s.pose[i]}`);

@@ -17,6 +17,7 @@ import { RECORD_RATE } from './passes.ts';
 import { placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
 import { measureResponseQuality } from './quality.ts';
 import { SEGMENT, type MatchCandidate, type ResponseResult, type Scenario } from './types.ts';
+import { validateResponseOptions } from './validate-options.ts';
 
 export { DEFAULT_RESPONSE_OPTIONS, resolveClip, resolveScenario } from './options.ts';
 export type { PhysicsService, ResponseContext, ResponseOptions, SearchService } from './options.ts';
@@ -47,6 +48,7 @@ interface LaterBurst {
 /** Computes the response to a scenario. */
 export async function computeResponse(ctx: ResponseContext, scenario: Scenario): Promise<ResponseResult> {
   const t0 = now();
+  validateResponseOptions(ctx.options);
   const o: ResponseOptions = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options, search: { ...DEFAULT_RESPONSE_OPTIONS.search, ...ctx.options?.search } };
   const def = ctx.character;
   const s = resolveScenario(ctx.library, scenario);

@@ -4,11 +4,32 @@
  */
 import { HUMANOID } from '../character/humanoid.ts';
 import type { CharacterDefinition } from '../character/types.ts';
-import type { MotionLibrary } from '../motion/clip.ts';
+import type { Clip, MotionLibrary } from '../motion/clip.ts';
 import { DEFAULT_DATABASE_OPTIONS } from '../search/database.ts';
 import { computeImpulseResponse } from './impulse.ts';
 import { computeResponse, type PhysicsService, type ResponseOptions, type SearchService } from './pipeline.ts';
 import type { ImpulseScenario, ResponseResult, Scenario } from './types.ts';
+import { validateResponseOptions } from './validate-options.ts';
+
+const E = 'Burst.Respond';
+
+const kindOf = (v: unknown) => (v === null ? 'null' : Array.isArray(v) ? 'an array' : typeof v === 'object' ? 'an object' : `${typeof v} ${String(v).slice(0, 40)}`);
+
+/** Throws unless `lib` looks like a MotionLibrary: an object with a `clips` array of clip objects. */
+function checkLibrary(where: string, lib: unknown): asserts lib is MotionLibrary {
+  const clips = typeof lib === 'object' && lib !== null ? (lib as { clips?: unknown }).clips : undefined;
+  if (!Array.isArray(clips)) throw new Error(`${E}: ${where}: expected a MotionLibrary ({ clips: Clip[] }), got ${kindOf(lib)}${lib && typeof lib === 'object' ? ' without a clips array' : ''}`);
+  for (let i = 0; i < clips.length; i++) {
+    const c = clips[i] as Partial<Clip> | null;
+    if (typeof c !== 'object' || c === null || typeof c.name !== 'string' || !(c.poses instanceof Float32Array) || !(c.bodies instanceof Float32Array)) {
+      throw new Error(`${E}: ${where}: clips[${i}]: expected a Clip (name, fps, frameCount, poses and bodies as Float32Arrays), got ${kindOf(c)}`);
+    }
+  }
+}
+
+function checkScenario(where: string, s: unknown, expected: string): void {
+  if (typeof s !== 'object' || s === null || Array.isArray(s)) throw new Error(`${E}: ${where}: expected ${expected}, got ${kindOf(s)}`);
+}
 
 /** What a responder runs on: the physics and the search, in-process or in workers. */
 export interface ResponderServices {
@@ -27,7 +48,10 @@ export interface ResponderConfig {
   library: MotionLibrary;
   /** The character; default HUMANOID. */
   character?: CharacterDefinition;
-  /** Tuning (pipeline.ts DEFAULT_RESPONSE_OPTIONS). */
+  /**
+   * Tuning (pipeline.ts DEFAULT_RESPONSE_OPTIONS); checked against the ranges of
+   * validate-options.ts when the responder is created (a value out of range throws).
+   */
   options?: Partial<ResponseOptions>;
 }
 
@@ -41,6 +65,15 @@ export class Responder {
 
   /** Internal: use createResponder (src/index.ts) or createLocalResponder (Node). */
   constructor(config: ResponderConfig, services: Promise<ResponderServices>) {
+    try {
+      if (typeof config !== 'object' || config === null) throw new Error(`${E}: expected a ResponderConfig ({ library, character?, options? }), got ${kindOf(config)}`);
+      checkLibrary('library', config.library);
+      validateResponseOptions(config.options);
+    } catch (e) {
+      // The services are already starting: release them, as no one else can.
+      void services.then((s) => s.free(), () => undefined);
+      throw e;
+    }
     this.#library = config.library;
     this.character = config.character ?? HUMANOID;
     this.options = config.options ?? {};
@@ -71,6 +104,11 @@ export class Responder {
 
   /** Computes the response to a strike between two mocap characters. */
   respond(scenario: Scenario): Promise<ResponseResult> {
+    try {
+      checkScenario('respond', scenario, 'a Scenario ({ attackerClip, recipientClip, facingDeg, ... })');
+    } catch (e) {
+      return Promise.reject(e);
+    }
     return this.#serial((s) =>
       computeResponse(
         { character: this.character, library: this.#library, physics: s.physics, search: s.search, searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
@@ -81,6 +119,11 @@ export class Responder {
 
   /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. */
   respondToImpulse(scenario: ImpulseScenario): Promise<ResponseResult> {
+    try {
+      checkScenario('respondToImpulse', scenario, 'an ImpulseScenario ({ pose, velocity, recipientClip, recipientTime, body, point, impulse })');
+    } catch (e) {
+      return Promise.reject(e);
+    }
     return this.#serial((s) =>
       computeImpulseResponse(
         { character: this.character, library: this.#library, physics: s.physics, search: s.search, searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
@@ -91,6 +134,11 @@ export class Responder {
 
   /** Replaces the library (the search database is rebuilt); the old one stays in use until it is ready. */
   setLibrary(library: MotionLibrary): Promise<void> {
+    try {
+      checkLibrary('setLibrary', library);
+    } catch (e) {
+      return Promise.reject(e);
+    }
     return this.#serial(async (s) => {
       if (!s.search.setLibrary) throw new Error('Burst.Responder: this search service cannot change its library');
       await s.search.setLibrary(library);
