@@ -64,6 +64,16 @@ export interface AddCharacterOptions extends CharacterOptions {
   supportBodies?: readonly number[];
 }
 
+/**
+ * A step's error text with each `character N` (the module's handle, which grows as characters are
+ * added and freed, so it differs between runs) replaced by the name `names` gives that handle, e.g.
+ * "the recipient"; a handle it does not know becomes "a character". Makes a divergence message as
+ * deterministic as the frames.
+ */
+export function nameCharacters(message: string, names: ReadonlyMap<number, string>): string {
+  return message.replace(/\bcharacter (\d+)\b/g, (_, h: string) => names.get(Number(h)) ?? 'a character');
+}
+
 /** The result of World.step. */
 export type StepResult =
   | { ok: true; substeps: number }

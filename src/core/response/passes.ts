@@ -11,7 +11,7 @@ import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STR
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Character } from '../physics/character.ts';
 import { CONTACT_BODY_A, CONTACT_BODY_B, CONTACT_CHAR_A, CONTACT_CHARACTER, CONTACT_IMPULSE, CONTACT_KIND, CONTACT_STRIDE, CONTACT_SUBSTEP } from '../physics/constants.ts';
-import type { World } from '../physics/world.ts';
+import { nameCharacters, type World } from '../physics/world.ts';
 
 /** The simulation's fixed step, seconds: the paper's 0.5 ms, as 1/2040 s so that 1/60 s is exactly 34 substeps. */
 export const SIM_DT = 1 / 2040;
@@ -201,7 +201,7 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
       const stepTicks = coarse ? TICKS_PER_FRAME : 1;
       const r = world.step(SUBSTEPS_PER_TICK);
       if (!r.ok) {
-        rec.diverged = `${r.message} (at ${t.toFixed(4)} s into the pass)`;
+        rec.diverged = `${nameCharacters(r.message, new Map(ac ? [[rc.handle, 'the recipient'], [ac.handle, 'the attacker']] : [[rc.handle, 'the recipient']]))} (at ${t.toFixed(4)} s into the pass)`;
         break;
       }
       if (world.contactCount > 0) {
