@@ -163,7 +163,9 @@ export function limitRotationSpeed(poses: Float32Array, frames: number, maxStep:
 export function limitRootSpeed(poses: Float32Array, frames: number, maxStep: number): void {
   const pull = (from: number, to: number) => {
     const a = from * POSE_STRIDE, b = to * POSE_STRIDE;
-    const d = Math.hypot(poses[b]! - poses[a]!, poses[b + 1]! - poses[a + 1]!, poses[b + 2]! - poses[a + 2]!);
+    const x = poses[b]! - poses[a]!, y = poses[b + 1]! - poses[a + 1]!, z = poses[b + 2]! - poses[a + 2]!;
+    // Not Math.hypot: its last bit differs between JavaScript engines, and the frames must not.
+    const d = Math.sqrt(x * x + y * y + z * z);
     if (d <= maxStep) return;
     for (let c = 0; c < 3; c++) poses[b + c] = poses[a + c]! + ((poses[b + c]! - poses[a + c]!) * maxStep) / d;
   };

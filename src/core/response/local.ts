@@ -15,13 +15,6 @@ import type { PhysicsService, SearchService } from './pipeline.ts';
 import { Responder, type ResponderConfig, type ResponderServices } from './responder.ts';
 
 /** Runs passes on one world of one physics module. free() MUST be called. */
-/**
- * The contact between the two characters in both passes, per point (N/m, N s/m): four times the
- * physics' default stiffness, so a blow at strength 2 presses the bodies into each other by no
- * more than about 2 cm, where the default let a kick sink 3 to 5 cm into the trunk.
- */
-export const CHARACTER_CONTACT = { stiffness: 2e5, damping: 600 };
-
 export class LocalPhysics implements PhysicsService {
   readonly physics: Physics;
   readonly character: CharacterDefinition;
@@ -30,7 +23,7 @@ export class LocalPhysics implements PhysicsService {
   constructor(physics: Physics, character: CharacterDefinition) {
     this.physics = physics;
     this.character = character;
-    this.#world = physics.createWorld({ dt: SIM_DT, character: { stiffness: CHARACTER_CONTACT.stiffness, damping: CHARACTER_CONTACT.damping } });
+    this.#world = physics.createWorld({ dt: SIM_DT });
   }
 
   static async load(character: CharacterDefinition, source?: PhysicsSource): Promise<LocalPhysics> {
