@@ -37,7 +37,7 @@ export default async function respondBench(): Promise<object> {
       for (let f = 0; f < 360; f += 45) {
         const r = await computeResponse(ctx, { attackerClip: strike, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: f });
         timings.push(r.timings);
-        if (r.warnings.length) diverged++;
+        if (r.warnings.some((w) => w.includes('diverged'))) diverged++;
         if (r.laterHits.length) withLaterHits++;
       }
       const stage = (k: keyof Timings) => ({ p50: round(quantile(timings.map((t) => t[k]), 0.5)), p95: round(quantile(timings.map((t) => t[k]), 0.95)) });
