@@ -1,0 +1,73 @@
+/**
+ * A response as a filmstrip PNG, to look at motion frame by frame: each panel a moment, a side
+ * view along the line from the attacker to the recipient above and a top view below, bodies as
+ * their capsule proxies; the recipient coloured by segment (blue before the impact, red the
+ * transition, green the found clip), the attacker grey. Drawn as SVG by Debian's Chromium.
+ *
+ *   npx tsx scripts/filmstrip.ts out.png '{"attackerClip":"humanoid3d_kick","recipientClip":"humanoid3d_walk","recipientHold":true,"facingDeg":0}' [panels] [stepSeconds]
+ */
+import { writeFileSync } from 'node:fs';
+import { chromium } from 'playwright-core';
+import { HUMANOID } from '../src/core/character/humanoid.ts';
+import { BODY_FRAME_STRIDE, POSE_STRIDE } from '../src/core/character/layout.ts';
+import { computeBodyTransforms } from '../src/core/motion/fk.ts';
+import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
+import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
+import { computeResponse, type ResponseContext } from '../src/core/response/pipeline.ts';
+import { capsuleProxies, worldSegments } from '../src/core/response/proxies.ts';
+
+const out = process.argv[2] ?? 'film.png';
+const scen = JSON.parse(process.argv[3] ?? '{"attackerClip":"humanoid3d_kick","recipientClip":"humanoid3d_walk","recipientHold":true,"facingDeg":0}');
+const panels = Number(process.argv[4] ?? 14);
+const step = Number(process.argv[5] ?? 0.1);
+const library = await loadShippedLibrary();
+const physics = await LocalPhysics.load(HUMANOID);
+const search = new LocalSearch(library, HUMANOID);
+const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
+const r = await computeResponse(ctx, scen);
+physics.free();
+const proxies = capsuleProxies(HUMANOID);
+const A = r.scenario.attackerRootAtImpact, B = r.scenario.recipientRootAtImpact;
+let ux = B[0] - A[0], uz = B[2] - A[2];
+const n = Math.hypot(ux, uz) || 1; ux /= n; uz /= n;
+const cx = (A[0] + B[0]) / 2, cz = (A[2] + B[2]) / 2;
+const W = 170, H = 230, TOP = 170, S = 70; // px per metre
+const t0 = Math.max(0, r.impactTime - 0.1);
+const segs = (poses: Float32Array, k: number) => {
+  const b = new Float64Array(BODY_FRAME_STRIDE), s = new Float64Array(96);
+  computeBodyTransforms(HUMANOID, poses.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE), 1, b);
+  worldSegments(proxies, b, 0, s);
+  return s;
+};
+const colour = (seg: number) => (seg === 0 ? '#2a6fdb' : seg === 1 ? '#d62828' : '#2a9d3a');
+let svg = `<svg xmlns="http://www.w3.org/2000/svg" width="${W * panels}" height="${H + TOP + 20}" font-family="sans-serif" font-size="11"><rect width="100%" height="100%" fill="white"/>`;
+for (let p = 0; p < panels; p++) {
+  const t = t0 + p * step;
+  const k = Math.min(r.frameCount - 1, Math.round(t * r.fps));
+  const ox = p * W + W / 2, gy = H - 15;
+  svg += `<line x1="${p * W}" y1="${gy}" x2="${(p + 1) * W}" y2="${gy}" stroke="#888"/><line x1="${(p + 1) * W}" y1="0" x2="${(p + 1) * W}" y2="${H + TOP}" stroke="#ddd"/>`;
+  svg += `<text x="${p * W + 4}" y="12">${t.toFixed(2)} s${k / r.fps >= r.transition!.start && k / r.fps <= r.transition!.end ? ' T' : ''}</text>`;
+  const draw = (s: Float64Array, c: string, view: 'side' | 'top') => {
+    for (let i = 0; i < 16; i++) {
+      const rad = proxies[7 * i + 6]!;
+      const P = [0, 3].map((e) => {
+        const x = s[6 * i + e]! - cx, y = s[6 * i + e + 1]!, z = s[6 * i + e + 2]! - cz;
+        const along = x * ux + z * uz, across = -x * uz + z * ux;
+        return view === 'side' ? [ox + along * S, gy - y * S] : [ox + along * S, H + TOP / 2 + across * S];
+      });
+      svg += `<line x1="${P[0]![0]}" y1="${P[0]![1]}" x2="${P[1]![0]}" y2="${P[1]![1]}" stroke="${c}" stroke-opacity="0.75" stroke-width="${Math.max(1, 2 * rad * S)}" stroke-linecap="round"/>`;
+    }
+  };
+  const sa = segs(r.attacker.poses, k), sr = segs(r.recipient.poses, k);
+  draw(sa, '#777', 'side');
+  draw(sr, colour(r.recipient.segment[k]!), 'side');
+  draw(sa, '#777', 'top');
+  draw(sr, colour(r.recipient.segment[k]!), 'top');
+}
+svg += `<text x="4" y="${H + TOP + 14}">${JSON.stringify(scen)} match ${r.match?.clip}@${r.match?.clipTime.toFixed(2)} handover ${r.match?.handoverTime.toFixed(2)} s; impact ${r.impactTime.toFixed(3)} s</text></svg>`;
+const browser = await chromium.launch({ executablePath: process.env.BURST_CHROMIUM ?? '/usr/bin/chromium', args: ['--no-sandbox'] });
+const page = await browser.newPage({ viewport: { width: W * panels, height: H + TOP + 20 } });
+await page.setContent(svg);
+writeFileSync(out, await page.screenshot());
+await browser.close();
+console.log(out, r.warnings);
