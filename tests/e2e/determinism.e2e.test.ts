@@ -40,3 +40,36 @@ test('the page and Node give bit-identical responses to the same scenario', asyn
     responder.free();
   }
 });
+
+test('the deterministic elementary functions give the same bits in Chromium as in Node (Math\'s may not)', async () => {
+  const { page } = session;
+  const { transformSync } = await import('esbuild');
+  const { readFileSync } = await import('node:fs');
+  const src = readFileSync(new URL('../../src/core/motion/dmath.ts', import.meta.url), 'utf8');
+  const js = transformSync(src, { loader: 'ts', format: 'iife', globalName: 'dm' }).code;
+  // One program, run in both engines: a fixed sequence of arguments through each function, hashed.
+  const probe = `${js}
+    (() => {
+      let s = 12345;
+      const rnd = () => { s = (s * 1103515245 + 12345) % 2147483648; return s / 2147483648; };
+      const fns = {
+        sin: (x) => dm.dsin(x * 40 - 20), cos: (x) => dm.dcos(x * 40 - 20), atan2: (x) => dm.datan2(x - 0.5, rnd() - 0.5),
+        acos: (x) => dm.dacos(2 * x - 1), asin: (x) => dm.dasin(2 * x - 1), exp: (x) => dm.dexp(20 * x - 10),
+      };
+      const out = {};
+      for (const [k, f] of Object.entries(fns)) {
+        s = 777;
+        const buf = new Float64Array(20000);
+        for (let i = 0; i < buf.length; i++) buf[i] = f(rnd());
+        const u = new Uint32Array(buf.buffer);
+        let h = 0;
+        for (let i = 0; i < u.length; i++) h = (Math.imul(h, 31) + u[i]) >>> 0;
+        out[k] = h;
+      }
+      return out;
+    })()`;
+  const inNode = (0, eval)(probe) as Record<string, number>;
+  const inPage = (await page.evaluate(probe)) as Record<string, number>;
+  expect(Object.keys(inNode)).toHaveLength(6);
+  expect(inPage).toEqual(inNode);
+});

@@ -4,6 +4,7 @@
  * of a joint's rotation CHANNELS. Angles in radians; quaternions (x, y, z, w).
  */
 import type { Num } from './quat.ts';
+import { dasin, datan2, dcos, dsin } from './dmath.ts';
 
 const AXIS: Record<string, number> = { X: 0, Y: 1, Z: 2 };
 
@@ -22,7 +23,7 @@ export function eulerToQuat(axes: readonly number[], a: number, b: number, c: nu
   const angles = [a, b, c];
   for (let n = 0; n < 3; n++) {
     const h = angles[n]! / 2;
-    const s = Math.sin(h), cw = Math.cos(h);
+    const s = dsin(h), cw = dcos(h);
     const ax = axes[n]!;
     // q = q * (axis rotation)
     const bx = ax === 0 ? s : 0, by = ax === 1 ? s : 0, bz = ax === 2 ? s : 0;
@@ -55,16 +56,16 @@ export function quatToEuler(q: Num, qo: number, axes: readonly number[], out: Nu
   // +1 for cyclic orders (XYZ, YZX, ZXY), -1 for the others.
   const s = (j - i + 3) % 3 === 1 ? 1 : -1;
   const sb = Math.max(-1, Math.min(1, s * m[3 * i + k]!));
-  const b = Math.asin(sb);
+  const b = dasin(sb);
   let a: number, c: number;
   if (Math.abs(sb) < 1 - 1e-9) {
-    a = Math.atan2(-s * m[3 * j + k]!, m[3 * k + k]!);
-    c = Math.atan2(-s * m[3 * i + j]!, m[3 * i + i]!);
+    a = datan2(-s * m[3 * j + k]!, m[3 * k + k]!);
+    c = datan2(-s * m[3 * i + j]!, m[3 * i + i]!);
   } else {
     // c = 0, so R_i(a) = M R_j(b)^T, whose column j is M's column j (R_j leaves e_j fixed); in
     // R_i(a) that column is (cos a) e_j + s (sin a) e_k.
     c = 0;
-    a = Math.atan2(s * m[3 * k + j]!, m[3 * j + j]!);
+    a = datan2(s * m[3 * k + j]!, m[3 * j + j]!);
   }
   out[oo] = a;
   out[oo + 1] = b;

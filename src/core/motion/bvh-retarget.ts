@@ -30,6 +30,7 @@ import type { Clip } from './clip.ts';
 import { makeClip } from './clip-ops.ts';
 import { echo } from '../echo.ts';
 import { quatFromBasis, quatFromUnitVectors, quatMul, quatMulConjA, quatRotate } from './quat.ts';
+import { dcos, dsin } from './dmath.ts';
 
 export const BVH_UNITS = { m: 1, cm: 0.01, mm: 0.001, in: 0.0254 } as const;
 export type BvhUnits = keyof typeof BVH_UNITS;
@@ -232,7 +233,7 @@ export function retargetBvh(bvh: Bvh, options: RetargetOptions = {}): Clip {
           t[code] = v;
         } else {
           const h = (v * deg) / 2;
-          const s = Math.sin(h), c = Math.cos(h);
+          const s = dsin(h), c = dcos(h);
           const x = lq[0]!, y = lq[1]!, z = lq[2]!, w = lq[3]!;
           // lq = lq * rotation about the channel's axis
           if (code === X_ROTATION) { lq[0] = w * s + x * c; lq[1] = y * c + z * s; lq[2] = z * c - y * s; lq[3] = w * c - x * s; }

@@ -11,6 +11,7 @@ import { clipDuration, samplePose } from './sample.ts';
 import { echo } from '../echo.ts';
 import { MAX_CLIP_FRAMES, MAX_CLIP_SECONDS, MAX_FPS, MIN_FPS } from './limits.ts';
 import { poseFault } from './validate.ts';
+import { datan2, dcos, dsin } from './dmath.ts';
 
 /** Suffix of a mirrored clip's name. */
 export const MIRRORED_SUFFIX = ' (mirrored)';
@@ -121,8 +122,8 @@ export function mirrorClip(clip: Clip, def: CharacterDefinition = HUMANOID): Cli
  */
 function mirrorRootQuat(src: Float32Array, so: number, out: Float32Array, oo: number, nx: number, nz: number): void {
   // H rotates +X to n about Y: angle a with cos a = nx, -sin a = nz (Y rotation maps x to (cos a, 0, -sin a)).
-  const a = Math.atan2(-nz, nx);
-  const hs = Math.sin(a / 2), hc = Math.cos(a / 2); // H = (0, hs, 0, hc)
+  const a = datan2(-nz, nx);
+  const hs = dsin(a / 2), hc = dcos(a / 2); // H = (0, hs, 0, hc)
   const x = src[so]!, y = src[so + 1]!, z = src[so + 2]!, w = src[so + 3]!;
   // A = conj(H) q
   const ax = hc * x - hs * z;

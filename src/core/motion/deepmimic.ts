@@ -27,6 +27,7 @@ import type { Clip } from './clip.ts';
 import { bodyTransformsOf } from './fk.ts';
 import { quatNormalize, quatSlerp } from './quat.ts';
 import { interpolatePoses } from './sample.ts';
+import { dcos, dsin } from './dmath.ts';
 
 export const DEEPMIMIC_FRAME_LENGTH = 44;
 
@@ -80,10 +81,10 @@ export function convertDeepMimicFrame(
   for (const [j, o] of HINGE) {
     const a = f[b + o]!;
     // About DeepMimic +Z = Burst -X.
-    out[jr + 4 * j] = -Math.sin(a / 2);
+    out[jr + 4 * j] = -dsin(a / 2);
     out[jr + 4 * j + 1] = 0;
     out[jr + 4 * j + 2] = 0;
-    out[jr + 4 * j + 3] = Math.cos(a / 2);
+    out[jr + 4 * j + 3] = dcos(a / 2);
   }
   for (const j of [J.rightWrist, J.leftWrist]) {
     out[jr + 4 * j] = 0;

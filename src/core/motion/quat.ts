@@ -6,6 +6,7 @@
  * (each function reads all of its inputs before writing). Arrays are Float32Array, Float64Array or
  * number[] (the ArrayLike type below).
  */
+import { dacos, datan2, dcos, dsin } from './dmath.ts';
 
 export type Num = Float32Array | Float64Array | number[];
 
@@ -80,10 +81,10 @@ export function quatSlerp(a: Num, ao: number, b: Num, bo: number, t: number, out
     s0 = 1 - t;
     s1 = t;
   } else {
-    const th = Math.acos(d);
-    const sn = Math.sin(th);
-    s0 = Math.sin((1 - t) * th) / sn;
-    s1 = Math.sin(t * th) / sn;
+    const th = dacos(d);
+    const sn = dsin(th);
+    s0 = dsin((1 - t) * th) / sn;
+    s1 = dsin(t * th) / sn;
   }
   out[oo] = s0 * ax + s1 * bx;
   out[oo + 1] = s0 * ay + s1 * by;
@@ -111,10 +112,10 @@ export function quatSlerpArc(a: Num, ao: number, b: Num, bo: number, t: number, 
     s0 = 1;
     s1 = 0;
   } else {
-    const th = Math.acos(d);
-    const sn = Math.sin(th);
-    s0 = Math.sin((1 - t) * th) / sn;
-    s1 = Math.sin(t * th) / sn;
+    const th = dacos(d);
+    const sn = dsin(th);
+    s0 = dsin((1 - t) * th) / sn;
+    s1 = dsin(t * th) / sn;
   }
   out[oo] = s0 * ax + s1 * bx;
   out[oo + 1] = s0 * ay + s1 * by;
@@ -125,11 +126,11 @@ export function quatSlerpArc(a: Num, ao: number, b: Num, bo: number, t: number, 
 
 /** out = the quaternion for a rotation of `angle` radians about the unit axis (ax, ay, az). */
 export function quatFromAxisAngle(ax: number, ay: number, az: number, angle: number, out: Num, oo: number): void {
-  const s = Math.sin(angle / 2);
+  const s = dsin(angle / 2);
   out[oo] = ax * s;
   out[oo + 1] = ay * s;
   out[oo + 2] = az * s;
-  out[oo + 3] = Math.cos(angle / 2);
+  out[oo + 3] = dcos(angle / 2);
 }
 
 /**
@@ -143,7 +144,7 @@ export function quatToRotationVector(q: Num, qo: number, out: Num, oo: number): 
   }
   const s = Math.sqrt(x * x + y * y + z * z);
   // 2 atan2(s, w) / s, with its limit 2 / w (w ~ 1) for tiny rotations.
-  const k = s < 1e-9 ? 2 / w : (2 * Math.atan2(s, w)) / s;
+  const k = s < 1e-9 ? 2 / w : (2 * datan2(s, w)) / s;
   out[oo] = x * k;
   out[oo + 1] = y * k;
   out[oo + 2] = z * k;
@@ -161,7 +162,7 @@ export function quatAngleBetween(a: Num, ao: number, b: Num, bo: number): number
   const y = aw * by + ax * bz - ay * bw - az * bx;
   const z = aw * bz - ax * by + ay * bx - az * bw;
   const w = aw * bw + ax * bx + ay * by + az * bz;
-  return 2 * Math.atan2(Math.hypot(x, y, z), Math.abs(w));
+  return 2 * datan2(Math.hypot(x, y, z), Math.abs(w));
 }
 
 /**

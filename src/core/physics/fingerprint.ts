@@ -7,6 +7,7 @@
 import { HUMANOID } from '../character/humanoid.ts';
 import { BODY_FRAME_STRIDE, POSE_JOINT_ROT, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import type { Physics } from './index.ts';
+import { dcos, dsin } from '../motion/dmath.ts';
 
 /** Returns 16 hex digits identifying the scenario's exact result on this module. */
 export function physicsFingerprint(physics: Physics): string {
@@ -20,9 +21,9 @@ export function physicsFingerprint(physics: Physics): string {
     a.setState(pose);
     const target = pose.slice();
     for (let j = 0; j < 15; j++) {
-      const angle = 0.1 * Math.sin(j + 1);
-      target[POSE_JOINT_ROT + 4 * j] = Math.sin(angle / 2);
-      target[POSE_JOINT_ROT + 4 * j + 3] = Math.cos(angle / 2);
+      const angle = 0.1 * dsin(j + 1);
+      target[POSE_JOINT_ROT + 4 * j] = dsin(angle / 2);
+      target[POSE_JOINT_ROT + 4 * j + 3] = dcos(angle / 2);
     }
     a.setTargets(target, POSE_JOINT_ROT);
     const pb = pose.slice();

@@ -20,6 +20,7 @@ import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
 import { bodyLowestY, frameLowestY } from './quality.ts';
 import { STRIKE_CONTACT_WINDOW, trackPose, trackPoses, type Track } from './scene.ts';
 import { strikingLimb } from './strike.ts';
+import { dcos, dsin } from '../motion/dmath.ts';
 
 /** Joints of the legs: hips, knees, ankles (layout.ts JOINT_NAMES). */
 export const LEG_JOINTS: readonly number[] = [9, 10, 11, 12, 13, 14];
@@ -197,7 +198,7 @@ export function footPlacement(def: CharacterDefinition, clipAt: Float32Array, si
     centreOfMass(def, sim2Bodies, cSim, so);
     cx = cClip[0]!; cz = cClip[2]!; sx = cSim[0]!; sz = cSim[2]!;
   }
-  const c = Math.cos(yaw), sn = Math.sin(yaw);
+  const c = dcos(yaw), sn = dsin(yaw);
   return { yaw, x: sx - (c * cx + sn * cz), z: sz - (-sn * cx + c * cz) };
 }
 

@@ -13,6 +13,7 @@ import type { CharacterDefinition } from '../character/types.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
 import { bodyLowestY } from './quality.ts';
 import { IK_SOFTNESS, LEG_PARTS, twoBoneIk, type Leg } from './ik.ts';
+import { datan2, dcos, dsin } from '../motion/dmath.ts';
 
 export { IK_SOFTNESS, LEG_PARTS, twoBoneIk, type Leg } from './ik.ts';
 
@@ -141,7 +142,7 @@ function contactStep(def: CharacterDefinition, bodies: Float64Array, foot: numbe
     const tx = 2 * (qy * vz - qz * vy), ty = 2 * (qz * vx - qx * vz), tz = 2 * (qx * vy - qy * vx);
     const wx = vx + qw * tx + (qy * tz - qz * ty), wz = vz + qw * tz + (qx * ty - qy * tx);
     // Turned by the frame's heading correction about world Y, from the ankle.
-    const c = Math.cos(corr[4 * f + 3]!), sn = Math.sin(corr[4 * f + 3]!);
+    const c = dcos(corr[4 * f + 3]!), sn = dsin(corr[4 * f + 3]!);
     const px = bodies[t]! + corr[4 * f]! + wx * c + wz * sn, pz = bodies[t + 2]! + corr[4 * f + 2]! - wx * sn + wz * c;
     // side 0: the point in the corrected `from`; side 1: where the uncorrected ankle of `to` puts it.
     if (side === 0) { x = px; z = pz; } else { x -= px - corr[4 * f]!; z -= pz - corr[4 * f + 2]!; }
@@ -152,7 +153,7 @@ function contactStep(def: CharacterDefinition, bodies: Float64Array, foot: numbe
 
 function heading(bodies: Float64Array, o: number): number {
   // The foot's rotation about world Y (swing-twist): 2 atan2(qy, qw).
-  return 2 * Math.atan2(bodies[o + 4]!, bodies[o + 6]!);
+  return 2 * datan2(bodies[o + 4]!, bodies[o + 6]!);
 }
 
 function wrapPi(a: number): number {
@@ -313,7 +314,7 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
       _target[1] = bodies[bo + fo + 1]! + dy;
       _target[2] = bodies[bo + fo + 2]! + dz;
       // The foot's rotation turned by dyaw about world Y: (0, sin, 0, cos) * q.
-      const sh = Math.sin(dyaw / 2), ch = Math.cos(dyaw / 2);
+      const sh = dsin(dyaw / 2), ch = dcos(dyaw / 2);
       const qx = bodies[bo + fo + 3]!, qy = bodies[bo + fo + 4]!, qz = bodies[bo + fo + 5]!, qw = bodies[bo + fo + 6]!;
       _rot[0] = ch * qx + sh * qz;
       _rot[1] = ch * qy + sh * qw;

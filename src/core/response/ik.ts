@@ -11,6 +11,7 @@
 import { POSE_JOINT_ROT, POSE_ROOT_POS, POSE_ROOT_ROT } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import { quatFromBasis, quatMul, quatMulConjA, quatMulConjB, quatNormalize, type Num } from '../motion/quat.ts';
+import { dexp, dsin } from '../motion/dmath.ts';
 
 export type Leg = 'right' | 'left';
 
@@ -33,7 +34,7 @@ export const IK_SOFTNESS = 0.01;
  * is taken to bend forward about that axis: a straight or overstretched leg has no bending plane
  * of its own, and the knee must not fold backwards.
  */
-const MIN_FORWARD_BEND = Math.sin((2 * Math.PI) / 180);
+const MIN_FORWARD_BEND = dsin((2 * Math.PI) / 180);
 
 // Scratch: quaternions at multiples of 4, basis vectors after them.
 const _q = new Float64Array(44);
@@ -185,7 +186,7 @@ export function twoBoneIk(
   const start = Math.max(lmax - softness, Math.min(d0, lmax));
   const zone = lmax - start;
   let d = dist;
-  if (d > start) d = zone > 1e-9 ? start + zone * (1 - Math.exp(-(d - start) / zone)) : start;
+  if (d > start) d = zone > 1e-9 ? start + zone * (1 - dexp(-(d - start) / zone)) : start;
   d = Math.max(d, Math.abs(l1 - l2) + 1e-4 * lmax);
   const ca = Math.min(1, Math.max(-1, (l1 * l1 + d * d - l2 * l2) / (2 * l1 * d)));
   const sa = Math.sqrt(Math.max(0, 1 - ca * ca));

@@ -5,6 +5,7 @@
  * the placed rotation of +Z is (sin yaw, 0, cos yaw).
  */
 import { POSE_ROOT_POS, POSE_ROOT_ROT, VEL_ROOT_ANG, VEL_ROOT_LIN } from '../character/layout.ts';
+import { datan2, dcos, dsin } from '../motion/dmath.ts';
 
 export interface Placement {
   yaw: number;
@@ -20,17 +21,17 @@ export function headingOf(q: ArrayLike<number>, o: number): number {
   // R * (0, 0, 1), x and z components
   const fx = 2 * (x * z + w * y);
   const fz = 1 - 2 * (x * x + y * y);
-  return Math.atan2(fx, fz);
+  return datan2(fx, fz);
 }
 
 /** Applies a placement to the root of a pose in place (POSE layout at offset o). */
 export function placePose(pl: Placement, pose: Float32Array | Float64Array, o = 0): void {
-  const c = Math.cos(pl.yaw), s = Math.sin(pl.yaw);
+  const c = dcos(pl.yaw), s = dsin(pl.yaw);
   const px = pose[o + POSE_ROOT_POS]!, pz = pose[o + POSE_ROOT_POS + 2]!;
   pose[o + POSE_ROOT_POS] = c * px + s * pz + pl.x;
   pose[o + POSE_ROOT_POS + 2] = -s * px + c * pz + pl.z;
   // q' = qy(yaw) * q
-  const hs = Math.sin(pl.yaw / 2), hc = Math.cos(pl.yaw / 2);
+  const hs = dsin(pl.yaw / 2), hc = dcos(pl.yaw / 2);
   const r = o + POSE_ROOT_ROT;
   const qx = pose[r]!, qy = pose[r + 1]!, qz = pose[r + 2]!, qw = pose[r + 3]!;
   pose[r] = hc * qx + hs * qz;
@@ -41,7 +42,7 @@ export function placePose(pl: Placement, pose: Float32Array | Float64Array, o = 
 
 /** Rotates a pose velocity's root terms (VEL layout at offset o) by the placement's yaw, in place. */
 export function placeVelocity(pl: Placement, vel: Float32Array | Float64Array, o = 0): void {
-  const c = Math.cos(pl.yaw), s = Math.sin(pl.yaw);
+  const c = dcos(pl.yaw), s = dsin(pl.yaw);
   for (const k of [VEL_ROOT_LIN, VEL_ROOT_ANG]) {
     const vx = vel[o + k]!, vz = vel[o + k + 2]!;
     vel[o + k] = c * vx + s * vz;
@@ -51,7 +52,7 @@ export function placeVelocity(pl: Placement, vel: Float32Array | Float64Array, o
 
 /** Maps a point (x, z) through a placement. */
 export function placePoint(pl: Placement, x: number, z: number): [number, number] {
-  const c = Math.cos(pl.yaw), s = Math.sin(pl.yaw);
+  const c = dcos(pl.yaw), s = dsin(pl.yaw);
   return [c * x + s * z + pl.x, -s * x + c * z + pl.z];
 }
 
@@ -61,7 +62,7 @@ export function placePoint(pl: Placement, x: number, z: number): [number, number
  */
 export function placementFor(rx: number, rz: number, h: number, tx: number, tz: number, th: number): Placement {
   const yaw = wrapAngle(th - h);
-  const c = Math.cos(yaw), s = Math.sin(yaw);
+  const c = dcos(yaw), s = dsin(yaw);
   return { yaw, x: tx - (c * rx + s * rz), z: tz - (-s * rx + c * rz) };
 }
 

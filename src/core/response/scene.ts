@@ -15,6 +15,7 @@ import { RECORD_RATE } from './passes.ts';
 import { headingOf, placementFor, placePose, placeVelocity, type Placement } from './placement.ts';
 import { capsuleProxies, worldSegments } from './proxies.ts';
 import { DEFAULT_STRIKE_DEPTH, DEPTH_WINDOW, findStrike, strikeDistance, strikingLimb, TARGET_MASK, type Strike } from './strike.ts';
+import { datan2, dcos, dsin } from '../motion/dmath.ts';
 
 /** Range of the default root-to-root distance, metres. */
 export const MIN_DISTANCE = 0.3;
@@ -121,13 +122,13 @@ export function placeScene(def: CharacterDefinition, attackerClip: Clip, recipie
   if (n < 0.05) {
     // A strike straight up or down: use the attacker's heading.
     const h = headingOf(_bodiesA, 3);
-    dx = Math.sin(h);
-    dz = Math.cos(h);
+    dx = dsin(h);
+    dz = dcos(h);
     n = 1;
   }
   dx /= n;
   dz /= n;
-  const towardAttacker = Math.atan2(-dx, -dz);
+  const towardAttacker = datan2(-dx, -dz);
   const recipientHeading = towardAttacker - opts.facing;
   // Across the strike direction on the ground (Y up, right-handed: (dz, -dx) is to its left).
   const lx = dz, lz = -dx;

@@ -5,6 +5,7 @@
  * Frames: Y up, right-handed (three.js). Quaternions are stored (x, y, z, w). Angles in radians.
  * Nothing here allocates.
  */
+import { dacos, datan2, dsin } from '../motion/dmath.ts';
 
 /**
  * Heading of a rotation: the yaw h about +Y such that rotating +Z by h about +Y points along the
@@ -26,8 +27,8 @@ export function headingOf(q: ArrayLike<number>, o: number): number {
   // Third column of the rotation matrix: the image of +Z.
   const fx = 2 * (x * z + w * y);
   const fz = 1 - 2 * (x * x + y * y);
-  if (fx * fx + fz * fz >= HEADING_MIN_PROJECTION * HEADING_MIN_PROJECTION) return Math.atan2(fx, fz);
-  return 2 * Math.atan2(y, w);
+  if (fx * fx + fz * fz >= HEADING_MIN_PROJECTION * HEADING_MIN_PROJECTION) return datan2(fx, fz);
+  return 2 * datan2(y, w);
 }
 
 /**
@@ -66,10 +67,10 @@ export function slerpInto(
     s0 = 1 - t;
     s1 = t;
   } else {
-    const th = Math.acos(d);
-    const sn = Math.sin(th);
-    s0 = Math.sin((1 - t) * th) / sn;
-    s1 = Math.sin(t * th) / sn;
+    const th = dacos(d);
+    const sn = dsin(th);
+    s0 = dsin((1 - t) * th) / sn;
+    s1 = dsin(t * th) / sn;
   }
   let x = s0 * ax + s1 * bx;
   let y = s0 * ay + s1 * by;
@@ -94,5 +95,5 @@ export function slerpInto(
  */
 export function angleFromDot(d: number): number {
   const a = d < 0 ? -d : d;
-  return a >= 1 ? 0 : 2 * Math.acos(a);
+  return a >= 1 ? 0 : 2 * dacos(a);
 }

@@ -14,6 +14,7 @@ import { bodyTransformsOf } from '../motion/fk.ts';
 import { quatFromAxisAngle, quatMul } from '../motion/quat.ts';
 import { clipDuration, interpolatePoses, samplePose } from '../motion/sample.ts';
 import { headingOf } from './frame-math.ts';
+import { dcos, dsin } from '../motion/dmath.ts';
 
 export interface PaperLibraryOptions {
   /** Number of clips (default 110). */
@@ -69,14 +70,14 @@ const _q = new Float64Array(8);
 
 function sourceTime(p: Piece, t: number): number {
   const d = t - p.start;
-  return p.t0 + p.rate * d + p.amp * Math.sin(2 * Math.PI * p.freq * d);
+  return p.t0 + p.rate * d + p.amp * dsin(2 * Math.PI * p.freq * d);
 }
 
 /** The piece's pose at output time t, aligned on the ground, into out at oo. */
 function samplePiece(p: Piece, t: number, out: Float64Array, oo: number): void {
   samplePose(p.clip, sourceTime(p, t), out, oo);
-  const c = Math.cos(p.yaw);
-  const s = Math.sin(p.yaw);
+  const c = dcos(p.yaw);
+  const s = dsin(p.yaw);
   const x = out[oo]!;
   const z = out[oo + 2]!;
   out[oo] = c * x + s * z + p.dx;
@@ -133,8 +134,8 @@ export function paperSizeLibrary(
           next.dz = (r() - 0.5) * 4;
         } else {
           const h = headingOf(prev, POSE_ROOT_ROT) - headingOf(cur, POSE_ROOT_ROT);
-          const c = Math.cos(h);
-          const s = Math.sin(h);
+          const c = dcos(h);
+          const s = dsin(h);
           next.yaw = h;
           next.dx = prev[0]! - (c * cur[0]! + s * cur[2]!);
           next.dz = prev[2]! - (-s * cur[0]! + c * cur[2]!);
@@ -152,7 +153,7 @@ export function paperSizeLibrary(
       }
       for (let j = 0; j < JOINT_COUNT; j++) {
         const b = 6 * j;
-        quatFromAxisAngle(pert[b]!, pert[b + 1]!, pert[b + 2]!, pert[b + 3]! * Math.sin(2 * Math.PI * pert[b + 4]! * t + pert[b + 5]!), _q, 0);
+        quatFromAxisAngle(pert[b]!, pert[b + 1]!, pert[b + 2]!, pert[b + 3]! * dsin(2 * Math.PI * pert[b + 4]! * t + pert[b + 5]!), _q, 0);
         for (let i = 0; i < 4; i++) _q[4 + i] = cur[POSE_JOINT_ROT + 4 * j + i]!;
         quatMul(_q, 4, _q, 0, cur, POSE_JOINT_ROT + 4 * j);
       }

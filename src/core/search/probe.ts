@@ -8,6 +8,7 @@ import type { MotionLibrary } from '../motion/clip.ts';
 import { seededRandom } from './paper-library.ts';
 import type { SearchOptions, SearchQuery } from './query.ts';
 import { sampleBodiesAt } from './resample.ts';
+import { dcos, dsin } from '../motion/dmath.ts';
 
 export interface ProbeOptions {
   /** Clip name (exact). */
@@ -61,12 +62,12 @@ export function makeProbe(library: MotionLibrary, o: ProbeOptions, windowFrames:
   }
   const bodies = new Float32Array(windowFrames * BODY_FRAME_STRIDE);
   for (let i = 0; i < windowFrames; i++) sampleBodiesAt(clip.bodies, clip.frameCount, clip.fps, o.time + i / rate, bodies, i * BODY_FRAME_STRIDE);
-  const c = Math.cos(o.yaw);
-  const s = Math.sin(o.yaw);
-  const sh = Math.sin(o.yaw / 2);
-  const ch = Math.cos(o.yaw / 2);
+  const c = dcos(o.yaw);
+  const s = dsin(o.yaw);
+  const sh = dsin(o.yaw / 2);
+  const ch = dcos(o.yaw / 2);
   const r = seededRandom(o.seed);
-  const gauss = () => Math.sqrt(-2 * Math.log(1 - r())) * Math.cos(2 * Math.PI * r());
+  const gauss = () => Math.sqrt(-2 * Math.log(1 - r())) * dcos(2 * Math.PI * r());
   for (let k = 0; k < bodies.length; k += BODY_STRIDE) {
     const x = bodies[k]!;
     const z = bodies[k + 2]!;

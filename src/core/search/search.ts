@@ -41,6 +41,7 @@ import { componentScale, fillBodyOrder } from './term-order.ts';
 import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, bodyMajorCost, restCostLocalizing, windowBodyDistances, windowCost } from './window.ts';
 import { B2 } from './pivots.ts';
 import type { LocalizedFrames } from './window.ts';
+import { datan2, dcos, dsin } from '../motion/dmath.ts';
 
 /** Cost of a match split by body group, position and orientation; the parts sum to the distance. */
 export type CostBreakdown = Record<BodyGroup, { position: number; orientation: number }>;
@@ -547,11 +548,11 @@ export class MotionSearcher {
     const qa = this.qAlign;
     const qo = qi * ALIGN_STRIDE;
     const ca = frame * ALIGN_STRIDE;
-    let yaw = Math.atan2(qa[qo + 1]!, qa[qo]!) - Math.atan2(db.align[ca + 1]!, db.align[ca]!);
+    let yaw = datan2(qa[qo + 1]!, qa[qo]!) - datan2(db.align[ca + 1]!, db.align[ca]!);
     if (yaw > Math.PI) yaw -= 2 * Math.PI;
     else if (yaw <= -Math.PI) yaw += 2 * Math.PI;
-    const cy = Math.cos(yaw);
-    const sy = Math.sin(yaw);
+    const cy = dcos(yaw);
+    const sy = dsin(yaw);
     const rx = db.align[ca + 4]!;
     const rz = db.align[ca + 5]!;
     return {

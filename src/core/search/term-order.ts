@@ -7,6 +7,7 @@
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE } from '../character/layout.ts';
 import { ALIGN_STRIDE, localizeWindow } from './window.ts';
+import { dacos } from '../motion/dmath.ts';
 
 /** Kept windows sampled per side for termScale (so at most this squared pairs). */
 const SCALE_SAMPLE = 48;
@@ -46,7 +47,7 @@ export function buildTermScale(
           let d = win[x + 3]! * win[y + 3]! + win[x + 4]! * win[y + 4]! + win[x + 5]! * win[y + 5]! + win[x + 6]! * win[y + 6]!;
           if (d < 0) d = -d;
           out[i * BODY_COUNT + b]! += Math.sqrt(dx * dx + dy * dy + dz * dz);
-          out[NT + i * BODY_COUNT + b]! += d >= 1 ? 0 : 2 * Math.acos(d);
+          out[NT + i * BODY_COUNT + b]! += d >= 1 ? 0 : 2 * dacos(d);
         }
       }
     }

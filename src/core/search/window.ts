@@ -13,6 +13,7 @@
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE } from '../character/layout.ts';
 import { headingOf } from './frame-math.ts';
+import { dcos, dsin } from '../motion/dmath.ts';
 
 // Hot-loop copies of the layout strides as module-local literals: V8 folds these, while it reloads
 // imported bindings on every use (measured: about 4x slower in this kernel).
@@ -45,10 +46,10 @@ export const ALIGN_STRIDE = 6;
 /** Writes the alignment record of the frame at `offset` (its pelvis's heading and (x, z)). */
 export function alignmentOf(frames: ArrayLike<number>, offset: number, out: Float64Array, oo: number): void {
   const h = headingOf(frames, offset + 3);
-  out[oo] = Math.cos(h);
-  out[oo + 1] = Math.sin(h);
-  out[oo + 2] = Math.sin(h / 2);
-  out[oo + 3] = Math.cos(h / 2);
+  out[oo] = dcos(h);
+  out[oo + 1] = dsin(h);
+  out[oo + 2] = dsin(h / 2);
+  out[oo + 3] = dcos(h / 2);
   out[oo + 4] = frames[offset]!;
   out[oo + 5] = frames[offset + 2]!;
 }
