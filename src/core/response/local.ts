@@ -15,6 +15,12 @@ import type { PhysicsService, SearchService } from './pipeline.ts';
 import { Responder, type ResponderConfig, type ResponderServices } from './responder.ts';
 
 /** Runs passes on one world of one physics module. free() MUST be called. */
+/**
+ * The contact between the two characters in both passes, per point (N/m, N s/m): four times the
+ * physics' default stiffness, so a blow presses the bodies into each other less deeply.
+ */
+export const CHARACTER_CONTACT = { stiffness: 2e5, damping: 600 };
+
 export class LocalPhysics implements PhysicsService {
   readonly physics: Physics;
   readonly character: CharacterDefinition;
@@ -23,7 +29,7 @@ export class LocalPhysics implements PhysicsService {
   constructor(physics: Physics, character: CharacterDefinition) {
     this.physics = physics;
     this.character = character;
-    this.#world = physics.createWorld({ dt: SIM_DT });
+    this.#world = physics.createWorld({ dt: SIM_DT, character: CHARACTER_CONTACT });
   }
 
   static async load(character: CharacterDefinition, source?: PhysicsSource): Promise<LocalPhysics> {
