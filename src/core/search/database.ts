@@ -22,6 +22,7 @@ import { resampleBodies } from './resample.ts';
 import { buildTermScale } from './term-order.ts';
 import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowBodyDistances } from './window.ts';
 import { DEFAULT_WINDOW_FLOOR, DEFAULT_WINDOW_FRAMES, buildWeightTables, quadraticWindowWeights } from './weights.ts';
+import { MAX_CLIP_FRAMES, MAX_CLIP_SECONDS, MAX_FPS, MIN_FPS } from '../motion/limits.ts';
 
 export interface DatabaseOptions {
   /** Search rate, Hz (default 30, the paper's contact-check rate). */
@@ -195,9 +196,14 @@ export function buildSearchDatabase(
     const where = `${E}: library: clip ${c} "${clip.name}"`;
     if (names.has(clip.name)) throw new Error(`${where}: the name is used twice`);
     names.add(clip.name);
-    if (!(clip.fps > 0) || !Number.isFinite(clip.fps)) throw new Error(`${where}: fps must be > 0, got ${clip.fps}`);
-    if (!Number.isInteger(clip.frameCount) || clip.frameCount < 1) {
-      throw new Error(`${where}: frameCount must be a whole number >= 1, got ${clip.frameCount}`);
+    // The bounds of limits.ts: a clip built by hand (not through makeClip) must not make the
+    // resampling below allocate without limit.
+    if (!(clip.fps >= MIN_FPS && clip.fps <= MAX_FPS)) throw new Error(`${where}: fps must be from ${MIN_FPS} to ${MAX_FPS}, got ${clip.fps}`);
+    if (!Number.isInteger(clip.frameCount) || clip.frameCount < 1 || clip.frameCount > MAX_CLIP_FRAMES) {
+      throw new Error(`${where}: frameCount must be a whole number from 1 to ${MAX_CLIP_FRAMES}, got ${clip.frameCount}`);
+    }
+    if ((clip.frameCount - 1) / clip.fps > MAX_CLIP_SECONDS) {
+      throw new Error(`${where}: ${((clip.frameCount - 1) / clip.fps).toFixed(0)} s long, more than ${MAX_CLIP_SECONDS} s`);
     }
     if (clip.bodies.length !== clip.frameCount * BODY_FRAME_STRIDE) {
       throw new Error(
