@@ -7,7 +7,8 @@ import { existsSync, readFileSync, statSync } from 'node:fs';
 import { basename, dirname, join, resolve } from 'node:path';
 import { mirrorClip, resampleClip } from '../../core/motion/clip-ops.ts';
 import type { Clip } from '../../core/motion/clip.ts';
-import { BVH_PRESETS, parseBvhMap, type BvhMap } from '../../core/motion/bvh-maps.ts';
+import { BODY_COUNT } from '../../core/character/layout.ts';
+import { BVH_PRESETS, chooseBvhMap, parseBvhMap, type BvhMap } from '../../core/motion/bvh-maps.ts';
 import { parseBvh } from '../../core/motion/bvh-parse.ts';
 import { BVH_UNITS, retargetBvh, type BvhUnits } from '../../core/motion/bvh-retarget.ts';
 import { MAX_FPS, MIN_FPS } from '../../core/motion/limits.ts';
@@ -23,7 +24,8 @@ const usage = `usage: burst import FILE.bvh... --out DIR [--map NAME|FILE.json] 
 Converts motion-capture files into a Burst motion library file, DIR/NAME${LIBRARY_EXTENSION}.
   FILE          .bvh files (any skeleton with a known or given joint map), or DeepMimic .txt files
   --out DIR     the library directory (created if missing); other library files there are kept
-  --map         joint-name map: auto (default: the preset that fits), ${Object.keys(BVH_PRESETS).join(', ')},
+  --map         joint-name map: auto (default: the preset that maps the most bodies, named on
+                stderr), ${Object.keys(BVH_PRESETS).join(', ')},
                 or a JSON file mapping Burst body names (pelvis, abdomen, chest, head, leftUpperArm,
                 leftForearm, leftHand, leftThigh, leftShin, leftFoot, right...) to BVH joint names
   --units       BVH file units; auto (default) guesses from the skeleton's height
@@ -84,11 +86,18 @@ function readUnits(value: string | boolean | undefined): 'auto' | BvhUnits {
   throw new CliError(`--units: expected auto, ${Object.keys(BVH_UNITS).join(', ')}, got "${String(value)}"`);
 }
 
-/** Parses and retargets one BVH file, printing the parser's warnings (burst import: ...) on stderr. */
-function bvhClip(text: string, file: string, options: Parameters<typeof retargetBvh>[1]): Clip {
+/**
+ * Parses and retargets one BVH file, printing on stderr the joint map it took (with --map auto,
+ * the preset that maps the most bodies) and the parser's and retargeter's warnings.
+ */
+function bvhClip(text: string, file: string, options: NonNullable<Parameters<typeof retargetBvh>[1]>): Clip {
   const bvh = parseBvh(text, file);
+  const chosen = chooseBvhMap(bvh, options.map);
+  const how = options.map === 'auto' ? 'auto: ' : '';
+  console.error(`burst import: ${file}: joint map ${how}${typeof options.map === 'object' ? 'from --map' : `"${chosen.name}"`}, ${chosen.bodies} of ${BODY_COUNT} bodies`);
+  const clip = retargetBvh(bvh, { ...options, map: typeof options.map === 'object' ? options.map : chosen.name });
   for (const w of bvh.warnings) console.error(`burst import: warning: ${w}`);
-  return retargetBvh(bvh, options);
+  return clip;
 }
 
 const command: Command = {

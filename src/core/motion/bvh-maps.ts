@@ -4,7 +4,8 @@
  *
  * A map names, for each Burst body (BODY_NAMES in layout.ts), the BVH joint whose global rotation
  * drives it, as one name or a list of candidates tried in order. Names match exactly first, then
- * ignoring case, a namespace prefix ("mixamorig:", "mixamorig1:") and spaces/underscores.
+ * ignoring case, a namespace prefix ("mixamorig:", "mixamorig1:", and three.js's sanitised
+ * "mixamorig" as in "mixamorigHips") and spaces/underscores.
  * Unmapped bodies keep the identity rotation relative to their parent.
  */
 import { BODY_NAMES, type BodyName } from '../character/layout.ts';
@@ -51,6 +52,30 @@ export const BVH_PRESETS: Record<string, BvhMap> = {
     head: ['Head', 'Neck1', 'Neck'],
     ...LIMBS(['$Arm'], ['$ForeArm'], ['$Hand'], ['$UpLeg'], ['$Leg'], ['$Foot']),
   }),
+  /**
+   * Biovision and MotionBuilder style (Hips, Ab or Spine, Chest, Neck, Head, LeftCollar,
+   * LeftShoulder, LeftElbow, LeftWrist, LeftHip, LeftKnee, LeftAnkle, LeftToes, Right...): here
+   * "Shoulder" is the upper arm and "Hip" the thigh, unlike CMU's and Mixamo's names.
+   */
+  biovision: side('Left', 'Right', {
+    pelvis: ['Hips', 'Hip'],
+    abdomen: ['Ab', 'Abdomen', 'Spine'],
+    chest: ['Chest', 'Chest1', 'Spine1'],
+    head: ['Head', 'Neck'],
+    // No "$ForeArm" or "$UpLeg" fallbacks: with them this map would half-fit CMU and Mixamo files
+    // (whose "LeftShoulder" is the collar).
+    ...LIMBS(['$Shoulder', '$UpArm'], ['$Elbow', '$LowArm'], ['$Wrist', '$Hand'],
+      ['$Hip', '$Thigh'], ['$Knee', '$LowLeg'], ['$Ankle', '$Foot']),
+  }),
+  /** DeepMimic's and AMP's humanoid (pelvis, torso, head, right_upper_arm, right_lower_arm, right_hand, right_thigh, right_shin, right_foot, left_...). */
+  deepmimic: side('left', 'right', {
+    pelvis: ['pelvis'],
+    abdomen: ['abdomen', 'spine', 'lower_torso'],
+    chest: ['torso', 'chest', 'upper_torso'],
+    head: ['head', 'neck'],
+    ...LIMBS(['$_upper_arm', '$_shoulder'], ['$_lower_arm', '$_elbow', '$_forearm'], ['$_hand', '$_wrist'],
+      ['$_thigh', '$_hip'], ['$_shin', '$_knee'], ['$_foot', '$_ankle']),
+  }),
   /** 3ds Max Biped (Bip01 Pelvis, Bip01 Spine, Bip01 L Thigh, Bip01 L Calf, Bip01 L UpperArm, ...). */
   biped: side('L', 'R', {
     pelvis: ['Bip01 Pelvis', 'Bip001 Pelvis'],
@@ -79,7 +104,8 @@ export const REQUIRED_BODIES: readonly BodyName[] = [
 
 function loose(name: string): string {
   const colon = name.lastIndexOf(':');
-  return (colon >= 0 ? name.slice(colon + 1) : name).toLowerCase().replace(/[\s_]+/g, '');
+  // three.js's PropertyBinding.sanitizeNodeName drops the colon: "mixamorigHips".
+  return (colon >= 0 ? name.slice(colon + 1) : name).toLowerCase().replace(/[\s_]+/g, '').replace(/^mixamorig\d*(?=.)/, '');
 }
 
 /**
@@ -144,15 +170,15 @@ function score(bvh: Bvh, map: BvhMap): number {
 }
 
 /**
- * Picks a map: a preset name ("mixamo", "cmu", "biped", "unreal", "burst"), "auto" (the preset that
- * fits best, see score), or a user map object. Returns the map and its name.
+ * Picks a map: a preset name (a key of BVH_PRESETS), "auto" (the preset that maps the most bodies,
+ * see score), or a user map object. Returns the map, its name and how many bodies it maps.
  */
-export function chooseBvhMap(bvh: Bvh, map: string | BvhMap = 'auto'): { map: BvhMap; name: string } {
-  if (typeof map !== 'string') return { map, name: 'user map' };
+export function chooseBvhMap(bvh: Bvh, map: string | BvhMap = 'auto'): { map: BvhMap; name: string; bodies: number } {
+  if (typeof map !== 'string') return { map, name: 'user map', bodies: mappedBodies(bvh, map) };
   if (map !== 'auto') {
     const preset = BVH_PRESETS[map];
     if (!preset) throw new Error(`Burst.BVH: unknown map "${map}" (expected auto, ${Object.keys(BVH_PRESETS).join(', ')}, or a JSON file)`);
-    return { map: preset, name: map };
+    return { map: preset, name: map, bodies: mappedBodies(bvh, preset) };
   }
   let best = '', bestScore = -1;
   for (const [name, preset] of Object.entries(BVH_PRESETS)) {
@@ -165,7 +191,16 @@ export function chooseBvhMap(bvh: Bvh, map: string | BvhMap = 'auto'): { map: Bv
         `${bvh.joints.slice(0, 12).map((j) => echo(j.name, 80)).join(', ')}${bvh.joints.length > 12 ? ', ...' : ''}; pass a map file`,
     );
   }
-  return { map: BVH_PRESETS[best]!, name: best };
+  return { map: BVH_PRESETS[best]!, name: best, bodies: mappedBodies(bvh, BVH_PRESETS[best]!) };
+}
+
+/** How many of the 16 bodies a map resolves in a file (0 when a required body is missing). */
+function mappedBodies(bvh: Bvh, map: BvhMap): number {
+  try {
+    return resolveDetailed(bvh, map, '').joints.reduce((n, i) => n + (i >= 0 ? 1 : 0), 0);
+  } catch {
+    return 0;
+  }
 }
 
 /**
