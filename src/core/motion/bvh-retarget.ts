@@ -18,6 +18,9 @@
  *   by Burst's leg length over the source's (rootScale "legs", the default: no foot sliding on
  *   Burst's shorter or longer legs) or by the file's units ("units": the actor's true travel).
  *
+ * A first frame far from the rest of the clip (CMU's MotionBuilder-friendly conversions start with
+ * a T-pose the converter added) is dropped, with a warning in `bvh.warnings`; see addedFirstFrame.
+ *
  * BVH position channels replace the joint's OFFSET components they name (root translation as
  * written by most tools); rotation channels multiply in the order listed.
  */
@@ -29,7 +32,7 @@ import { type BvhMap, chooseBvhMap, resolveBvhMap } from './bvh-maps.ts';
 import type { Clip } from './clip.ts';
 import { makeClip } from './clip-ops.ts';
 import { echo } from '../echo.ts';
-import { quatFromBasis, quatFromUnitVectors, quatMul, quatMulConjA, quatRotate } from './quat.ts';
+import { quatAngleBetween, quatFromBasis, quatFromUnitVectors, quatMul, quatMulConjA, quatRotate } from './quat.ts';
 import { dcos, dsin } from './dmath.ts';
 
 export const BVH_UNITS = { m: 1, cm: 0.01, mm: 0.001, in: 0.0254 } as const;
@@ -46,6 +49,11 @@ export interface RetargetOptions {
   rootScale?: 'legs' | 'units';
   /** Clip name (default: the file name without folders and extension). */
   name?: string;
+  /**
+   * Keep a first frame that addedFirstFrame flags (default false: it is dropped, and a warning
+   * naming the file is pushed onto the Bvh's warnings).
+   */
+  keepFirstFrame?: boolean;
   /** Clip source (default: the file name). */
   source?: string;
   def?: CharacterDefinition;
@@ -280,7 +288,40 @@ export function retargetBvh(bvh: Bvh, options: RetargetOptions = {}): Clip {
   const rawFps = 1 / bvh.frameTime;
   const fps = Math.abs(rawFps - Math.round(rawFps)) < 0.01 ? Math.round(rawFps) : rawFps;
   const base = bvh.file.replace(/^.*[\\/]/, '').replace(/\.bvh$/i, '');
-  return makeClip(options.name ?? base, fps, poses, { source: options.source ?? bvh.file, def });
+  const added = options.keepFirstFrame ? null : addedFirstFrame(poses, bvh.frameCount);
+  if (added) {
+    const r = (v: number) => ((v * 180) / Math.PI).toFixed(0);
+    bvh.warnings.push(
+      `Burst.BVH: ${bvh.file}: frame 0 is far from frame 1 (a joint turns ${r(added.jump)} deg between them, where 98 % of the later frames' steps are under ${r(added.rest)} deg): ` +
+        `a pose the exporter added (CMU's conversions start with a T-pose); dropped`,
+    );
+  }
+  return makeClip(options.name ?? base, fps, added ? poses.slice(POSE_STRIDE) : poses, { source: options.source ?? bvh.file, def });
+}
+
+/** Largest rotation change (radians) of the root or any joint between frames a and b. */
+function poseStep(poses: Float32Array, a: number, b: number): number {
+  let m = 0;
+  for (let q = 3; q < POSE_STRIDE; q += 4) m = Math.max(m, quatAngleBetween(poses, a * POSE_STRIDE + q, poses, b * POSE_STRIDE + q));
+  return m;
+}
+
+/**
+ * Whether frame 0 of retargeted poses was added by an exporter rather than captured (CMU's
+ * MotionBuilder-friendly conversions put a T-pose there): its step to frame 1 is over 0.5 rad and
+ * over 4 times the 98th percentile of the steps between later frames (a fall's fastest frames and
+ * a wrist's flips are the top 2 %; CMU's T-pose frames jump 81 to 162 degrees where that
+ * percentile is 5 to 12). Returns the step and that percentile (radians), or null. Needs 4 frames.
+ */
+export function addedFirstFrame(poses: Float32Array, frameCount: number): { jump: number; rest: number } | null {
+  if (frameCount < 4) return null;
+  const jump = poseStep(poses, 0, 1);
+  if (!(jump > 0.5)) return null;
+  const steps = new Float64Array(frameCount - 2);
+  for (let f = 1; f + 1 < frameCount; f++) steps[f - 1] = poseStep(poses, f, f + 1);
+  steps.sort();
+  const rest = steps[Math.min(steps.length - 1, Math.floor(steps.length * 0.98))]!;
+  return jump > 4 * rest ? { jump, rest } : null;
 }
 
 /** Parses BVH text and retargets it: the whole import of one file. */
