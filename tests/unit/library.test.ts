@@ -5,7 +5,7 @@ import { describe, expect, it } from 'vitest';
 import { POSE_STRIDE } from '../../src/core/character/layout.ts';
 import type { MotionLibrary } from '../../src/core/motion/clip.ts';
 import { makeClip } from '../../src/core/motion/clip-ops.ts';
-import { parseLibrary, serializeLibrary } from '../../src/core/motion/library-file.ts';
+import { mergeLibraries, parseLibrary, serializeLibrary } from '../../src/core/motion/library-file.ts';
 import { readLibraryDir, writeLibraryFile } from '../../src/core/motion/node-library.ts';
 
 function lib(names: string[], seed = 1): MotionLibrary {
@@ -63,6 +63,19 @@ describe('library file', () => {
     const dataOffset = new DataView(nan.buffer).getUint32(28, true);
     new DataView(nan.buffer).setFloat32(dataOffset + 4 * (POSE_STRIDE + 5), NaN, true);
     expect(() => parseLibrary(nan, { file: 'x.burstlib' })).toThrow('Burst.Library: x.burstlib: clip "a": frame 1: value 5 is NaN');
+  });
+
+  it('merges a user library after the shipped one, and refuses a clip name in both, naming both sources', () => {
+    const shipped = lib(['walk', 'kick']);
+    const own = lib(['fall', 'stagger'], 7);
+    const merged = mergeLibraries([shipped, own], ['the shipped library', 'my-library']);
+    expect(merged.clips.map((c) => c.name)).toEqual(['walk', 'kick', 'fall', 'stagger']);
+    expect(merged.clips[2]).toBe(own.clips[0]);
+    const clash = lib(['fall', 'kick'], 9);
+    expect(() => mergeLibraries([shipped, clash], ['the shipped library', 'my-library'])).toThrow(
+      'Burst.Library: clip "kick" is in both the shipped library (source test kick ünïcode) and my-library (source test kick ünïcode); rename one',
+    );
+    expect(() => mergeLibraries([lib(['a', 'a'])])).toThrow('clip "a" is twice in library 1');
   });
 
   it('refuses duplicate clip names on write', () => {

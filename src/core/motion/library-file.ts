@@ -245,18 +245,29 @@ export function findClip(lib: MotionLibrary, name: string): Clip | undefined {
 }
 
 /**
- * Merges libraries into one; clip names must be unique across them (throws `Burst.Library:
- * duplicate clip name "..."` otherwise). The clips are shared, not copied.
+ * Merges libraries into one, their clips in order: e.g. a user's own clips after the shipped ones,
+ * `mergeLibraries([shipped, own], ['the shipped library', 'my-library'])`. Clip names must be
+ * unique across them: a name in two of them throws `Burst.Library: clip "NAME" is in both A
+ * (source ...) and B (source ...)`, A and B from `names` (default "library 1", "library 2", ...).
+ * The clips are shared, not copied.
  */
-export function mergeLibraries(libs: MotionLibrary[]): MotionLibrary {
-  const seen = new Set<string>();
+export function mergeLibraries(libs: MotionLibrary[], names: string[] = []): MotionLibrary {
+  const seen = new Map<string, { clip: Clip; lib: number }>();
   const clips: Clip[] = [];
-  for (const l of libs) {
+  const nameOf = (i: number) => names[i] ?? `library ${i + 1}`;
+  libs.forEach((l, i) => {
     for (const c of l.clips) {
-      if (seen.has(c.name)) throw new Error(`Burst.Library: duplicate clip name "${echo(c.name)}"`);
-      seen.add(c.name);
+      const other = seen.get(c.name);
+      if (other) {
+        const where = other.lib === i ? `twice in ${nameOf(i)}` : `in both ${nameOf(other.lib)}`;
+        throw new Error(
+          `Burst.Library: clip "${echo(c.name)}" is ${where} (source ${echo(other.clip.source, 200)}) and ` +
+            `${other.lib === i ? 'again' : nameOf(i)} (source ${echo(c.source, 200)}); rename one`,
+        );
+      }
+      seen.set(c.name, { clip: c, lib: i });
       clips.push(c);
     }
-  }
+  });
   return { clips };
 }
