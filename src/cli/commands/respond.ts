@@ -1,5 +1,6 @@
 import { HUMANOID } from '../../core/character/humanoid.ts';
 import type { MotionLibrary } from '../../core/motion/clip.ts';
+import { mergeLibraries } from '../../core/motion/library-file.ts';
 import { loadShippedLibrary, readLibraryDir } from '../../core/motion/node-library.ts';
 import { createLocalResponder } from '../../core/response/local.ts';
 import { summarizeResult } from '../../core/response/summary.ts';
@@ -8,8 +9,8 @@ import type { Command } from '../command.ts';
 import { checkOutFile, CliError, numberFlag, parseArgs, shownArg, writeFileAtomic } from '../command.ts';
 
 const usage = `usage: burst respond --attacker CLIP --recipient CLIP [--facing DEG] [--delay S]
-                     [--friction MU] [--distance M] [--strength X] [--hold] [--library DIR]
-                     [--json] [--out FILE.json|FILE.bvh]
+                     [--friction MU] [--distance M] [--strength X] [--hold] [--library DIR [--only]]
+                     [--attacker-time T] [--recipient-time T] [--json] [--out FILE.json|FILE.bvh]
 
 Computes the dynamic response to a strike: the attacker plays CLIP, the recipient plays its
 clip facing the attacker at DEG degrees (0 faces it, 180 back turned, 90 its left side); at the
@@ -20,8 +21,12 @@ starts after the reaction delay (seconds, 0 to 0.5; default 0.15), on ground fri
   --distance M   root-to-root distance at the strike (default: where it lands on the trunk)
   --strength X   the blow's strength, 0.25 to 4: a factor on the striking limb's mass, the
                  attacker's clip played as captured (default 1)
-  --hold         the recipient holds its clip's first frame (a standing recipient)
-  --library DIR  a library folder (default: the shipped library)
+  --hold         the recipient holds its clip's frame at --recipient-time (a standing recipient)
+  --attacker-time T, --recipient-time T
+                 where each clip starts, seconds into it (default 0)
+  --library DIR  a library folder whose clips are added after the shipped library's (a clip name
+                 in both is refused)
+  --only         with --library: DIR's clips only, without the shipped library
   --json         print the result summary as JSON (scenario, match, transition, timings, quality)
   --out FILE     also write the result: .json (summary with both characters' frames) or .bvh (both characters)`;
 
@@ -33,6 +38,7 @@ const command: Command = {
     const { flags, positional } = parseArgs(args, {
       attacker: 'string', recipient: 'string', facing: 'string', delay: 'string', friction: 'string',
       distance: 'string', strength: 'string', library: 'string', json: 'boolean', out: 'string', hold: 'boolean',
+      only: 'boolean', 'attacker-time': 'string', 'recipient-time': 'string',
     });
     if (positional.length) throw new CliError(`unexpected argument "${positional[0]}"`);
     if (typeof flags.attacker !== 'string') throw new CliError('--attacker CLIP is required');
@@ -47,7 +53,16 @@ const command: Command = {
     const friction = numberFlag(flags, 'friction', 0.5);
     const distance = flags.distance === undefined ? undefined : numberFlag(flags, 'distance', 0);
     const strength = numberFlag(flags, 'strength', 1);
-    const library: MotionLibrary = typeof flags.library === 'string' ? readLibraryDir(flags.library) : await loadShippedLibrary();
+    const attackerStart = numberFlag(flags, 'attacker-time', 0);
+    const recipientStart = numberFlag(flags, 'recipient-time', 0);
+    for (const [flag, v] of [['attacker-time', attackerStart], ['recipient-time', recipientStart]] as const) {
+      if (v < 0) throw new CliError(`--${flag}: expected seconds into the clip, 0 or more, got ${shownArg(String(flags[flag]))}`);
+    }
+    if (flags.only === true && typeof flags.library !== 'string') throw new CliError('--only needs --library DIR');
+    let library: MotionLibrary;
+    if (typeof flags.library !== 'string') library = await loadShippedLibrary();
+    else if (flags.only === true) library = readLibraryDir(flags.library);
+    else library = mergeLibraries([await loadShippedLibrary(), readLibraryDir(flags.library)], ['the shipped library', flags.library]);
     const responder = createLocalResponder({ library, character: HUMANOID });
     try {
       const result = await responder.respond({
@@ -58,6 +73,8 @@ const command: Command = {
         friction,
         distance,
         strength,
+        attackerStart,
+        recipientStart,
         recipientHold: flags.hold === true,
       });
       const summary = summarizeResult(result);
