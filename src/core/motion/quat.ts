@@ -70,27 +70,8 @@ export function quatRotate(q: Num, qo: number, v: Num, vo: number, out: Num, oo:
  * to normalised linear interpolation when the quaternions are nearly equal.
  */
 export function quatSlerp(a: Num, ao: number, b: Num, bo: number, t: number, out: Num, oo: number): void {
-  const ax = a[ao]!, ay = a[ao + 1]!, az = a[ao + 2]!, aw = a[ao + 3]!;
-  let bx = b[bo]!, by = b[bo + 1]!, bz = b[bo + 2]!, bw = b[bo + 3]!;
-  let d = ax * bx + ay * by + az * bz + aw * bw;
-  if (d < 0) {
-    d = -d; bx = -bx; by = -by; bz = -bz; bw = -bw;
-  }
-  let s0: number, s1: number;
-  if (d > 0.9995) {
-    s0 = 1 - t;
-    s1 = t;
-  } else {
-    const th = dacos(d);
-    const sn = dsin(th);
-    s0 = dsin((1 - t) * th) / sn;
-    s1 = dsin(t * th) / sn;
-  }
-  out[oo] = s0 * ax + s1 * bx;
-  out[oo + 1] = s0 * ay + s1 * by;
-  out[oo + 2] = s0 * az + s1 * bz;
-  out[oo + 3] = s0 * aw + s1 * bw;
-  quatNormalize(out, oo);
+  const s = a[ao]! * b[bo]! + a[ao + 1]! * b[bo + 1]! + a[ao + 2]! * b[bo + 2]! + a[ao + 3]! * b[bo + 3]! < 0 ? -1 : 1;
+  slerpSigned(a, ao, b, bo, s, t, out, oo);
 }
 
 /**
@@ -101,8 +82,13 @@ export function quatSlerp(a: Num, ao: number, b: Num, bo: number, t: number, out
  * of 2 pi apart, the same rotation) it returns a.
  */
 export function quatSlerpArc(a: Num, ao: number, b: Num, bo: number, t: number, out: Num, oo: number): void {
+  slerpSigned(a, ao, b, bo, 1, t, out, oo);
+}
+
+/** slerp from a to sign * b (sign +-1), normalised, as quatSlerp and quatSlerpArc describe. */
+function slerpSigned(a: Num, ao: number, b: Num, bo: number, sign: number, t: number, out: Num, oo: number): void {
   const ax = a[ao]!, ay = a[ao + 1]!, az = a[ao + 2]!, aw = a[ao + 3]!;
-  const bx = b[bo]!, by = b[bo + 1]!, bz = b[bo + 2]!, bw = b[bo + 3]!;
+  const bx = sign * b[bo]!, by = sign * b[bo + 1]!, bz = sign * b[bo + 2]!, bw = sign * b[bo + 3]!;
   const d = Math.max(-1, Math.min(1, ax * bx + ay * by + az * bz + aw * bw));
   let s0: number, s1: number;
   if (d > 0.9995) {
