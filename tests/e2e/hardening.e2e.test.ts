@@ -6,9 +6,8 @@
  */
 import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, expect, inject, test } from 'vitest';
-import type { Page } from 'playwright-core';
 import { openBrowser, type BrowserSession } from './browser.ts';
-import { hookState, waitReady } from './page-helpers.ts';
+import { dropFiles, hookState, waitReady } from './page-helpers.ts';
 
 let session: BrowserSession;
 
@@ -30,18 +29,6 @@ function withFirstValue(value: string): string {
   vals[0] = value;
   lines[row] = vals.join(' ');
   return lines.join('\n');
-}
-
-/** Dispatches a drop of files (name, text) on the page, as a file manager would. */
-async function dropFiles(page: Page, files: { name: string; text: string }[]): Promise<void> {
-  await page.evaluate((list) => {
-    const dt = new DataTransfer();
-    for (const f of list) dt.items.add(new File([f.text], f.name, { type: 'application/octet-stream' }));
-    const target = document.querySelector('#viewport') ?? document.body;
-    for (const type of ['dragenter', 'dragover', 'drop']) {
-      target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
-    }
-  }, files);
 }
 
 test('a dropped BVH with a value beyond float32 is refused and named; good files dropped after it and with it join the library', async () => {

@@ -4,9 +4,8 @@
  * search; a malformed file shows its error on the page and nothing already loaded is lost.
  */
 import { afterAll, beforeAll, expect, inject, test } from 'vitest';
-import type { Page } from 'playwright-core';
 import { openBrowser, type BrowserSession } from './browser.ts';
-import { hookState, seeded, waitForResult, waitReady } from './page-helpers.ts';
+import { dropFiles, hookState, seeded, waitForResult, waitReady } from './page-helpers.ts';
 
 let session: BrowserSession;
 
@@ -62,18 +61,6 @@ function cmuStyleBvh(frames: number, seed: number, prefix = ''): string {
     lines.push(row.join(' '));
   }
   return lines.join('\n') + '\n';
-}
-
-/** Dispatches a drop of files (name, text) on the page, as a file manager would. */
-async function dropFiles(page: Page, files: { name: string; text: string }[]): Promise<void> {
-  await page.evaluate((list) => {
-    const dt = new DataTransfer();
-    for (const f of list) dt.items.add(new File([f.text], f.name, { type: 'application/octet-stream' }));
-    const target = document.querySelector('#viewport') ?? document.body;
-    for (const type of ['dragenter', 'dragover', 'drop']) {
-      target.dispatchEvent(new DragEvent(type, { dataTransfer: dt, bubbles: true, cancelable: true }));
-    }
-  }, files);
 }
 
 test('a dropped BVH file appears in the library, the clip choosers and the search; a malformed one shows its error and loses nothing', async () => {

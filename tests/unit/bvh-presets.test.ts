@@ -4,27 +4,15 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { fileURLToPath } from 'node:url';
 import { describe, expect, it, test } from 'vitest';
-import { BODY_NAMES, POSE_STRIDE } from '../../src/core/character/layout.ts';
+import { BODY_NAMES } from '../../src/core/character/layout.ts';
 import { chooseBvhMap, resolveBvhMap } from '../../src/core/motion/bvh-maps.ts';
 import { parseBvh } from '../../src/core/motion/bvh-parse.ts';
 import { retargetBvh } from '../../src/core/motion/bvh-retarget.ts';
-import { quatAngleBetween } from '../../src/core/motion/quat.ts';
+import { fixture, poseDiff, source } from './bvh.fixture.ts';
 
 const root = fileURLToPath(new URL('../..', import.meta.url));
-const fixture = (name: string) => readFileSync(new URL(`../fixtures/bvh/${name}`, import.meta.url), 'utf8');
-const source = JSON.parse(fixture('source-poses.json')) as { fps: number; frames: number; poses: number[] };
 const SHARED = join(root, '..', 'shared', 'mocap');
 
-/** Largest rotation (radians) and root position (metres) difference between two pose arrays. */
-function poseDiff(a: ArrayLike<number>, b: ArrayLike<number>, frames: number): { rot: number; pos: number } {
-  let rot = 0, pos = 0;
-  for (let f = 0; f < frames; f++) {
-    const o = f * POSE_STRIDE;
-    for (let k = 0; k < 3; k++) pos = Math.max(pos, Math.abs(a[o + k]! - b[o + k]!));
-    for (let q = 3; q < POSE_STRIDE; q += 4) rot = Math.max(rot, quatAngleBetween(a as Float32Array, o + q, b as Float32Array, o + q));
-  }
-  return { rot, pos };
-}
 
 /** The mixamo-tpose fixture with every joint renamed by `table` ("$" in a name: the side). */
 const rename = (table: Record<string, string>) => fixture('mixamo-tpose.bvh').replace(/mixamorig:(\w+)/g, (_, n: string) => {

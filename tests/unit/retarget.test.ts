@@ -1,4 +1,3 @@
-import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { BODY_FRAME_STRIDE, POSE_STRIDE } from '../../src/core/character/layout.ts';
 import { parseBvhMap } from '../../src/core/motion/bvh-maps.ts';
@@ -10,21 +9,10 @@ import { findClip } from '../../src/core/motion/library-file.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { eulerOrder, eulerToQuat, quatToEuler } from '../../src/core/motion/bvh-euler.ts';
 import { quatAngleBetween, quatMul, quatMulConjB, quatRotate } from '../../src/core/motion/quat.ts';
+import { fixture, poseDiff, source } from './bvh.fixture.ts';
 
-const fixture = (name: string) => readFileSync(new URL(`../fixtures/bvh/${name}`, import.meta.url), 'utf8');
-const source = JSON.parse(fixture('source-poses.json')) as { fps: number; frames: number; poses: number[] };
 const RIGS = ['cmu-tpose.bvh', 'cmu-apose.bvh', 'mixamo-tpose.bvh', 'mixamo-apose.bvh'];
 
-/** Largest rotation difference (radians) and root position difference (metres) between two pose arrays. */
-function poseDiff(a: ArrayLike<number>, b: ArrayLike<number>, frames: number): { rot: number; pos: number } {
-  let rot = 0, pos = 0;
-  for (let f = 0; f < frames; f++) {
-    const o = f * POSE_STRIDE;
-    for (let k = 0; k < 3; k++) pos = Math.max(pos, Math.abs(a[o + k]! - b[o + k]!));
-    for (let q = 3; q < POSE_STRIDE; q += 4) rot = Math.max(rot, quatAngleBetween(a as Float32Array, o + q, b as Float32Array, o + q));
-  }
-  return { rot, pos };
-}
 
 describe('retargeting BVH rigs onto the Burst character', () => {
   it('CMU- and Mixamo-style rigs in T-pose and A-pose all give the pose they were made from', () => {

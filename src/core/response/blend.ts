@@ -139,18 +139,15 @@ export function blendAttacker(sim: Float32Array, clip: Float32Array, frames: num
  */
 export function limitRotationSpeed(poses: Float32Array, frames: number, maxStep: number): number {
   let worst = 0;
-  const step = (a: number, b: number, q: number, fix: number) => {
-    const ang = quatAngleBetween(poses, a * POSE_STRIDE + q, poses, b * POSE_STRIDE + q);
-    worst = Math.max(worst, ang);
-    if (ang > maxStep) quatSlerp(poses, a * POSE_STRIDE + q, poses, fix * POSE_STRIDE + q, maxStep / ang, poses, fix * POSE_STRIDE + q);
+  // Turns frame `to`'s rotation q toward frame `from`'s until it is at most maxStep away.
+  const pull = (from: number, to: number, q: number) => {
+    const ang = quatAngleBetween(poses, from * POSE_STRIDE + q, poses, to * POSE_STRIDE + q);
+    if (ang > maxStep) quatSlerp(poses, from * POSE_STRIDE + q, poses, to * POSE_STRIDE + q, maxStep / ang, poses, to * POSE_STRIDE + q);
+    return ang;
   };
   for (const q of POSE_QUATS) {
-    for (let k = 1; k < frames - 1; k++) step(k - 1, k, q, k);
-    for (let k = frames - 2; k >= 1; k--) {
-      // toward the frame after: slerp from k + 1 to k
-      const ang = quatAngleBetween(poses, (k + 1) * POSE_STRIDE + q, poses, k * POSE_STRIDE + q);
-      if (ang > maxStep) quatSlerp(poses, (k + 1) * POSE_STRIDE + q, poses, k * POSE_STRIDE + q, maxStep / ang, poses, k * POSE_STRIDE + q);
-    }
+    for (let k = 1; k < frames - 1; k++) worst = Math.max(worst, pull(k - 1, k, q));
+    for (let k = frames - 2; k >= 1; k--) pull(k + 1, k, q);
   }
   return worst;
 }

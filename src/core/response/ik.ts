@@ -49,15 +49,12 @@ function writeJoint(pose: Num, o: number, q: Num, qo: number): void {
 }
 
 /**
- * Writes into _q[QR..] the rotation taking the orthonormal frame (e, n, e x n) to (e2, n2, e2 x n2):
- * e and n are unit vectors (n is orthogonalised against e here), e2 and n2 orthonormal.
+ * Writes into _q[oo..] the rotation taking the world axes to the orthonormal frame (e, n, e x n):
+ * e is a unit vector, n is orthogonalised against it here (any perpendicular when n lies along e).
  */
-function frameRotation(
-  ex: number, ey: number, ez: number, nx: number, ny: number, nz: number,
-  fx: number, fy: number, fz: number, mx: number, my: number, mz: number,
-): void {
+function basisRotation(ex: number, ey: number, ez: number, nx: number, ny: number, nz: number, oo: number): void {
   const b = _b;
-  let d = nx * ex + ny * ey + nz * ez;
+  const d = nx * ex + ny * ey + nz * ez;
   nx -= d * ex; ny -= d * ey; nz -= d * ez;
   let l = Math.hypot(nx, ny, nz);
   if (l < 1e-12) {
@@ -69,15 +66,19 @@ function frameRotation(
   b[0] = ex; b[1] = ey; b[2] = ez;
   b[3] = nx; b[4] = ny; b[5] = nz;
   b[6] = ey * nz - ez * ny; b[7] = ez * nx - ex * nz; b[8] = ex * ny - ey * nx;
-  quatFromBasis(b, 0, b, 3, b, 6, _q, QB);
-  d = mx * fx + my * fy + mz * fz;
-  mx -= d * fx; my -= d * fy; mz -= d * fz;
-  l = Math.hypot(mx, my, mz);
-  mx /= l; my /= l; mz /= l;
-  b[0] = fx; b[1] = fy; b[2] = fz;
-  b[3] = mx; b[4] = my; b[5] = mz;
-  b[6] = fy * mz - fz * my; b[7] = fz * mx - fx * mz; b[8] = fx * my - fy * mx;
-  quatFromBasis(b, 0, b, 3, b, 6, _q, QN);
+  quatFromBasis(b, 0, b, 3, b, 6, _q, oo);
+}
+
+/**
+ * Writes into _q[QR..] the rotation taking the frame (e, n, e x n) to (f, m, f x m): e and f are
+ * unit vectors, n and m are orthogonalised against them (basisRotation).
+ */
+function frameRotation(
+  ex: number, ey: number, ez: number, nx: number, ny: number, nz: number,
+  fx: number, fy: number, fz: number, mx: number, my: number, mz: number,
+): void {
+  basisRotation(ex, ey, ez, nx, ny, nz, QB);
+  basisRotation(fx, fy, fz, mx, my, mz, QN);
   quatMulConjB(_q, QN, _q, QB, _q, QR);
 }
 

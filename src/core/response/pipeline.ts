@@ -11,7 +11,7 @@ import { poseVelocity } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
 import { afterFramesOf, blendAttackerInto, finishRecipient, keepAboveGround, moveClearOfAttacker, nextContact, stageTimes, yieldToAttacker } from './assemble.ts';
 import { limitRotationSpeed } from './blend.ts';
-import { comDistance, MAX_ROTATION_SPEED, PUSH_CHECK_TIME, runBurst, type Burst } from './burst.ts';
+import { comDistance, MAX_ROTATION_SPEED, PUSH_CHECK_TIME, runBurst, type Burst, type MatchConstraints } from './burst.ts';
 import { DEFAULT_RESPONSE_OPTIONS, resolveClip, resolveScenario, type ResponseContext, type ResponseOptions } from './options.ts';
 import { RECORD_RATE } from './passes.ts';
 import { placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
@@ -28,6 +28,20 @@ const now = () => (typeof performance !== 'undefined' ? performance.now() : Date
 
 function toCandidate(m: SearchMatch): MatchCandidate {
   return { clip: m.clipName, clipTime: m.clipTime, handoverTime: m.handoverTime, alignment: m.alignment, distance: m.distance, breakdown: m.breakdown };
+}
+
+/**
+ * What a burst's match must respect (burst.ts MatchConstraints): the attacker's clip from
+ * `attackerStart`, its root where it stands at the burst's start (`attackerPose` at offset `ao`),
+ * and the no-hit motion (`noHit` from scene time `t`) PUSH_CHECK_TIME later.
+ */
+function pushConstraints(
+  def: ResponseContext['character'], attacker: Track, attackerStart: number, attackerPose: Float32Array, ao: number, noHit: Track, t: number,
+): MatchConstraints {
+  const from: [number, number] = [attackerPose[ao]!, attackerPose[ao + 2]!];
+  const pose = new Float32Array(POSE_STRIDE);
+  trackPose(noHit, t + PUSH_CHECK_TIME, pose);
+  return { attacker, attackerStart, from, noHitDistance: comDistance(def, pose, from[0], from[1]) };
 }
 
 function stateOf(tr: Track, t: number): { pose: Float32Array; vel: Float32Array } {
@@ -95,14 +109,8 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   const aState = stateOf(scene.attacker, ts);
   const strikeAt = Math.max(0, scene.strikeTime - ts);
   const strike = { strikeBody: scene.strike.body, strength: s.strength };
-  const noHit = (tr: Track, t: number) => {
-    const pose = new Float32Array(POSE_STRIDE);
-    trackPose(tr, t + PUSH_CHECK_TIME, pose);
-    return comDistance(def, pose, aState.pose[0]!, aState.pose[2]!);
-  };
-  const push = { from: [aState.pose[0]!, aState.pose[2]!] as [number, number], noHitDistance: noHit(scene.recipient, ts) };
   const b = await runBurst(ctx, o, {
-    constraints: { attacker: scene.attacker, attackerStart: ts, ...push },
+    constraints: pushConstraints(def, scene.attacker, ts, aState.pose, 0, scene.recipient, ts),
     recipient: rState,
     previous: scene.recipient,
     previousStart: ts,
@@ -148,14 +156,8 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
       speed: 1,
       placement: prevBurst.placement,
     };
-    const push2 = { from: [ap[k * POSE_STRIDE]!, ap[k * POSE_STRIDE + 2]!] as [number, number], noHitDistance: 0 };
-    {
-      const pose = new Float32Array(POSE_STRIDE);
-      trackPose(previous, PUSH_CHECK_TIME, pose);
-      push2.noHitDistance = comDistance(def, pose, push2.from[0], push2.from[1]);
-    }
     const bn = await runBurst(ctx, o, {
-      constraints: { attacker: scene.attacker, attackerStart: t2, ...push2 },
+      constraints: pushConstraints(def, scene.attacker, t2, ap, k * POSE_STRIDE, previous, 0),
       recipient: r2, previous, previousStart: 0, delay: s.delay, friction: s.friction,
       attacker: { state: state(ap), track: scene.attacker, start: t2, strikeAt: 0, ...strike },
     });
