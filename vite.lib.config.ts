@@ -1,6 +1,6 @@
 /**
- * The library build (`npm run build:lib`): src/index.ts, src/node.ts and src/shipped-library.ts as
- * ES modules in dist/lib/, with the two Web Workers as entries of their own, the wasm module copied
+ * The library build (`npm run build:lib`): src/index.ts, src/node.ts, src/shipped-library.ts and
+ * src/three/index.ts (burst/three, with three.js left external) as ES modules in dist/lib/, with the two Web Workers as entries of their own, the wasm module copied
  * next to them, and .d.ts types (tsc, tsconfig.lib.json).
  *
  * Everything lands flat in dist/lib/ so that every `new URL('./x', import.meta.url)` in the output
@@ -100,12 +100,15 @@ export default defineConfig({
         burst: 'src/index.ts',
         node: 'src/node.ts',
         'shipped-library': 'src/shipped-library.ts',
+        three: 'src/three/index.ts',
         'physics.worker': 'src/workers/physics.worker.ts',
         'search.worker': 'src/workers/search.worker.ts',
       },
       formats: ['es'],
     },
     rollupOptions: {
+      // burst/three's peer dependency: the game's own copy of three.js, never bundled.
+      external: [/^three(\/.*)?$/],
       output: {
         entryFileNames: '[name].js',
         chunkFileNames: '[name]-[hash].js',
