@@ -1,16 +1,44 @@
 /**
  * The orbit camera, on the page: OrbitControls read the pointer on the 3D view's canvas and move a
- * camera whose pose is sent to the renderer whenever it changes. Framing points it at the fight.
+ * camera whose pose is sent to the renderer whenever it changes.
+ *
+ * Framing: the camera frames a fight's bounding box (both characters over the whole response,
+ * shown.ts) so that every corner of it is in the picture, gliding there over about half a second.
+ * Until the user turns the view it looks from three-quarters (THREE_QUARTER off the line from the
+ * attacker to the recipient, a little from above), so a strike along that line is seen from the
+ * side and never hidden behind the attacker; after that, framing keeps the user's direction.
+ * World frame: Y up, metres.
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { CameraMessage } from './render/protocol.ts';
+
+/** Angle between the default view direction and the attacker-to-recipient line, radians. */
+export const THREE_QUARTER = (62 * Math.PI) / 180;
+/** Height of the default view above the horizon, radians. */
+export const ELEVATION = (14 * Math.PI) / 180;
+/** Rate of the glide to a new framing, 1/s (about 95% there after 0.6 s). */
+const GLIDE_RATE = 5;
+
+/** What to frame: an axis-aligned box (world, metres) and the horizontal line of the fight (unit x, z). */
+export interface FightView {
+  min: [number, number, number];
+  max: [number, number, number];
+  line: [number, number];
+}
 
 export class CameraRig {
   readonly camera = new THREE.PerspectiveCamera(40, 1, 0.05, 100);
   private controls: OrbitControls;
   private dirty = true;
   private readonly message: CameraMessage = { position: [0, 0, 0], quaternion: [0, 0, 0, 1], fov: 40 };
+  /** The user turned or zoomed the view since the last "frame the fight". */
+  userMoved = false;
+  private view: FightView | null = null;
+  private readonly goalTarget = new THREE.Vector3();
+  private readonly goalPosition = new THREE.Vector3();
+  private gliding = false;
+  private lastUpdate = 0;
 
   constructor(element: HTMLElement) {
     this.camera.position.set(4.2, 2.0, 3.6);
@@ -26,6 +54,11 @@ export class CameraRig {
     c.maxPolarAngle = Math.PI * 0.495;
     c.target.copy(target);
     c.addEventListener('change', () => (this.dirty = true));
+    // the user takes the camera: stop any glide, and keep their direction from now on
+    c.addEventListener('start', () => {
+      this.userMoved = true;
+      this.gliding = false;
+    });
     c.update();
     this.controls = c;
     this.dirty = true;
@@ -36,26 +69,65 @@ export class CameraRig {
     this.camera.aspect = aspect;
     this.camera.updateProjectionMatrix();
     this.dirty = true;
+    if (this.view) this.frameFight(this.view, { glide: false, keepDirection: true });
   }
 
-  /** Points the camera at `centre` (world, metres) from far enough to see a sphere of `radius`, keeping its direction. */
-  frame(centre: THREE.Vector3, radius: number): void {
-    const dir = _v.copy(this.camera.position).sub(this.controls.target).normalize();
-    const fov = (this.camera.fov * Math.PI) / 180;
-    const dist = Math.max(2.5, radius / Math.sin(fov / 2)) * Math.max(1, 1 / this.camera.aspect);
-    this.controls.target.copy(centre);
-    this.camera.position.copy(centre).addScaledVector(dir, dist);
-    this.controls.update();
+  /** True while the camera glides to a framing. */
+  get settling(): boolean {
+    return this.gliding;
+  }
+
+  /**
+   * Frames `view`: every corner of its box (grown by the bodies' thickness) inside the picture.
+   * The direction is the three-quarter view of its line unless the user turned the view (or
+   * keepDirection); `glide` moves there smoothly, else at once. `reset` forgets the user's turn.
+   */
+  frameFight(view: FightView, opts: { glide?: boolean; keepDirection?: boolean; reset?: boolean } = {}): void {
+    this.view = view;
+    if (opts.reset) this.userMoved = false;
+    const pad = 0.18;
+    const lo = _lo.set(view.min[0] - pad, 0, view.min[2] - pad);
+    const hi = _hi.set(view.max[0] + pad, view.max[1] + pad, view.max[2] + pad);
+    const centre = _c.copy(lo).add(hi).multiplyScalar(0.5);
+    const dir = _dir;
+    if (this.userMoved || opts.keepDirection) {
+      dir.copy(this.gliding ? this.goalPosition : this.camera.position).sub(this.gliding ? this.goalTarget : this.controls.target).normalize();
+    } else {
+      const [lx, lz] = view.line;
+      const c = Math.cos(THREE_QUARTER), s = Math.sin(THREE_QUARTER);
+      // the line turned by THREE_QUARTER about +Y, raised by ELEVATION
+      const hx = c * lx + s * lz, hz = -s * lx + c * lz;
+      dir.set(hx * Math.cos(ELEVATION), Math.sin(ELEVATION), hz * Math.cos(ELEVATION));
+    }
+    const distance = fitDistance(lo, hi, centre, dir, this.camera.fov, this.camera.aspect);
+    this.goalTarget.copy(centre);
+    this.goalPosition.copy(centre).addScaledVector(dir, distance);
+    if (opts.glide) {
+      this.gliding = true;
+    } else {
+      this.gliding = false;
+      this.controls.target.copy(this.goalTarget);
+      this.camera.position.copy(this.goalPosition);
+      this.controls.update();
+    }
     this.dirty = true;
   }
 
-  /** Distance (m) from the point the camera orbits to `p`. */
-  distanceToTarget(p: THREE.Vector3): number {
-    return this.controls.target.distanceTo(p);
-  }
-
-  /** Steps the damping; returns the camera pose if it changed since the last call, else null. */
-  update(): CameraMessage | null {
+  /** Steps the glide and the damping; returns the camera pose if it changed since the last call, else null. */
+  update(now = performance.now()): CameraMessage | null {
+    const dt = this.lastUpdate > 0 ? Math.min(0.1, (now - this.lastUpdate) / 1000) : 0;
+    this.lastUpdate = now;
+    if (this.gliding) {
+      const a = 1 - Math.exp(-GLIDE_RATE * dt);
+      this.controls.target.lerp(this.goalTarget, a);
+      this.camera.position.lerp(this.goalPosition, a);
+      if (this.camera.position.distanceTo(this.goalPosition) < 1e-3 && this.controls.target.distanceTo(this.goalTarget) < 1e-3) {
+        this.controls.target.copy(this.goalTarget);
+        this.camera.position.copy(this.goalPosition);
+        this.gliding = false;
+      }
+      this.dirty = true;
+    }
     this.controls.update();
     if (!this.dirty) return null;
     this.dirty = false;
@@ -67,4 +139,31 @@ export class CameraRig {
   }
 }
 
-const _v = new THREE.Vector3();
+/**
+ * The camera distance from `centre` along unit `dir` at which every corner of the box lo..hi lies
+ * inside a view of vertical field `fovDeg` and `aspect`, with a small margin (metres).
+ */
+export function fitDistance(lo: THREE.Vector3, hi: THREE.Vector3, centre: THREE.Vector3, dir: THREE.Vector3, fovDeg: number, aspect: number): number {
+  const tv = Math.tan((fovDeg * Math.PI) / 360) * 0.92, th = tv * aspect;
+  // camera basis: forward looks back along dir, right and up across it
+  const f = _f.copy(dir).negate();
+  const r = _r.crossVectors(f, _up).normalize();
+  const u = _u.crossVectors(r, f);
+  let d = 1.5;
+  for (let k = 0; k < 8; k++) {
+    _p.set(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z).sub(centre);
+    const x = _p.dot(r), y = _p.dot(u), z = _p.dot(f);
+    d = Math.max(d, Math.abs(x) / th - z, Math.abs(y) / tv - z);
+  }
+  return d;
+}
+
+const _lo = new THREE.Vector3();
+const _hi = new THREE.Vector3();
+const _c = new THREE.Vector3();
+const _dir = new THREE.Vector3();
+const _f = new THREE.Vector3();
+const _r = new THREE.Vector3();
+const _u = new THREE.Vector3();
+const _p = new THREE.Vector3();
+const _up = new THREE.Vector3(0, 1, 0);

@@ -5,6 +5,7 @@
  */
 import GUI, { type Controller } from 'lil-gui';
 import { NUMERIC, RESPONSE_KEYS, type Controls } from './controls-state.ts';
+import { SPEEDS, speedLabel } from './timeline.ts';
 
 export interface GuiActions {
   /** A response control changed (recompute) or a playback one did (only the URL changes). */
@@ -41,7 +42,12 @@ export class ControlPanel {
     playback.add({ play: () => actions.playPause() }, 'play').name('play / pause (space)');
     playback.add({ back: () => actions.step(-1) }, 'back').name('step back one frame (\u2190)');
     playback.add({ fwd: () => actions.step(1) }, 'fwd').name('step one frame (\u2192)');
-    this.addNumber(playback, 'speed');
+    // a choice of speeds, not a slider: 1x is real time, slow motion is asked for by name
+    const speeds: Record<string, number> = {};
+    for (const v of SPEEDS.includes(controls.speed) ? SPEEDS : [...SPEEDS, controls.speed]) speeds[v === 1 ? '1x (real time)' : `${speedLabel(v)} (slow motion)`] = v;
+    const speed = playback.add(controls, 'speed', speeds).name('playback speed').onChange(() => actions.changed('speed', false));
+    speed.domElement.dataset.control = 'speed';
+    this.controllers.set('speed', speed);
     const loop = playback.add(controls, 'loop').name('loop').onChange(() => actions.changed('loop', false));
     loop.domElement.dataset.control = 'loop';
     this.controllers.set('loop', loop);

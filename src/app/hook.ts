@@ -5,6 +5,8 @@
  */
 import type { ResponseResult } from '../core/response/types.ts';
 import type { Controls } from './controls-state.ts';
+import type { LoadingScreen } from './loading.ts';
+import type { ViewCheck } from './view-check.ts';
 
 export interface ResultSummary {
   /** The scenario key (controls-state.ts scenarioKey) this result answers. */
@@ -55,7 +57,17 @@ export interface BurstHook {
    * The renderer's clock (seconds): scene time, the result's length, the time of the last 3D frame
    * drawn; playback commands the page sent, and how many of them the last 3D frame shows.
    */
-  playback: { time: number; duration: number; playing: boolean; drawnTime: number; sent: number; drawnCommands: number };
+  playback: {
+    time: number; duration: number; playing: boolean; drawnTime: number; sent: number; drawnCommands: number;
+    /** Speed (a multiple of real time), scene seconds played over every loop, 3D frames drawn per second. */
+    speed: number; played: number; renderFps: number;
+  };
+  /** The loading screen's steps, the order they finished in, and whether it is still up. */
+  loading: LoadingScreen['state'];
+  /** The orbit camera: gliding to a framing; turned by the user. */
+  camera: { settling: boolean; userMoved: boolean };
+  /** Where the shown fight sits in the picture (view-check.ts); null before the camera or a result. */
+  viewCheck(): ViewCheck | null;
   /** BVH imports in progress. */
   importing: number;
   /** The page's URL query for the current controls. */

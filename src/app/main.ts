@@ -20,12 +20,14 @@ import { download, fileStem, resultToJson } from './export.ts';
 import { ControlPanel } from './gui.ts';
 import { hashBytes, summariseResult, type BurstHook } from './hook.ts';
 import { LibraryPanel, type LibraryEntry } from './library-panel.ts';
+import { LoadingScreen } from './loading.ts';
 import { Notices } from './notices.ts';
 import { importBvhFiles, JOINT_MAPS, resultToBvh } from './motion-io.ts';
 import type { FramesMessage, PlaybackCommand } from './render/protocol.ts';
 import { RenderClient } from './render-client.ts';
 import { startResponder } from './responder-link.ts';
 import { ROW_FACINGS_DEG, rowExtent } from './row-layout.ts';
+import { viewCheck } from './view-check.ts';
 import { ResponseSession } from './session.ts';
 import { shownFromPreview, shownFromResult, type Shown } from './shown.ts';
 import { inTasks, nextTask } from './tasks.ts';
@@ -34,6 +36,7 @@ import { crashWorker, trackWorkers } from './worker-registry.ts';
 
 // before any worker starts, so that the crash hook and diagnostics can find them
 trackWorkers();
+const loading = new LoadingScreen();
 
 const $ = (id: string): HTMLElement => document.getElementById(id)!;
 const statusLine = $('status');
@@ -49,6 +52,7 @@ let shown: Shown | null = null;
 let session: ResponseSession | null = null;
 let responder: ReturnType<typeof startResponder> | null = null;
 let framedOnce = false;
+let resultsShown = 0;
 
 const hook: BurstHook = {
   ready: false,
@@ -64,7 +68,10 @@ const hook: BurstHook = {
   facingRow: { filled: 0, size: ROW_FACINGS_DEG.length, hashes: {} },
   render: null,
   importing: 0,
-  playback: { time: 0, duration: 0, playing: true, drawnTime: -1, sent: 0, drawnCommands: 0 },
+  playback: { time: 0, duration: 0, playing: true, speed: 1, played: 0, renderFps: 0, drawnTime: -1, sent: 0, drawnCommands: 0 },
+  loading: loading.state,
+  camera: { settling: false, userMoved: false },
+  viewCheck: () => (rig && shown ? viewCheck(rig.camera, shown) : null),
   query: '',
   setControl: (name, value) => panel?.setControl(name, value),
   seek: (t) => playbackCommand({ op: 'seek', value: t }),
@@ -83,6 +90,7 @@ const hook: BurstHook = {
   },
 };
 Object.defineProperty(hook, 'busy', { get: () => session?.busy ?? false, enumerable: true });
+Object.defineProperty(hook, 'camera', { get: () => ({ settling: rig?.settling ?? false, userMoved: rig?.userMoved ?? false }), enumerable: true });
 window.__burst = hook;
 
 function showError(message: string): void {
@@ -95,6 +103,7 @@ const setNotice = notices.set.bind(notices);
 
 // --- panels ----------------------------------------------------------------------------------
 const timeline = new Timeline((c) => playbackCommand(c));
+timeline.onSpeed = (v) => panel?.setControl('speed', v);
 const candidates = new CandidatesPanel();
 const libraryPanel = new LibraryPanel(JOINT_MAPS);
 const plotHost = document.createElement('div');
@@ -129,10 +138,13 @@ renderClient.onMessage = (m) => {
     hook.playback.time = m.time;
     hook.playback.duration = m.duration;
     hook.playback.playing = m.playing;
+    hook.playback.speed = m.speed;
+    hook.playback.played = m.played;
+    hook.playback.renderFps = m.renderFps;
     hook.playback.drawnTime = m.drawnTime;
     hook.playback.drawnCommands = m.drawnCommands;
     if (hook.render) hook.render.frames = m.frames;
-    timeline.setClock(m.time, m.duration, m.fps, m.playing);
+    timeline.setClock(m.time, m.duration, m.playing, m.renderFps);
   }
 };
 const focus = new THREE.Vector3();
@@ -173,9 +185,9 @@ function show(next: Shown): void {
     plot: next.plot,
   });
   renderClient.post({ type: 'row-place', x: next.focus.x, z: next.focus.z });
-  // frame the fight the first time, and again when it moved out of the view's centre
-  if (rig && (!framedOnce || rig.distanceToTarget(focus) > 2)) {
-    rig.frame(focus, next.focus.radius);
+  // frame both characters over the whole response: at once the first time, then gliding
+  if (rig) {
+    rig.frameFight(next.view, { glide: framedOnce });
     framedOnce = true;
   }
 }
@@ -193,6 +205,10 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
   inTasks([
     () => {
       show(shownFromResult(HUMANOID, r));
+      if (resultsShown++ === 0) {
+        loading.advance('response', `${(ms / 1000).toFixed(1)} s`);
+        loading.finish();
+      }
       renderClient.post({ type: 'ghost', ghost: null });
     },
     () => {
@@ -262,7 +278,10 @@ function recompute(debounceMs = 120): void {
 
 function onControl(name: keyof Controls, responseChanged: boolean): void {
   if (name === 'attackerClip' || name === 'recipientClip') libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
-  if (name === 'speed') playbackCommand({ op: 'speed', value: controls.speed });
+  if (name === 'speed') {
+    playbackCommand({ op: 'speed', value: controls.speed });
+    timeline.setSpeed(controls.speed);
+  }
   if (name === 'loop') playbackCommand({ op: 'loop', value: controls.loop });
   if (name === 'showRow') {
     renderClient.post({ type: 'row-visible', visible: controls.showRow });
@@ -316,17 +335,22 @@ async function start(): Promise<void> {
   for (const p of fromUrl.problems) showError(p);
   updateUrl();
   await renderClient.start();
+  loading.advance('module');
   rig = new CameraRig(renderClient.canvases.view);
   rig.setAspect(renderClient.viewSize.width / renderClient.viewSize.height);
   playbackCommand({ op: 'speed', value: controls.speed });
   playbackCommand({ op: 'loop', value: controls.loop });
+  timeline.setSpeed(controls.speed);
   statusLine.textContent = 'loading the motion library\u2026';
   let shipped: MotionLibrary;
   try {
     shipped = await fetchLibrary(`./${SHIPPED_LIBRARY_PUBLIC_PATH}`);
+    loading.advance('library', `${shipped.clips.length} clips`);
   } catch (err) {
     showError(err instanceof Error ? err.message : String(err));
     shipped = { clips: [] };
+    loading.set('library', 'failed', 'could not be read (see the message on the left)');
+    loading.finish(2500);
   }
   setLibrary(shipped.clips.map((clip) => ({ clip, origin: 'shipped' })));
   for (const key of ['attackerClip', 'recipientClip'] as const) {
@@ -342,10 +366,10 @@ async function start(): Promise<void> {
     changed: onControl,
     playPause: () => playbackCommand({ op: 'toggle' }),
     step: (n) => playbackCommand({ op: 'step', value: n }),
-    frameFight: () => shown && rig?.frame(focus, shown.focus.radius),
+    frameFight: () => shown && rig?.frameFight(shown.view, { glide: true, reset: true }),
     frameRow: () => {
       const e = rowExtent(focus.x, focus.z);
-      rig?.frame(new THREE.Vector3(e.x, 0.9, e.z), e.radius);
+      rig?.frameFight({ min: [e.x - e.radius, 0, e.z - 1], max: [e.x + e.radius, 1.9, e.z + 1], line: [1, 0] }, { glide: true, keepDirection: true });
     },
     exportJson: () => {
       const text = hook.exportJson();
@@ -393,16 +417,23 @@ async function start(): Promise<void> {
     hook.counts = session.counts;
     recompute(0);
     responder.whenReady().then(
-      () => { hook.responder = 'ready'; },
+      () => {
+        hook.responder = 'ready';
+        loading.advance('database');
+      },
       () => {
         // the failed first request has shown why
         hook.responder = 'failed';
+        loading.set('database', 'failed', 'could not start: the clips play as captured');
+        loading.finish(2500);
         statusLine.textContent = 'the responder could not start: the clips play as captured';
       },
     );
   } catch (err) {
     hook.responder = 'failed';
     showError(err instanceof Error ? err.message : String(err));
+    loading.set('database', 'failed', 'could not start: the clips play as captured');
+    loading.finish(2500);
   }
   // ready: the library is in and the view shows a picture
   await renderClient.firstPicture;

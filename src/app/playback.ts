@@ -1,7 +1,13 @@
 /**
  * Playback of the current result: scene time in seconds, play and pause, step one display frame,
- * scrub, slow motion (speed below 1) and loop. Pure state, advanced by the render loop.
+ * scrub, slow motion (speed below 1) and loop. Pure state, advanced by the render loop with the
+ * wall time that passed, so 1x is real time whatever the render rate (the renderer interpolates
+ * between result frames, sampling.ts).
  */
+
+/** The longest wall-time step taken at once, seconds: a longer gap (a hidden tab) is a pause, not a jump. */
+export const MAX_STEP = 1;
+
 export class Playback {
   /** Scene time, seconds, in [0, duration]. */
   time = 0;
@@ -13,11 +19,15 @@ export class Playback {
   /** Multiplier of real time; 0.25 is quarter-speed slow motion. */
   speed = 1;
   loop = true;
+  /** Scene seconds played so far, over every loop (a test reads the clock's rate from it). */
+  played = 0;
 
-  /** Advances by dt seconds of real time. */
+  /** Advances by dt seconds of real time (at most MAX_STEP). */
   advance(dt: number): void {
     if (!this.playing || this.duration <= 0) return;
-    let t = this.time + dt * this.speed;
+    const step = Math.min(Math.max(dt, 0), MAX_STEP) * this.speed;
+    this.played += step;
+    let t = this.time + step;
     if (t > this.duration) {
       if (this.loop) t = t % this.duration;
       else {

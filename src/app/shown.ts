@@ -10,6 +10,7 @@ import type { CharacterDefinition } from '../core/character/types.ts';
 import type { Clip } from '../core/motion/clip.ts';
 import { bodyTransformsOf } from '../core/motion/fk.ts';
 import type { ResponseResult } from '../core/response/types.ts';
+import type { FightView } from './camera-rig.ts';
 import type { Controls } from './controls-state.ts';
 import type { PlotCurve, PlotData } from './render/figure1-painter.ts';
 import { headingOf } from './sampling.ts';
@@ -32,8 +33,30 @@ export interface Shown {
   later: { impactTime: number; transition: { start: number; end: number } }[];
   plot: PlotData;
   result: ResponseResult | null;
-  /** Where to point the camera: the fight's centre on the ground (x, z, metres) and its radius. */
+  /** The fight's centre on the ground (x, z, metres) and its radius: the shadow and the Figure 2 row follow it. */
   focus: { x: number; z: number; radius: number };
+  /** What the camera frames: every body of both characters over the whole response, and the line between them. */
+  view: FightView;
+}
+
+/** The box around every body origin of both characters in every frame, and the horizontal line from the attacker to the recipient at `frame`. */
+export function fightView(a: Float32Array, b: Float32Array, frame: number): FightView {
+  const min: [number, number, number] = [Infinity, Infinity, Infinity];
+  const max: [number, number, number] = [-Infinity, -Infinity, -Infinity];
+  for (const track of [a, b]) {
+    for (let o = 0; o + 2 < track.length; o += BODY_STRIDE) {
+      for (let k = 0; k < 3; k++) {
+        const v = track[o + k]!;
+        if (v < min[k]!) min[k] = v;
+        if (v > max[k]!) max[k] = v;
+      }
+    }
+  }
+  const o = frame * BODY_FRAME_STRIDE;
+  let lx = b[o]! - a[o]!, lz = b[o + 2]! - a[o + 2]!;
+  const n = Math.hypot(lx, lz);
+  if (n < 1e-6) { lx = 0; lz = 1; } else { lx /= n; lz /= n; }
+  return { min, max, line: [lx, lz] };
 }
 
 function waistOf(bodies: Float32Array, frameCount: number): Float32Array {
@@ -91,6 +114,7 @@ export function shownFromResult(def: CharacterDefinition, r: ResponseResult): Sh
     plot,
     result: r,
     focus: focusOf(recipient, attacker, impactFrame),
+    view: fightView(attacker, recipient, impactFrame),
   };
 }
 
@@ -154,5 +178,6 @@ export function shownFromPreview(attackerClip: Clip, recipientClip: Clip, c: Con
   return {
     kind: 'preview', fps, frameCount: n, duration: plot.duration, recipient, attacker, segment,
     impactTime: -1, transition: null, later: [], plot, result: null, focus: focusOf(recipient, attacker, 0),
+    view: fightView(attacker, recipient, 0),
   };
 }

@@ -1,6 +1,7 @@
 /**
- * The timeline row on the page: play/pause, step back and forward one frame, the time readout, and
- * the bar (painted by the render worker, see render/timeline-painter.ts) that the pointer scrubs.
+ * The timeline row on the page: play/pause, step back and forward one frame, the speed (1x is real
+ * time; slow motion only when asked), the readout of playback time and render rate, and the bar
+ * (painted by the render worker, see render/timeline-painter.ts) that the pointer scrubs.
  * The page holds no clock: every action is a playback command to the renderer, which reports the
  * time back (setClock).
  */
@@ -15,13 +16,26 @@ const ICONS: Record<string, string> = {
   forward: svg('M9 1h2v10H9zM1 1v10l7-5z'),
 };
 
+/** The speeds offered, multiples of real time. */
+export const SPEEDS: readonly number[] = [1, 0.5, 0.25, 0.1];
+
+/** "1x", "0.25x": a speed as the page labels it. */
+export function speedLabel(v: number): string {
+  return `${Number(v.toFixed(2))}x`;
+}
+
 export class Timeline {
   readonly element = document.createElement('div');
   /** Holds the bar's canvas (which the render client makes); scrubbing listens here. */
   readonly barHost = document.createElement('div');
   private readonly playButton: HTMLButtonElement;
   private readonly readout = document.createElement('span');
+  private readonly fpsReadout = document.createElement('span');
+  readonly speedSelect = document.createElement('select');
   private duration = 0;
+  private shownText = '';
+  /** The user picked a speed (a multiple of real time). */
+  onSpeed: (speed: number) => void = () => {};
 
   constructor(command: (c: PlaybackCommand) => void) {
     const el = this.element;
@@ -40,10 +54,18 @@ export class Timeline {
     button('back', 'step back one frame (\u2190)', 'step-back', { op: 'step', value: -1 });
     this.playButton = button('pause', 'play / pause (space)', 'play', { op: 'toggle' });
     button('forward', 'step forward one frame (\u2192)', 'step-forward', { op: 'step', value: 1 });
+    this.speedSelect.dataset.control = 'speed-select';
+    this.speedSelect.title = 'playback speed: 1x is real time, below 1x slow motion';
+    this.speedSelect.setAttribute('aria-label', 'playback speed');
+    this.setSpeed(1);
+    this.speedSelect.addEventListener('change', () => this.onSpeed(Number(this.speedSelect.value)));
     this.readout.className = 'readout';
+    this.readout.title = 'playback time / length of the response, seconds';
+    this.fpsReadout.className = 'fps';
+    this.fpsReadout.title = 'frames the 3D view draws per second (the motion plays in real time whatever this is)';
     this.barHost.className = 'bar';
     this.barHost.title = 'scrub: drag; the yellow line marks the impact, the red band the transition';
-    el.append(this.readout, this.barHost);
+    el.append(this.speedSelect, this.readout, this.barHost, this.fpsReadout);
 
     let dragging = false;
     const scrub = (e: PointerEvent): void => {
@@ -66,14 +88,31 @@ export class Timeline {
     });
   }
 
-  /** Shows the renderer's clock: scene time (s), the result's length (s), frame rate and state. */
-  setClock(time: number, duration: number, fps: number, playing: boolean): void {
+  /** Shows `speed` as the selected one (adding it when a link asked for another). */
+  setSpeed(speed: number): void {
+    const values = SPEEDS.includes(speed) ? SPEEDS : [...SPEEDS, speed].sort((a, b) => b - a);
+    if (this.speedSelect.options.length !== values.length) {
+      this.speedSelect.replaceChildren(...values.map((v) => {
+        const o = document.createElement('option');
+        o.value = String(v);
+        o.textContent = v === 1 ? '1x real time' : `${speedLabel(v)} slow`;
+        return o;
+      }));
+    }
+    this.speedSelect.value = String(speed);
+  }
+
+  /** Shows the renderer's clock: scene time and the result's length (s), and the 3D view's frames per second. */
+  setClock(time: number, duration: number, playing: boolean, renderFps: number): void {
     this.duration = duration;
     const icon = playing ? 'pause' : 'play';
     if (this.playButton.dataset.icon !== icon) {
       this.playButton.dataset.icon = icon;
       this.playButton.innerHTML = ICONS[icon]!;
     }
-    this.readout.textContent = `${time.toFixed(2)} s  frame ${Math.round(time * fps)}`;
+    const text = `${time.toFixed(2)} / ${duration.toFixed(2)} s`;
+    if (text !== this.shownText) this.readout.textContent = this.shownText = text;
+    // a paused view that does not change draws nothing: say so rather than a rate near 0
+    this.fpsReadout.textContent = playing ? `${renderFps.toFixed(0)} fps` : 'paused';
   }
 }

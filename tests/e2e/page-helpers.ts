@@ -5,7 +5,7 @@
 import type { Page } from 'playwright-core';
 import type { BurstHook, ResultSummary } from '../../src/app/hook.ts';
 
-type HookView = Omit<BurstHook, 'setControl' | 'seek' | 'play' | 'pause' | 'pickCandidate' | 'exportJson' | 'exportBvh'>;
+type HookView = Omit<BurstHook, 'setControl' | 'seek' | 'play' | 'pause' | 'pickCandidate' | 'exportJson' | 'exportBvh' | 'viewCheck'>;
 
 /** A JSON copy of the hook's figures. */
 export async function hookState(page: Page): Promise<HookView> {
@@ -28,6 +28,8 @@ export async function waitReady(page: Page, opts: { responder?: boolean; timeout
       throw new Error(`e2e: the page's responder is "${s.responder}", expected "ready"; errors: ${JSON.stringify(s.errors)}`);
     }
     await page.waitForFunction(() => (window.__burst?.recomputeCount ?? 0) >= 1 && !window.__burst?.busy, null, { timeout });
+    // and the camera has finished gliding to the result's framing
+    await page.waitForFunction(() => window.__burst?.camera.settling === false, null, { timeout });
   }
   return hookState(page);
 }
@@ -86,6 +88,8 @@ export async function dragSlider(page: Page, name: string, fraction: number): Pr
  * moment after this call (so the picture reflects every message sent before it).
  */
 export async function holdAt(page: Page, t: number): Promise<void> {
+  // the camera glides to each new result's framing: let it arrive first
+  await page.waitForFunction(() => window.__burst?.camera.settling === false, null, { timeout: 30_000 });
   const sent = await page.evaluate((time) => {
     window.__burst!.pause();
     window.__burst!.seek(time);

@@ -92,8 +92,13 @@ export type FromRender =
   /** Frames drawn so far, the pixel ratio, the mean time (ms) spent in render() and the mean frame cost (ms). */
   | { type: 'stats'; frames: number; pixelRatio: number; frameMs: number; intervalMs: number }
   /**
-   * The clock: scene time and the result's length (seconds), its display rate, playing or not; 3D
-   * frames drawn so far, the scene time of the last one (-1 before the first), and how many
-   * playback commands had been received when it was drawn (so the page knows a frame shows them).
+   * The clock: scene time and the result's length (seconds), its display rate, playing or not, the
+   * speed (a multiple of real time) and the scene seconds played so far over every loop; 3D frames
+   * drawn per second of wall time (renderFps) and so far, the scene time of the last one (-1
+   * before the first), and how many playback commands had been received when it was drawn (so
+   * the page knows a frame shows them).
    */
-  | { type: 'clock'; time: number; duration: number; fps: number; playing: boolean; frames: number; drawnTime: number; drawnCommands: number };
+  | {
+    type: 'clock'; time: number; duration: number; fps: number; playing: boolean; speed: number; played: number;
+    renderFps: number; frames: number; drawnTime: number; drawnCommands: number;
+  };

@@ -48,6 +48,10 @@ export class RenderScene {
   private frames = 0;
   private lastStats = 0;
   private frameMs = 0;
+  /** 3D frames drawn per second of wall time, over the last second or so. */
+  private renderFps = 0;
+  private fpsFrames = 0;
+  private fpsSince = 0;
   /** Smoothed cost of one 3D frame, ms, and when the next one may start. */
   private cost = 0;
   private lastDraw = 0;
@@ -165,13 +169,16 @@ export class RenderScene {
 
   private reportClock(): void {
     const p = this.playback;
-    this.post({ type: 'clock', time: p.time, duration: p.duration, fps: p.fps, playing: p.playing, frames: this.frames, drawnTime: this.drawnTime, drawnCommands: this.drawnCommands });
+    this.post({
+      type: 'clock', time: p.time, duration: p.duration, fps: p.fps, playing: p.playing, speed: p.speed, played: p.played,
+      renderFps: this.renderFps, frames: this.frames, drawnTime: this.drawnTime, drawnCommands: this.drawnCommands,
+    });
   }
 
   private start(): void {
     if (this.running) return;
     this.running = true;
-    this.lastTick = performance.now();
+    this.lastTick = this.fpsSince = performance.now();
     const loop = (): void => {
       this.tick(performance.now());
       nextFrame(loop);
@@ -186,7 +193,8 @@ export class RenderScene {
       this.drawnCommands = this.presentingCommands;
       this.presenting = false;
     }
-    const dt = Math.min(0.1, Math.max(0, (now - this.lastTick) / 1000));
+    // real time: the wall time since the last tick, however long a frame took (Playback caps a gap)
+    const dt = Math.max(0, (now - this.lastTick) / 1000);
     this.lastTick = now;
     const before = this.playback.time;
     this.playback.advance(dt);
@@ -194,6 +202,12 @@ export class RenderScene {
     if (t !== before) this.dirty = true;
     this.timeline!.draw(t);
     this.plot!.draw(t);
+    if (now - this.fpsSince >= 1000) {
+      // 3D frames per second of wall time; a paused, unchanging view draws none
+      this.renderFps = (1000 * this.fpsFrames) / (now - this.fpsSince);
+      this.fpsSince = now;
+      this.fpsFrames = 0;
+    }
     if (now - this.lastClock > CLOCK_MS) {
       this.lastClock = now;
       this.reportClock();
@@ -223,6 +237,7 @@ export class RenderScene {
     const t0 = performance.now();
     stage.render();
     this.frames++;
+    this.fpsFrames++;
     this.presenting = true;
     this.presentingTime = t;
     this.presentingCommands = this.commands;
