@@ -65,6 +65,12 @@ export class PhysicsWorkerClient implements PhysicsService {
     });
   }
 
+  /** Starts the worker and loads the physics module in it now, rather than at the first pass. */
+  async warm(): Promise<void> {
+    if (this.#freed) throw new Error('Burst.PhysicsWorker: used after free()');
+    await this.#start();
+  }
+
   async run(spec: PassSpec): Promise<PassRecord> {
     if (this.#freed) throw new Error('Burst.PhysicsWorker: used after free()');
     await this.#start();

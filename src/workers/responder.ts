@@ -62,6 +62,10 @@ export function createWorkerResponder(config: ResponderConfig & { database?: Par
     },
     searchWindowFrames: db.windowFrames,
     searchRate: db.rate,
+    // Both workers up, the physics module loaded in one and the database built in the other.
+    async warm() {
+      await Promise.all([physics.warm(), search()]);
+    },
     onWorkerError: (f) => listeners.push(f),
     free() {
       physics.free();

@@ -7,16 +7,11 @@
  * centre stands where Burst's root does (scaled by leg length), and the skinned mesh stays on the
  * ground and draws.
  */
-import { copyFileSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join, resolve } from 'node:path';
-import { fileURLToPath } from 'node:url';
-import { build } from 'vite';
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
 import { afterAll, beforeAll, expect, test } from 'vitest';
 import { openBrowser, type BrowserSession } from './browser.ts';
-import { serveStatic, type StaticServer } from './static-server.ts';
-
-const repo = resolve(fileURLToPath(new URL('../..', import.meta.url)));
+import { buildLibPage, repo, type LibPage } from './lib-page.ts';
 
 /** The README's glTF example: the ```ts block under "### On a glTF rig". */
 export function readmeRigExample(): string {
@@ -30,7 +25,7 @@ export function readmeRigExample(): string {
 /** What the game has before the example runs: the loaded glTF, its mixer, and where the hit lands. */
 const BEFORE = `import { GLTFLoader } from 'three/examples/jsm/loaders/GLTFLoader.js';
 import { AnimationMixer as __Mixer } from 'three';
-const gltf = await new GLTFLoader().parseAsync(await (await fetch('./rig.glb')).arrayBuffer(), './');
+const gltf = await new GLTFLoader().parseAsync(await (await fetch('./mixamo-apose.glb')).arrayBuffer(), './');
 const mixer = new __Mixer(gltf.scene);
 const point = [0, 1.3, 0.1];
 `;
@@ -94,48 +89,23 @@ import * as __T from 'three';
 }
 `;
 
-let work = '';
-let server: StaticServer | undefined;
+let built: LibPage | undefined;
 let session: BrowserSession | undefined;
 
 beforeAll(async () => {
-  work = mkdtempSync(join(tmpdir(), 'burst-three-'));
-  // A failure anywhere in the module (its top-level awaits included) ends the wait with its message.
-  const report = "const f = (e) => { window.__three = { ok: false, error: String((e && (e.stack || e.message)) || e) }; };" +
-    " addEventListener('error', (e) => f(e.error || e)); addEventListener('unhandledrejection', (e) => f(e.reason));";
-  writeFileSync(join(work, 'index.html'), `<!doctype html><html><head><link rel="icon" href="data:,"><script>${report}</script></head><body><script type="module" src="./main.js"></script></body></html>\n`);
-  writeFileSync(join(work, 'main.js'), `${BEFORE}\n${readmeRigExample()}\n${AFTER}\n`);
-  copyFileSync(join(repo, 'tests/fixtures/rig/mixamo-apose.glb'), join(work, 'rig.glb'));
-  await build({
-    configFile: false,
-    root: work,
-    base: './',
-    logLevel: 'error',
-    publicDir: false,
-    resolve: {
-      alias: [
-        { find: /^burst\/three$/, replacement: join(repo, 'src/three/index.ts') },
-        { find: /^burst\/shipped-library$/, replacement: join(repo, 'src/shipped-library.ts') },
-        { find: /^burst$/, replacement: join(repo, 'src/index.ts') },
-        { find: /^three(\/.*)?$/, replacement: join(repo, 'node_modules/three$1') },
-      ],
-    },
-    build: { outDir: join(work, 'dist'), emptyOutDir: true, target: 'es2022', chunkSizeWarningLimit: 4000 },
-  });
-  copyFileSync(join(work, 'rig.glb'), join(work, 'dist/rig.glb'));
-  server = await serveStatic(join(work, 'dist'));
+  const main = `${BEFORE}\n${readmeRigExample()}\n${AFTER}\n`;
+  built = await buildLibPage(main, '__three', [join(repo, 'tests/fixtures/rig/mixamo-apose.glb')]);
   session = await openBrowser();
 }, 170_000);
 
 afterAll(async () => {
   await session?.close();
-  await server?.close();
-  if (work) rmSync(work, { recursive: true, force: true });
+  await built?.close();
 });
 
 test('the README\'s glTF example plays a response on a Mixamo-named glTF rig, bones along Burst\'s bodies', async () => {
   const { page, errors } = session!;
-  await page.goto(server!.url, { waitUntil: 'load' });
+  await page.goto(built!.url, { waitUntil: 'load' });
   await page.waitForFunction(() => (window as unknown as { __three?: unknown }).__three !== undefined, undefined, { timeout: 120_000 });
   const got = await page.evaluate(() => (window as unknown as { __three: Record<string, unknown> }).__three);
   expect(got.error).toBeUndefined();

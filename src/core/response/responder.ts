@@ -10,6 +10,7 @@ import { computeImpulseResponse } from './impulse.ts';
 import { computeResponse, type PhysicsService, type ResponseOptions, type SearchService } from './pipeline.ts';
 import type { ImpulseScenario, ResponseResult, Scenario } from './types.ts';
 import { validateResponseOptions } from './validate-options.ts';
+import { warmUpScenario } from './warm.ts';
 
 const E = 'Burst.Respond';
 
@@ -38,6 +39,8 @@ export interface ResponderServices {
   /** Search database window length (frames) and rate (Hz). */
   searchWindowFrames: number;
   searchRate: number;
+  /** Resolves once every service is really up (workers started, module loaded, database built); absent: already up. */
+  warm?(): Promise<void>;
   /** Registers a listener for a worker that died (workers only). */
   onWorkerError?(listener: (message: string) => void): void;
   free(): void;
@@ -62,6 +65,7 @@ export class Responder {
   #services: Promise<ResponderServices>;
   #queue: Promise<unknown> = Promise.resolve();
   #freed = false;
+  #warm: Promise<void> | null = null;
 
   /** Internal: use createResponder (src/index.ts) or createLocalResponder (Node). */
   constructor(config: ResponderConfig, services: Promise<ResponderServices>) {
@@ -89,9 +93,23 @@ export class Responder {
     void this.#services.then((s) => s.onWorkerError?.(listener));
   }
 
-  /** Resolves once the physics module is loaded and the search database built. */
-  async ready(): Promise<void> {
-    await this.#services;
+  /**
+   * Resolves once the physics module is loaded (in its worker, in a page), the search database
+   * built, and one small response computed and thrown away (warm.ts): the first response after
+   * it costs what later ones do.
+   */
+  ready(): Promise<void> {
+    this.#warm ??= (async () => {
+      const s = await this.#services;
+      await s.warm?.();
+      const scenario = warmUpScenario(this.#library, this.character);
+      // Best effort: a library the warm-up cannot use still makes a responder that is ready.
+      if (scenario) await this.respondToImpulse(scenario).catch(() => undefined);
+    })().catch((e: unknown) => {
+      this.#warm = null; // a service that failed to start is tried again by the next call
+      throw e;
+    });
+    return this.#warm;
   }
 
   // One response at a time: the services hold one world and one searcher each.

@@ -1,0 +1,55 @@
+/**
+ * Warm start in a page: Responder.ready() resolves only when both workers are up, the physics
+ * module is loaded in one and the search database built in the other, so the first response after
+ * it costs about what the second does (before, ready() resolved at once and the first hit paid
+ * for the worker start and the wasm compile: 0.9 to 2.4 s). A ratio, not a time: the machine's
+ * speed cancels out.
+ */
+import { afterAll, beforeAll, expect, test } from 'vitest';
+import { openBrowser, type BrowserSession } from './browser.ts';
+import { buildLibPage, type LibPage } from './lib-page.ts';
+
+
+const MAIN = `import { createResponder } from 'burst';
+import { fetchShippedLibrary } from 'burst/shipped-library';
+const library = await fetchShippedLibrary();
+const responder = createResponder({ library });
+const s = { attackerClip: 'humanoid3d_punch', recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 20 };
+const t0 = performance.now();
+await responder.ready();
+const t1 = performance.now();
+const a = await responder.respond(s);
+const t2 = performance.now();
+const b = await responder.respond(s);
+const t3 = performance.now();
+responder.free();
+window.__ready = { ok: true, readyMs: t1 - t0, firstMs: t2 - t1, secondMs: t3 - t2, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
+`;
+
+let built: LibPage | undefined;
+let session: BrowserSession | undefined;
+
+beforeAll(async () => {
+  built = await buildLibPage(MAIN, '__ready');
+  session = await openBrowser();
+}, 170_000);
+
+afterAll(async () => {
+  await session?.close();
+  await built?.close();
+});
+
+test('the first response after ready() is not much slower than the second', async () => {
+  const { page, errors } = session!;
+  await page.goto(built!.url, { waitUntil: 'load' });
+  await page.waitForFunction(() => (window as unknown as { __ready?: unknown }).__ready !== undefined, undefined, { timeout: 120_000 });
+  const got = await page.evaluate(() => (window as unknown as { __ready: Record<string, unknown> }).__ready);
+  expect(got.error).toBeUndefined();
+  expect(got.ok).toBe(true);
+  // The warm-up leaves nothing behind: the two responses are bit-identical.
+  expect(got.same).toBe(true);
+  const first = got.firstMs as number, second = got.secondMs as number;
+  // Generous (seen: 1.3; 2.7 to 3 before the warm-up), as the second still runs on warmer code.
+  expect(first).toBeLessThan(2 * second);
+  expect(errors).toEqual([]);
+});
