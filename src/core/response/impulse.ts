@@ -14,6 +14,7 @@ import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { ImpulseScenario, ResponseResult } from './types.ts';
 import { measureResponseQuality } from './quality.ts';
 import { validateResponseOptions } from './validate-options.ts';
+import { handBackOf } from './handback.ts';
 
 const E = 'Burst.Respond: impulse';
 
@@ -103,5 +104,6 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     quality: measureResponseQuality(ctx.character, { recipientPoses: out.poses, fps: RECORD_RATE, t0: 0, t1: b.K, delay, recipientBodies: out.bodies }),
     laterHits: [],
     warnings: b.warnings,
+    handBack: handBackOf(b, 0, out.poses, RECORD_RATE),
   };
 }

@@ -18,6 +18,7 @@ import { placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, t
 import { measureResponseQuality } from './quality.ts';
 import { SEGMENT, type MatchCandidate, type ResponseResult, type Scenario } from './types.ts';
 import { validateResponseOptions } from './validate-options.ts';
+import { handBackOf } from './handback.ts';
 
 export { DEFAULT_RESPONSE_OPTIONS, resolveClip, resolveScenario } from './options.ts';
 export type { PhysicsService, ResponseContext, ResponseOptions, SearchService } from './options.ts';
@@ -100,6 +101,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
       quality: null,
       laterHits: [],
       warnings: [...placed.warnings],
+      handBack: null,
     };
   }
 
@@ -213,5 +215,6 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
       quality: quality(l.frame, l.burst.K),
     })),
     warnings,
+    handBack: later.length ? handBackOf(later[later.length - 1]!.burst, later[later.length - 1]!.frame, rp, fps) : handBackOf(b, nBefore, rp, fps),
   };
 }

@@ -153,6 +153,31 @@ export interface Track {
   poses: Float32Array;
 }
 
+/**
+ * Where a response leaves the recipient, for a game to play on from: the clip the last burst
+ * found, its placement in the world, and the clip time at each frame after the transition.
+ */
+export interface HandBack {
+  /** The found clip (a library clip name) the recipient ends in, and whether it is a mirrored copy. */
+  clip: string;
+  mirrored: boolean;
+  /**
+   * The clip's placement in the world: a rotation `yaw` about +Y (radians) then a translation
+   * (x, z, metres) of the clip's root (placement.ts placePose). The frames from fromFrame on are
+   * the clip so placed (their roots lifted where a body would go below the ground).
+   */
+  placement: { yaw: number; x: number; z: number };
+  /** The clip time at the last frame, seconds: play the clip on from here. */
+  clipTime: number;
+  /** The root's world position (metres) and heading (radians, the yaw of the pelvis's +Z) at the last frame. */
+  position: [number, number, number];
+  heading: number;
+  /** The first frame after the transition (frameCount when the clip ends at the hand-over). */
+  fromFrame: number;
+  /** The clip time at every frame from fromFrame to the last, seconds (frameCount - fromFrame values). */
+  clipTimes: Float32Array;
+}
+
 export interface ResponseResult {
   /** Whether any contact happened; if not, the clips simply play through and match/transition are null. */
   contact: boolean;
@@ -199,6 +224,8 @@ export interface ResponseResult {
   laterHits: { impactTime: number; match: MatchCandidate & { alternatives: MatchCandidate[] }; transition: { start: number; end: number }; quality: Quality }[];
   /** Anything the caller should know, e.g. a simulation pass that diverged (it then holds its last good frame). */
   warnings: string[];
+  /** Where the response leaves the recipient (the last burst's found clip); null without contact. */
+  handBack: HandBack | null;
 }
 
 /** Pelvis height below which a result counts as a fall, metres (standing is about 0.9 m). */

@@ -1,0 +1,105 @@
+/**
+ * The hand-back (ResponseResult.handBack) and the warm start (Responder.ready), on the real
+ * module and the shipped library: every frame after the transition is the found clip at the
+ * stated clip time under the stated placement, for a strike and for a game's own hit; and a
+ * responder that ran its warm-up response computes bit for bit what a cold one does.
+ */
+import { readFileSync } from 'node:fs';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { POSE_STRIDE, VEL_STRIDE } from '../../src/core/character/layout.ts';
+import type { MotionLibrary } from '../../src/core/motion/clip.ts';
+import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
+import { quatAngleBetween } from '../../src/core/motion/quat.ts';
+import { samplePose, samplePoseVelocity } from '../../src/core/motion/sample.ts';
+import { createLocalResponder } from '../../src/core/response/local.ts';
+import { headingOf, placePose } from '../../src/core/response/placement.ts';
+import type { Responder } from '../../src/core/response/responder.ts';
+import { SEGMENT, type ResponseResult } from '../../src/core/response/types.ts';
+import { WASM_PATH } from './load.ts';
+
+const SCENARIO = { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 45 };
+
+let library: MotionLibrary;
+let responder: Responder;
+
+beforeAll(async () => {
+  library = await loadShippedLibrary();
+  responder = createLocalResponder({ library, physicsSource: readFileSync(WASM_PATH) });
+});
+
+afterAll(() => responder?.free());
+
+/** Checks that the frames from handBack.fromFrame on are its clip, at its times, under its placement. */
+function expectHandBack(r: ResponseResult): void {
+  const h = r.handBack!;
+  expect(h).not.toBeNull();
+  expect(h.clip).toBe(r.laterHits.length ? r.laterHits[r.laterHits.length - 1]!.match.clip : r.match!.clip);
+  const clip = library.clips.find((c) => c.name === h.clip)!;
+  expect(h.mirrored).toBe(clip.mirrored);
+  expect(h.clipTimes.length).toBe(r.frameCount - h.fromFrame);
+  expect(h.clipTimes.length).toBeGreaterThan(3);
+  expect(r.recipient.segment[h.fromFrame - 1]).toBe(SEGMENT.Transition);
+  for (let k = h.fromFrame; k < r.frameCount; k++) expect(r.recipient.segment[k]).toBe(SEGMENT.After);
+  const want = new Float32Array(POSE_STRIDE);
+  for (let i = 0; i < h.clipTimes.length; i++) {
+    samplePose(clip, h.clipTimes[i]!, want);
+    placePose(h.placement, want);
+    const o = (h.fromFrame + i) * POSE_STRIDE;
+    const got = r.recipient.poses;
+    expect(Math.abs(got[o]! - want[0]!)).toBeLessThan(1e-4);
+    expect(Math.abs(got[o + 2]! - want[2]!)).toBeLessThan(1e-4);
+    // Only ever lifted out of the ground, never lowered.
+    expect(got[o + 1]!).toBeGreaterThan(want[1]! - 1e-5);
+    expect(got[o + 1]! - want[1]!).toBeLessThan(0.1);
+    for (let q = 3; q < POSE_STRIDE; q += 4) expect(quatAngleBetween(got, o + q, want, q)).toBeLessThan(1e-3);
+  }
+  // The clip time at the last frame, and the root's place there.
+  expect(h.clipTime).toBeCloseTo(h.clipTimes[h.clipTimes.length - 1]!, 5);
+  const last = (r.frameCount - 1) * POSE_STRIDE;
+  expect(h.position).toEqual([r.recipient.poses[last], r.recipient.poses[last + 1], r.recipient.poses[last + 2]]);
+  expect(h.heading).toBeCloseTo(headingOf(r.recipient.poses, last + 3), 9);
+}
+
+describe('hand-back', () => {
+  it('a strike: the frames after the transition are the found clip at the stated times and placement', async () => {
+    const r = await responder.respond(SCENARIO);
+    expect(r.contact).toBe(true);
+    expectHandBack(r);
+  });
+
+  it('a game\'s own hit: the same, from the first frame after the transition', async () => {
+    const walk = library.clips.find((c) => c.name === 'humanoid3d_walk')!;
+    const pose = new Float32Array(POSE_STRIDE), velocity = new Float32Array(VEL_STRIDE);
+    samplePose(walk, 0.4, pose);
+    samplePoseVelocity(walk, 0.4, velocity);
+    const r = await responder.respondToImpulse({
+      pose, velocity, recipientClip: 'humanoid3d_walk', recipientTime: 0.4, body: 2, point: [pose[0]!, 1.3, pose[2]!], impulse: [0, 0, -60],
+    });
+    expectHandBack(r);
+    expect(r.handBack!.fromFrame).toBe(Math.round((r.transition!.end - r.transition!.start) * r.fps) + 1);
+  });
+
+  it('no contact: no hand-back', async () => {
+    const r = await responder.respond({ ...SCENARIO, distance: 5 });
+    expect(r.contact).toBe(false);
+    expect(r.handBack).toBeNull();
+  });
+});
+
+describe('warm start', () => {
+  it('ready() runs a warm-up response, after which a response is bit-identical to a cold responder\'s', async () => {
+    const warm = createLocalResponder({ library, physicsSource: readFileSync(WASM_PATH) });
+    const cold = createLocalResponder({ library, physicsSource: readFileSync(WASM_PATH) });
+    try {
+      await warm.ready();
+      await warm.ready();
+      const [a, b] = [await warm.respond(SCENARIO), await cold.respond(SCENARIO)];
+      expect(a.frameCount).toBe(b.frameCount);
+      expect(Buffer.from(a.recipient.poses.buffer).equals(Buffer.from(b.recipient.poses.buffer))).toBe(true);
+      expect(Buffer.from(a.attacker.poses.buffer).equals(Buffer.from(b.attacker.poses.buffer))).toBe(true);
+    } finally {
+      warm.free();
+      cold.free();
+    }
+  });
+});
