@@ -25,9 +25,9 @@ export function createWorkerResponder(config: ResponderConfig & { database?: Par
   let library: MotionLibrary = config.library;
   let current: Promise<SearchClient> | null = null;
   const shared = typeof crossOriginIsolated !== 'undefined' && crossOriginIsolated;
+  const searchWorker = () => new Worker(new URL('./search.worker.ts', import.meta.url), { type: 'module' });
   const startSearch = (): Promise<SearchClient> => {
-    const worker = new Worker(new URL('./search.worker.ts', import.meta.url), { type: 'module' });
-    const client = new SearchClient(browserWorkerEndpoint(worker));
+    const client = new SearchClient(browserWorkerEndpoint(searchWorker()));
     const ready = client.setLibrary(library, character, db, shared).then(() => client);
     current = ready;
     ready.catch(() => {
@@ -59,6 +59,17 @@ export function createWorkerResponder(config: ResponderConfig & { database?: Par
         await c.setLibrary(lib, character, db, shared);
         library = lib;
       },
+    },
+    // A worker of its own for a per-call clip filter's library (the responder keeps a few).
+    async searchOver(lib: MotionLibrary) {
+      const client = new SearchClient(browserWorkerEndpoint(searchWorker()));
+      try {
+        await client.setLibrary(lib, character, db, false);
+      } catch (e) {
+        client.close();
+        throw e;
+      }
+      return { query: (q: SearchQuery, o?: Partial<SearchOptions>) => client.query(q, o), free: () => client.close() };
     },
     searchWindowFrames: db.windowFrames,
     searchRate: db.rate,

@@ -22,8 +22,12 @@ const a = await responder.respond(s);
 const t2 = performance.now();
 const b = await responder.respond(s);
 const t3 = performance.now();
+// A per-call filter in the page: its own search worker, over the clips it allows.
+const own = await responder.respond(s, { mirrored: false, clips: (c) => !c.name.startsWith('walker/') });
+const ownClips = [own.match.clip, ...own.match.alternatives.map((m) => m.clip)];
+const filtered = ownClips.every((n) => !library.clips.find((c) => c.name === n).mirrored && !n.startsWith('walker/'));
 responder.free();
-window.__ready = { ok: true, readyMs: t1 - t0, firstMs: t2 - t1, secondMs: t3 - t2, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
+window.__ready = { ok: true, readyMs: t1 - t0, firstMs: t2 - t1, secondMs: t3 - t2, filtered, ownClips: ownClips.length, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
 `;
 
 let built: LibPage | undefined;
@@ -39,7 +43,7 @@ afterAll(async () => {
   await built?.close();
 });
 
-test('the first response after ready() is not much slower than the second', async () => {
+test('the first response after ready() is not much slower than the second; a clip filter works through the workers', async () => {
   const { page, errors } = session!;
   await page.goto(built!.url, { waitUntil: 'load' });
   await page.waitForFunction(() => (window as unknown as { __ready?: unknown }).__ready !== undefined, undefined, { timeout: 120_000 });
@@ -48,6 +52,8 @@ test('the first response after ready() is not much slower than the second', asyn
   expect(got.ok).toBe(true);
   // The warm-up leaves nothing behind: the two responses are bit-identical.
   expect(got.same).toBe(true);
+  expect(got.filtered).toBe(true);
+  expect(got.ownClips as number).toBeGreaterThan(1);
   const first = got.firstMs as number, second = got.secondMs as number;
   // Generous (seen: 1.3; 2.7 to 3 before the warm-up), as the second still runs on warmer code.
   expect(first).toBeLessThan(2 * second);

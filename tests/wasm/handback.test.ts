@@ -103,3 +103,37 @@ describe('warm start', () => {
     }
   });
 });
+
+describe('per-call clip filter', () => {
+  const names = (r: ResponseResult) => [r.match!.clip, ...r.match!.alternatives.map((a) => a.clip)];
+
+  it('mirrored: false finds no mirrored copy where the whole library finds one', async () => {
+    let mirroredFound: string | null = null;
+    for (const facingDeg of [45, 135, 90, 0]) {
+      const all = await responder.respond({ ...SCENARIO, facingDeg });
+      if (!names(all).some((n) => library.clips.find((c) => c.name === n)!.mirrored)) continue;
+      mirroredFound = all.match!.clip;
+      const own = await responder.respond({ ...SCENARIO, facingDeg }, { mirrored: false });
+      expect(own.contact).toBe(true);
+      for (const n of names(own)) expect(library.clips.find((c) => c.name === n)!.mirrored, n).toBe(false);
+      expect(own.handBack!.mirrored).toBe(false);
+      break;
+    }
+    expect(mirroredFound, 'no scenario tried found a mirrored clip').not.toBeNull();
+  });
+
+  it('clips by name or by a test: every match is one of them; a filter that allows every clip changes nothing', async () => {
+    const byName = await responder.respond(SCENARIO, { clips: ['humanoid3d_walk', 'humanoid3d_run', 'humanoid3d_getup_faceup'] });
+    for (const n of names(byName)) expect(['humanoid3d_walk', 'humanoid3d_run', 'humanoid3d_getup_faceup']).toContain(n);
+    const byTest = await responder.respond(SCENARIO, { clips: (c) => c.name.startsWith('walker/') });
+    for (const n of names(byTest)) expect(n.startsWith('walker/'), n).toBe(true);
+    const plain = await responder.respond(SCENARIO);
+    const everything = await responder.respond(SCENARIO, { clips: () => true });
+    expect(Buffer.from(everything.recipient.poses.buffer).equals(Buffer.from(plain.recipient.poses.buffer))).toBe(true);
+  });
+
+  it('refuses a name not in the library and a filter that allows nothing, by name', async () => {
+    await expect(responder.respond(SCENARIO, { clips: ['humanoid3d_walk', 'no_such_clip'] })).rejects.toThrow(/^Burst\.Respond: clips: no clip "no_such_clip" in the library/);
+    await expect(responder.respond(SCENARIO, { clips: () => false })).rejects.toThrow(/^Burst\.Respond: clips: the filter allows no clip of the library's 40/);
+  });
+});

@@ -100,6 +100,7 @@ export function createLocalResponder(config: ResponderConfig & { physicsSource?:
     return {
       physics,
       search: service,
+      searchOver: async (lib: MotionLibrary) => Object.assign(new LocalSearch(lib, character, db), { free: () => undefined }),
       searchWindowFrames: search.database.windowFrames,
       searchRate: search.database.rate,
       free: () => physics.free(),

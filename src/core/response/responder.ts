@@ -11,6 +11,7 @@ import { computeResponse, type PhysicsService, type ResponseOptions, type Search
 import type { ImpulseScenario, ResponseResult, Scenario } from './types.ts';
 import { validateResponseOptions } from './validate-options.ts';
 import { warmUpScenario } from './warm.ts';
+import { filterLibrary, type MatchFilter } from './clip-filter.ts';
 
 const E = 'Burst.Respond';
 
@@ -39,6 +40,8 @@ export interface ResponderServices {
   /** Search database window length (frames) and rate (Hz). */
   searchWindowFrames: number;
   searchRate: number;
+  /** A search over another library (a per-call clip filter's clips); free() MUST be called on it. */
+  searchOver?(library: MotionLibrary): Promise<SearchService & { free(): void }>;
   /** Resolves once every service is really up (workers started, module loaded, database built); absent: already up. */
   warm?(): Promise<void>;
   /** Registers a listener for a worker that died (workers only). */
@@ -66,6 +69,8 @@ export class Responder {
   #queue: Promise<unknown> = Promise.resolve();
   #freed = false;
   #warm: Promise<void> | null = null;
+  /** Searches over filtered libraries, by filterLibrary's key, the latest used last (at most FILTERED_KEPT). */
+  #filtered = new Map<string, Promise<SearchService & { free(): void }>>();
 
   /** Internal: use createResponder (src/index.ts) or createLocalResponder (Node). */
   constructor(config: ResponderConfig, services: Promise<ResponderServices>) {
@@ -120,31 +125,57 @@ export class Responder {
     return run;
   }
 
-  /** Computes the response to a strike between two mocap characters. */
-  respond(scenario: Scenario): Promise<ResponseResult> {
+  /** The search for a call: the responder's own, or one over the clips `filter` allows (built once, then kept). */
+  async #searchFor(s: ResponderServices, filter: MatchFilter | undefined): Promise<SearchService> {
+    const sub = filterLibrary(this.#library, filter);
+    if (sub === null) return s.search;
+    if (!s.searchOver) throw new Error(`${E}: clips: this responder's search cannot be restricted`);
+    let found = this.#filtered.get(sub.key);
+    if (found) this.#filtered.delete(sub.key);
+    else found = s.searchOver(sub.library);
+    this.#filtered.set(sub.key, found);
+    found.catch(() => this.#filtered.get(sub.key) === found && this.#filtered.delete(sub.key));
+    while (this.#filtered.size > FILTERED_KEPT) {
+      const [oldest, old] = this.#filtered.entries().next().value!;
+      this.#filtered.delete(oldest);
+      void old.then((o) => o.free(), () => undefined);
+    }
+    return found;
+  }
+
+  #dropFiltered(): void {
+    for (const f of this.#filtered.values()) void f.then((o) => o.free(), () => undefined);
+    this.#filtered.clear();
+  }
+
+  /**
+   * Computes the response to a strike between two mocap characters. `filter` restricts the clips
+   * the recipient may end in (clip-filter.ts): names or a test, and `mirrored: false`.
+   */
+  respond(scenario: Scenario, filter?: MatchFilter): Promise<ResponseResult> {
     try {
       checkScenario('respond', scenario, 'a Scenario ({ attackerClip, recipientClip, facingDeg, ... })');
     } catch (e) {
       return Promise.reject(e);
     }
-    return this.#serial((s) =>
+    return this.#serial(async (s) =>
       computeResponse(
-        { character: this.character, library: this.#library, physics: s.physics, search: s.search, searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
+        { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, filter), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
       ),
     );
   }
 
-  /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. */
-  respondToImpulse(scenario: ImpulseScenario): Promise<ResponseResult> {
+  /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. `filter` as for respond. */
+  respondToImpulse(scenario: ImpulseScenario, filter?: MatchFilter): Promise<ResponseResult> {
     try {
       checkScenario('respondToImpulse', scenario, 'an ImpulseScenario ({ pose, velocity, recipientClip, recipientTime, body, point, impulse })');
     } catch (e) {
       return Promise.reject(e);
     }
-    return this.#serial((s) =>
+    return this.#serial(async (s) =>
       computeImpulseResponse(
-        { character: this.character, library: this.#library, physics: s.physics, search: s.search, searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
+        { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, filter), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
       ),
     );
@@ -161,6 +192,7 @@ export class Responder {
       if (!s.search.setLibrary) throw new Error('Burst.Responder: this search service cannot change its library');
       await s.search.setLibrary(library);
       this.#library = library;
+      this.#dropFiltered();
     });
   }
 
@@ -168,8 +200,12 @@ export class Responder {
   free(): void {
     if (this.#freed) return;
     this.#freed = true;
+    this.#dropFiltered();
     void this.#services.then((s) => s.free(), () => undefined);
   }
 }
+
+/** How many filtered searches a responder keeps (each holds a database of its clips; in a page, a worker). */
+export const FILTERED_KEPT = 4;
 
 export const DEFAULT_SEARCH_WINDOW = { frames: DEFAULT_DATABASE_OPTIONS.windowFrames, rate: DEFAULT_DATABASE_OPTIONS.rate };
