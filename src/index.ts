@@ -10,13 +10,19 @@ import type { PhysicsSource } from './core/physics/index.ts';
 import { createLocalResponder } from './core/response/local.ts';
 import type { Responder, ResponderConfig } from './core/response/responder.ts';
 import { createWorkerResponder } from './workers/responder.ts';
+import { asBurstError } from './core/errors.ts';
 
 export * from './core/character/layout.ts';
 export type { BodyDefinition, BodyShape, CharacterDefinition, Vec3 } from './core/character/types.ts';
 export { HUMANOID, HUMANOID_STANDING_ROOT_HEIGHT } from './core/character/humanoid.ts';
 export type { Clip, MotionLibrary } from './core/motion/clip.ts';
 export * from './core/motion/index.ts';
-export type { ImpulseScenario, MatchCandidate, Quality, ResponseResult, Scenario, Timings } from './core/response/types.ts';
+export type {
+  CostBreakdown, HandBack, ImpulseScenario, MatchCandidate, Quality, ResponseResult, Scenario, Segment, SpliceQuality, Timings, Track,
+} from './core/response/types.ts';
+export type { MatchFilter } from './core/response/clip-filter.ts';
+export type { SearchOptions } from './core/search/query.ts';
+export { BurstError, asBurstError, type BurstErrorCode } from './core/errors.ts';
 export { SEGMENT, FELL_PELVIS_HEIGHT } from './core/response/types.ts';
 export { DEFAULT_RESPONSE_OPTIONS, type ResponseOptions } from './core/response/pipeline.ts';
 export { Responder, type ResponderConfig } from './core/response/responder.ts';
@@ -45,6 +51,10 @@ export interface CreateResponderOptions extends ResponderConfig {
 export function createResponder(options: CreateResponderOptions): Responder {
   const inPage = typeof window !== 'undefined' && typeof document !== 'undefined' && typeof Worker !== 'undefined';
   const mode = options.mode ?? (inPage ? 'workers' : 'in-process');
-  if (mode === 'workers') return createWorkerResponder(options);
-  return createLocalResponder({ ...options, physicsSource: options.physics ?? WASM_URL });
+  try {
+    if (mode === 'workers') return createWorkerResponder(options);
+    return createLocalResponder({ ...options, physicsSource: options.physics ?? WASM_URL });
+  } catch (e) {
+    throw asBurstError(e);
+  }
 }

@@ -7,6 +7,7 @@ import { AnimationClip, PropertyBinding, QuaternionKeyframeTrack, VectorKeyframe
 import { POSE_STRIDE } from '../core/character/layout.ts';
 import { interpolatePoses } from '../core/motion/sample.ts';
 import type { ResponseResult } from '../core/response/types.ts';
+import { BurstError } from '../core/errors.ts';
 import type { BurstRig } from './rig.ts';
 
 const E = 'Burst.Three';
@@ -32,10 +33,10 @@ export function resultAnchor(result: ResponseResult): [number, number] {
 export function responseToClip(rig: BurstRig, result: ResponseResult, options: ClipOptions = {}): AnimationClip {
   const from = options.fromFrame ?? 0;
   const n = result.frameCount - from;
-  if (!(Number.isInteger(from) && from >= 0 && n >= 1)) throw new Error(`${E}: fromFrame: expected a frame 0 to ${result.frameCount - 1}, got ${String(options.fromFrame)}`);
+  if (!(Number.isInteger(from) && from >= 0 && n >= 1)) throw new BurstError(`${E}: fromFrame: expected a frame 0 to ${result.frameCount - 1}, got ${String(options.fromFrame)}`);
   for (const b of rig.driven) {
     if (PropertyBinding.sanitizeNodeName(b.name) !== b.name || b.name === '') {
-      throw new Error(`${E}: bone "${b.name}": a name three's AnimationMixer cannot address (spaces, dots, colons, brackets or slashes); rename the bone, or play the response with ResponsePlayer`);
+      throw new BurstError(`${E}: bone "${b.name}": a name three's AnimationMixer cannot address (spaces, dots, colons, brackets or slashes); rename the bone, or play the response with ResponsePlayer`);
     }
   }
   const times = new Float32Array(n);

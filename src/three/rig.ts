@@ -29,6 +29,7 @@ import { computeBodyTransforms } from '../core/motion/fk.ts';
 import { quatMul, quatMulConjA, quatMulConjB, quatNormalize, quatRotate } from '../core/motion/quat.ts';
 import { poseVelocity } from '../core/motion/sample.ts';
 import type { ImpulseScenario } from '../core/response/types.ts';
+import { BurstError } from '../core/errors.ts';
 
 const E = 'Burst.Three';
 
@@ -120,9 +121,9 @@ export class BurstRig {
   constructor(root: Object3D | SkinnedMesh | Skeleton, options: RigOptions = {}) {
     this.character = options.character ?? HUMANOID;
     const { bones, skeleton, top } = bonesOf(root);
-    if (bones.length === 0) throw new Error(`${E}: no bones found (pass a SkinnedMesh, its Skeleton, or an object holding one)`);
+    if (bones.length === 0) throw new BurstError(`${E}: no bones found (pass a SkinnedMesh, its Skeleton, or an object holding one)`);
     if (options.rest === 'bind') {
-      if (!skeleton) throw new Error(`${E}: rest "bind" needs a SkinnedMesh's skeleton; these bones have none`);
+      if (!skeleton) throw new BurstError(`${E}: rest "bind" needs a SkinnedMesh's skeleton; these bones have none`);
       skeleton.pose();
     }
     top.updateWorldMatrix(true, true);
@@ -154,7 +155,7 @@ export class BurstRig {
       jb = resolveBvhMap(bvh, chosen.map, chosen.name);
       Q = bvhRestAlignment(bvh, jb, this.character);
     } catch (e) {
-      throw new Error((e as Error).message.replace(/^Burst\.BVH: (rig: )?/, `${E}: `).replace(/\bline (\d+)\b/g, 'bone $1'));
+      throw new BurstError((e as Error).message.replace(/^Burst\.BVH: (rig: )?/, `${E}: `).replace(/\bline (\d+)\b/g, 'bone $1'));
     }
     this.mappedBodies = jb.reduce((n, j) => n + (j >= 0 ? 1 : 0), 0);
     this.bodyBones = BODY_NAMES.map((_, b) => (jb[b]! >= 0 ? ordered[jb[b]!]! : null));
@@ -202,14 +203,14 @@ export class BurstRig {
     quatRotate(conjF, 0, [d.x, d.y, d.z], 0, this.#hipLocal, 0);
 
     if (options.scale !== undefined) {
-      if (!(options.scale > 0 && Number.isFinite(options.scale))) throw new Error(`${E}: scale: expected a positive number, got ${String(options.scale)}`);
+      if (!(options.scale > 0 && Number.isFinite(options.scale))) throw new BurstError(`${E}: scale: expected a positive number, got ${String(options.scale)}`);
       this.scale = options.scale;
     } else {
       const leg = (t: number, s: number, f: number) => pos[jb[t]!]!.distanceTo(pos[jb[s]!]!) + (jb[f]! >= 0 ? pos[jb[s]!]!.distanceTo(pos[jb[f]!]!) : 0);
       const rig = (leg(10, 11, 12) + leg(13, 14, 15)) / 2;
       const def = this.character.bodies;
       const own = Math.hypot(...def[11]!.jointOffset) + (jb[12]! >= 0 || jb[15]! >= 0 ? Math.hypot(...def[12]!.jointOffset) : 0);
-      if (!(rig > 1e-9)) throw new Error(`${E}: the rig's thigh, shin and foot bones share one rest position: no leg length to scale by (pass options.scale)`);
+      if (!(rig > 1e-9)) throw new BurstError(`${E}: the rig's thigh, shin and foot bones share one rest position: no leg length to scale by (pass options.scale)`);
       this.scale = rig / own;
     }
   }
@@ -347,7 +348,7 @@ export class BurstRig {
    */
   impulse(hit: RigHit): ImpulseScenario {
     const body = typeof hit.body === 'number' ? hit.body : (BODY_NAMES as readonly string[]).indexOf(hit.body);
-    if (body < 0) throw new Error(`${E}: impulse: unknown body "${String(hit.body)}" (expected one of ${BODY_NAMES.join(', ')})`);
+    if (body < 0) throw new BurstError(`${E}: impulse: unknown body "${String(hit.body)}" (expected one of ${BODY_NAMES.join(', ')})`);
     const pose = this.#prev ? this.#cur.slice() : this.readPose();
     const velocity = this.#prev ? this.#vel.slice() : new Float32Array(VEL_STRIDE);
     const s = this.scale;

@@ -75,14 +75,16 @@ export const MIRROR_BODY: readonly number[] = [0, 1, 2, 3, 7, 8, 9, 4, 5, 6, 13,
 export const POSE_ROOT_POS = 0;
 export const POSE_ROOT_ROT = 3;
 export const POSE_JOINT_ROT = 7;
-export const POSE_STRIDE = POSE_JOINT_ROT + 4 * JOINT_COUNT; // 67
+/** POSE_JOINT_ROT + 4 * JOINT_COUNT, written as the literal so that its type is 67 (tests/unit/public-api.test.ts checks the sum). */
+export const POSE_STRIDE = 67;
 
 /**
  * A body transform: world position of the body frame's origin (3, metres) then its world rotation
  * (4, x y z w). A frame of body transforms holds every body in BODY_NAMES order.
  */
 export const BODY_STRIDE = 7;
-export const BODY_FRAME_STRIDE = BODY_STRIDE * BODY_COUNT; // 112
+/** BODY_STRIDE * BODY_COUNT, as a literal (checked like POSE_STRIDE). */
+export const BODY_FRAME_STRIDE = 112;
 
 /**
  * A pose's velocity: root linear velocity (3, world, m/s), root angular velocity (3, world, rad/s),
@@ -92,7 +94,8 @@ export const BODY_FRAME_STRIDE = BODY_STRIDE * BODY_COUNT; // 112
 export const VEL_ROOT_LIN = 0;
 export const VEL_ROOT_ANG = 3;
 export const VEL_JOINT = 6;
-export const VEL_STRIDE = VEL_JOINT + 3 * JOINT_COUNT; // 51
+/** VEL_JOINT + 3 * JOINT_COUNT, as a literal (checked like POSE_STRIDE). */
+export const VEL_STRIDE = 51;
 
 /** Bodies that can support the character on the ground (the paper's ground-support bodies). */
 export const SUPPORT_BODIES: readonly number[] = [12, 15];

@@ -12,6 +12,7 @@ import type { ImpulseScenario, ResponseResult, Scenario } from './types.ts';
 import { validateResponseOptions } from './validate-options.ts';
 import { warmUpScenario } from './warm.ts';
 import { filterLibrary, type MatchFilter } from './clip-filter.ts';
+import { asBurstError } from '../errors.ts';
 
 const E = 'Burst.Respond';
 
@@ -81,7 +82,7 @@ export class Responder {
     } catch (e) {
       // The services are already starting: release them, as no one else can.
       void services.then((s) => s.free(), () => undefined);
-      throw e;
+      throw asBurstError(e);
     }
     this.#library = config.library;
     this.character = config.character ?? HUMANOID;
@@ -112,15 +113,18 @@ export class Responder {
       if (scenario) await this.respondToImpulse(scenario).catch(() => undefined);
     })().catch((e: unknown) => {
       this.#warm = null; // a service that failed to start is tried again by the next call
-      throw e;
+      throw asBurstError(e);
     });
     return this.#warm;
   }
 
   // One response at a time: the services hold one world and one searcher each.
   #serial<T>(job: (s: ResponderServices) => Promise<T>): Promise<T> {
-    if (this.#freed) return Promise.reject(new Error('Burst.Responder: used after free()'));
-    const run = this.#queue.then(async () => job(await this.#services));
+    if (this.#freed) return Promise.reject(asBurstError(new Error('Burst.Responder: used after free()')));
+    // Every error out of a response is a BurstError (errors.ts), its message unchanged.
+    const run = this.#queue.then(async () => job(await this.#services)).catch((e: unknown) => {
+      throw asBurstError(e);
+    });
     this.#queue = run.catch(() => undefined);
     return run;
   }
@@ -156,7 +160,7 @@ export class Responder {
     try {
       checkScenario('respond', scenario, 'a Scenario ({ attackerClip, recipientClip, facingDeg, ... })');
     } catch (e) {
-      return Promise.reject(e);
+      return Promise.reject(asBurstError(e));
     }
     return this.#serial(async (s) =>
       computeResponse(
@@ -171,7 +175,7 @@ export class Responder {
     try {
       checkScenario('respondToImpulse', scenario, 'an ImpulseScenario ({ pose, velocity, recipientClip, recipientTime, body, point, impulse })');
     } catch (e) {
-      return Promise.reject(e);
+      return Promise.reject(asBurstError(e));
     }
     return this.#serial(async (s) =>
       computeImpulseResponse(
@@ -186,7 +190,7 @@ export class Responder {
     try {
       checkLibrary('setLibrary', library);
     } catch (e) {
-      return Promise.reject(e);
+      return Promise.reject(asBurstError(e));
     }
     return this.#serial(async (s) => {
       if (!s.search.setLibrary) throw new Error('Burst.Responder: this search service cannot change its library');
