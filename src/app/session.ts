@@ -57,14 +57,26 @@ export class ResponseSession {
 
   constructor(private readonly responder: PageResponder, private readonly events: SessionEvents) {}
 
-  /** Asks for the response to `scenario` after `debounceMs` without a newer request. */
+  /**
+   * Asks for the response to `scenario` after `debounceMs` without a newer request. Requests
+   * coalesce: one computation is in flight at a time and one waits (the latest; a newer request
+   * replaces it), so a slider drag computes what it can keep up with, and the value it ends on.
+   */
   request(scenario: Scenario, key: string, debounceMs = 120): void {
-    this.gen++;
     this.counts.requested++;
     this.lastRequest = performance.now();
     this.backgroundQueue.length = 0;
-    const job = { kind: 'main' as const, gen: this.gen, key, scenario, tries: 0 };
     clearTimeout(this.timer);
+    const running = this.running;
+    if (running?.kind === 'main' && running.key === key && this.pendingLibrary === null) {
+      // back to the scenario in flight (a drag that returned to where it was): its result is current again
+      this.gen = running.gen;
+      this.pendingMain = null;
+      this.debouncing = false;
+      return;
+    }
+    this.gen++;
+    const job = { kind: 'main' as const, gen: this.gen, key, scenario, tries: 0 };
     this.debouncing = true;
     const fire = (): void => {
       this.debouncing = false;
@@ -72,7 +84,8 @@ export class ResponseSession {
       this.pendingMain = job;
       this.pump();
     };
-    if (debounceMs <= 0) fire();
+    // while a computation runs this one waits anyway: queue it at once, replacing any older one
+    if (debounceMs <= 0 || this.running) fire();
     else this.timer = setTimeout(fire, debounceMs);
   }
 
