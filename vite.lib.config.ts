@@ -1,6 +1,7 @@
 /**
- * The library build (`npm run build:lib`): src/index.ts, src/node.ts, src/shipped-library.ts and
- * src/three/index.ts (burst/three, with three.js left external) as ES modules in dist/lib/, with the two Web Workers as entries of their own, the wasm module copied
+ * The library build (`npm run build:lib`): src/index.ts, src/node.ts, src/shipped-library.ts,
+ * src/three/index.ts (burst/three, with three.js left external) and the CLI (src/cli/main.ts, which
+ * bin/burst.js runs from an installed package) as ES modules in dist/lib/, with the two Web Workers as entries of their own, the wasm module copied
  * next to them, and .d.ts types (tsc, tsconfig.lib.json).
  *
  * Everything lands flat in dist/lib/ so that every `new URL('./x', import.meta.url)` in the output
@@ -31,6 +32,10 @@ const targets = new Map<string, string>([
   // The shipped library stays where the package keeps it (public/motions, which the CLI and
   // burst/node read too) rather than a second copy in dist/lib.
   [join(root, 'public/motions/deepmimic.burstlib'), relative(outDir, join(root, 'public/motions/deepmimic.burstlib'))],
+  // The CLI (dist/lib/cli.js) reads the package's version, and `burst bench` runs bench/, which
+  // only a clone of the repository has (the command says so when it is missing).
+  [join(root, 'package.json'), relative(outDir, join(root, 'package.json'))],
+  [join(root, 'bench/run.ts'), relative(outDir, join(root, 'bench/run.ts'))],
 ]);
 
 const URL_RE = /\bnew\s+URL\s*\(\s*(['"])([^'"]+)\1\s*,\s*import\.meta\.url\s*\)/g;
@@ -101,6 +106,7 @@ export default defineConfig({
         node: 'src/node.ts',
         'shipped-library': 'src/shipped-library.ts',
         three: 'src/three/index.ts',
+        cli: 'src/cli/main.ts',
         'physics.worker': 'src/workers/physics.worker.ts',
         'search.worker': 'src/workers/search.worker.ts',
       },

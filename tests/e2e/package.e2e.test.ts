@@ -119,16 +119,22 @@ afterAll(async () => {
   if (work) rmSync(work, { recursive: true, force: true });
 });
 
-test('the tarball holds the library build, its workers and wasm, the shipped library, and only tsx as a dependency', () => {
+test('the tarball holds the library build, its workers and one wasm, the shipped library and the licences, and no dependency', () => {
   const pkg = join(work, 'node_modules/burst');
-  for (const f of ['dist/lib/burst.js', 'dist/lib/node.js', 'dist/lib/index.d.ts', 'dist/lib/physics.worker.js', 'dist/lib/search.worker.js', 'dist/lib/burst_physics.wasm', 'public/motions/deepmimic.burstlib', 'bin/burst.js']) {
+  for (const f of [
+    'dist/lib/burst.js', 'dist/lib/node.js', 'dist/lib/index.d.ts', 'dist/lib/physics.worker.js', 'dist/lib/search.worker.js', 'dist/lib/burst_physics.wasm',
+    'dist/lib/three.js', 'dist/lib/three/index.d.ts', 'public/motions/deepmimic.burstlib', 'bin/burst.js', 'LICENSE', 'THIRD-PARTY-NOTICES.md',
+  ]) {
     expect(existsSync(join(pkg, f)), f).toBe(true);
   }
-  expect(existsSync(join(pkg, 'src/app'))).toBe(false);
+  // The CLI is bundled into dist/lib: no sources, no second wasm, no tsx.
+  expect(existsSync(join(pkg, 'src'))).toBe(false);
+  expect(existsSync(join(pkg, 'wasm'))).toBe(false);
+  expect(existsSync(join(work, 'node_modules/tsx'))).toBe(false);
   const wasm = readFileSync(join(pkg, 'dist/lib/burst_physics.wasm'));
   expect([...wasm.subarray(0, 4)]).toEqual([0x00, 0x61, 0x73, 0x6d]);
   const meta = JSON.parse(readFileSync(join(pkg, 'package.json'), 'utf8')) as { dependencies?: Record<string, string> };
-  expect(Object.keys(meta.dependencies ?? {})).toEqual(['tsx']);
+  expect(Object.keys(meta.dependencies ?? {})).toEqual([]);
   // Nothing the demo page uses came along.
   expect(existsSync(join(work, 'node_modules/three'))).toBe(false);
   expect(existsSync(join(work, 'node_modules/lil-gui'))).toBe(false);
@@ -186,11 +192,18 @@ test('a fresh vite project bundles the package and responds in Chromium, through
   }
 });
 
-test('the installed CLI runs from the package and finds the shipped library', () => {
+test('the installed CLI runs from the package (bundled) and finds the shipped library and the wasm', () => {
   const out = run(join(work, 'node_modules/.bin/burst'), ['library', '--json'], work);
   const names = (JSON.parse(out) as { name: string }[]).map((c) => c.name);
   expect(names).toContain('humanoid3d_kick');
   expect(names).toContain('humanoid3d_walk');
+  const r = JSON.parse(run(join(work, 'node_modules/.bin/burst'), ['respond', '--attacker', 'humanoid3d_kick', '--recipient', 'humanoid3d_walk', '--hold', '--facing', '45', '--json'], work)) as { contact: boolean; match: { clip: string } };
+  expect(r.contact).toBe(true);
+  expect(typeof r.match.clip).toBe('string');
+  // bench/ is not in the package: the command says where the benchmarks are.
+  const bench = spawnSync(join(work, 'node_modules/.bin/burst'), ['bench'], { cwd: work, encoding: 'utf8' });
+  expect(bench.status).toBe(2);
+  expect(bench.stderr).toMatch(/bench\/\) are in a clone of Burst's repository/);
 });
 
 /** The TypeScript block of the README's "Use it in a game" section. */

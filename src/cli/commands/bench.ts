@@ -1,4 +1,5 @@
 import { spawnSync } from 'node:child_process';
+import { existsSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import type { Command } from '../command.ts';
 import { parseArgs } from '../command.ts';
@@ -15,6 +16,10 @@ const command: Command = {
   async run(args) {
     const { flags } = parseArgs(args, { only: 'string' });
     const runner = fileURLToPath(new URL('../../../bench/run.ts', import.meta.url));
+    if (!existsSync(runner)) {
+      console.error('burst bench: the benchmarks (bench/) are in a clone of Burst\'s repository, not in the installed package; run `npm run bench` there');
+      return 2;
+    }
     const extra = typeof flags.only === 'string' ? ['--only', flags.only] : [];
     const r = spawnSync(process.execPath, ['--import', 'tsx', runner, ...extra], { stdio: 'inherit' });
     return r.status ?? 1;
