@@ -22,7 +22,8 @@ export class ControlPanel {
   readonly gui: GUI;
   private readonly controllers = new Map<keyof Controls, Controller>();
 
-  constructor(private readonly controls: Controls, clipNames: string[], private readonly actions: GuiActions) {
+  /** `clipNames` for the recipient, `strikeNames` (the clips with a strike) for the strike. */
+  constructor(private readonly controls: Controls, clipNames: string[], strikeNames: string[], private readonly actions: GuiActions) {
     const gui = new GUI({ title: 'Burst', width: 300 });
     gui.domElement.id = 'gui';
     this.gui = gui;
@@ -30,7 +31,7 @@ export class ControlPanel {
     this.addNumber(response, 'facingDeg');
     this.addNumber(response, 'delay');
     this.addNumber(response, 'friction');
-    this.addClip(response, 'attackerClip', 'strike clip', clipNames);
+    this.addClip(response, 'attackerClip', 'strike clip', strikeNames);
     this.addClip(response, 'recipientClip', 'recipient clip', clipNames);
     this.addNumber(response, 'distance');
     this.addNumber(response, 'strength');
@@ -86,10 +87,10 @@ export class ControlPanel {
   }
 
   /** Replaces the clip choices (after the library changed), keeping each selection if it still exists. */
-  setClipNames(names: string[]): void {
-    for (const [name, label] of [['attackerClip', 'strike clip'], ['recipientClip', 'recipient clip']] as const) {
+  setClipNames(names: string[], strikeNames: string[]): void {
+    for (const [name, label, list] of [['attackerClip', 'strike clip', strikeNames], ['recipientClip', 'recipient clip', names]] as const) {
       const old = this.controllers.get(name)!;
-      const c = old.options(names).name(label).onChange(() => this.actions.changed(name, true));
+      const c = old.options(list).name(label).onChange(() => this.actions.changed(name, true));
       c.domElement.dataset.control = name;
       this.controllers.set(name, c);
     }

@@ -72,6 +72,8 @@ export interface BurstHook {
   importing: number;
   /** The page's URL query for the current controls. */
   query: string;
+  /** The status line's account of the current result, and the distance (m) it suggests after a miss. */
+  status: { text: string; suggestedDistance: number | null };
   setControl(name: keyof Controls, value: unknown): void;
   seek(time: number): void;
   play(): void;

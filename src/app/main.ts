@@ -30,6 +30,8 @@ import { ROW_FACINGS_DEG, rowExtent } from './row-layout.ts';
 import { viewCheck } from './view-check.ts';
 import { ResponseSession } from './session.ts';
 import { shownFromPreview, shownFromResult, type Shown } from './shown.ts';
+import { explainMiss, hasStrike } from './strikes.ts';
+import { shortClipName } from './candidates.ts';
 import { inTasks, nextTask } from './tasks.ts';
 import { Timeline } from './timeline.ts';
 import { crashWorker, trackWorkers } from './worker-registry.ts';
@@ -73,6 +75,7 @@ const hook: BurstHook = {
   camera: { settling: false, userMoved: false },
   viewCheck: () => (rig && shown ? viewCheck(rig.camera, shown) : null),
   query: '',
+  status: { text: '', suggestedDistance: null },
   setControl: (name, value) => panel?.setControl(name, value),
   seek: (t) => playbackCommand({ op: 'seek', value: t }),
   play: () => playbackCommand({ op: 'play' }),
@@ -213,15 +216,17 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
     },
     () => {
       const list = r.match ? [r.match, ...r.match.alternatives] : [];
-      candidates.setCandidates(list, r.contact ? 'no match' : 'no contact: the clips play through');
+      candidates.setCandidates(list, r.contact ? 'no match' : 'the strike missed: the clips play through');
     },
     () => {
       const t = r.timings;
-      statusLine.textContent =
-        `response in ${ms.toFixed(0)} ms (sim 1 ${t.sim1Ms.toFixed(0)}, search ${t.searchMs.toFixed(0)}, ` +
-        `sim 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms)` +
-        (r.match ? `: lands on ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : r.contact ? '' : ': no contact') +
-        ((r.laterHits ?? []).length ? `, then ${r.laterHits.length} later hit${r.laterHits.length > 1 ? 's' : ''}` : '') +
+      const { text, suggestion } = describe(r);
+      hook.status = { text, suggestedDistance: suggestion };
+      statusLine.textContent = `${text}\ncomputed in ${(ms / 1000).toFixed(1)} s (hover for the figures)`;
+      statusLine.title =
+        `response in ${ms.toFixed(0)} ms (simulation 1 ${t.sim1Ms.toFixed(0)}, search ${t.searchMs.toFixed(0)}, ` +
+        `simulation 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms)` +
+        (r.match ? `; found ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : '') +
         (r.quality ? `\n${qualityLine(r.quality)}` : '');
       const warnings = r.warnings ?? [];
       const first = warnings[0] ?? '';
@@ -235,6 +240,30 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
       hook.recomputeCount++;
     },
   ]);
+}
+
+/**
+ * The result in plain words: when the strike landed, where the recipient went back to motion
+ * capture and after how long a transition; or why it missed, with a distance to try.
+ */
+function describe(r: ResponseResult): { text: string; suggestion: number | null } {
+  const strike = shortClipName(r.scenario.attackerClip);
+  if (!r.contact) {
+    const a = clipByName.get(r.scenario.attackerClip), b = clipByName.get(r.scenario.recipientClip);
+    if (!a || !b) return { text: `the ${strike} missed the recipient`, suggestion: null };
+    const m = explainMiss(HUMANOID, r, a, b);
+    return { text: m.text, suggestion: m.suggestion };
+  }
+  const later = r.laterHits ?? [];
+  const then = later.length ? `, then ${later.length} more hit${later.length > 1 ? 's' : ''}` : '';
+  if (!r.match || !r.transition) return { text: `the ${strike} hit at ${r.impactTime.toFixed(2)} s; no clip fits the reaction, so it plays as simulated${then}`, suggestion: null };
+  const fell = r.quality?.fell ? 'was knocked down and ' : '';
+  const length = r.transition.end - r.transition.start;
+  return {
+    text: `the ${strike} hit at ${r.impactTime.toFixed(2)} s: the recipient ${fell}landed on ${shortClipName(r.match.clip)} ` +
+      `at ${r.match.clipTime.toFixed(2)} s after a ${length.toFixed(2)} s transition${then}`,
+    suggestion: null,
+  };
 }
 
 /**
@@ -272,7 +301,8 @@ function recompute(debounceMs = 120): void {
     showPreview();
     return;
   }
-  statusLine.textContent = 'computing the response in the workers\u2026';
+  statusLine.textContent = 'computing the response\u2026';
+  statusLine.title = '';
   session.request(scenarioOf(controls), scenarioKey(controls), debounceMs);
 }
 
@@ -292,6 +322,11 @@ function onControl(name: keyof Controls, responseChanged: boolean): void {
   if (responseChanged && RESPONSE_KEYS.includes(name)) recompute();
 }
 
+/** The clips with a detected strike (strikes.ts), and the chosen strike clip even without one. */
+function strikeNames(): string[] {
+  return hook.library.filter((n) => n === controls.attackerClip || hasStrike(clipByName.get(n)!));
+}
+
 function setLibrary(next: LibraryEntry[]): void {
   const merged = mergeLibraries([{ clips: next.map((e) => e.clip) }]);
   entries = next;
@@ -301,10 +336,17 @@ function setLibrary(next: LibraryEntry[]): void {
   hook.library = merged.clips.map((c) => c.name);
   libraryPanel.setEntries(entries);
   libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
-  panel?.setClipNames(hook.library);
+  panel?.setClipNames(hook.library, strikeNames());
 }
 
-libraryPanel.onChoose = (clip, as) => panel?.setControl(as === 'attacker' ? 'attackerClip' : 'recipientClip', clip);
+libraryPanel.onChoose = (clip, as) => {
+  const c = clipByName.get(clip);
+  if (as === 'attacker' && c && !hasStrike(c)) {
+    statusLine.textContent = `${shortClipName(clip)} has no strike (no hand or foot reaching out fast at trunk height): pick a kick or a punch`;
+    return;
+  }
+  panel?.setControl(as === 'attacker' ? 'attackerClip' : 'recipientClip', clip);
+};
 
 const jointMaps = [...JOINT_MAPS];
 libraryPanel.onFiles = (files, jointMap) => {
@@ -362,7 +404,7 @@ async function start(): Promise<void> {
     }
   }
   libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
-  panel = new ControlPanel(controls, hook.library, {
+  panel = new ControlPanel(controls, hook.library, strikeNames(), {
     changed: onControl,
     playPause: () => playbackCommand({ op: 'toggle' }),
     step: (n) => playbackCommand({ op: 'step', value: n }),
