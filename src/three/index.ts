@@ -9,4 +9,5 @@
  */
 export { BurstRig, type RigHit, type RigOptions } from './rig.ts';
 export { responseToClip, ResponsePlayer, resultAnchor, type ClipOptions } from './clip.ts';
+export { CapsuleMan } from './capsules.ts';
 export { BVH_PRESETS as RIG_PRESETS, type BvhMap as RigMap } from '../core/motion/bvh-maps.ts';

@@ -15,7 +15,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatRotate } from '../../src/core/motion/quat.ts';
 import { poseVelocity } from '../../src/core/motion/sample.ts';
 import type { ResponseResult } from '../../src/core/response/types.ts';
-import { BurstRig, responseToClip, ResponsePlayer } from '../../src/three/index.ts';
+import { BurstRig, CapsuleMan, responseToClip, ResponsePlayer } from '../../src/three/index.ts';
 import { buildRig, rigSpec, type RigBone } from '../fixtures/rig/make-rig-fixture.ts';
 
 const EPS_ANGLE = 1e-5; // radians
@@ -220,5 +220,21 @@ describe('BurstRig on a rig of its own', () => {
       }
     }
     expect(player.update(1)).toBe(false);
+  });
+
+  it('the capsule man puts each body\'s shape where Burst\'s forward kinematics does', () => {
+    const man = new CapsuleMan();
+    expect(man.bodies.length).toBe(16);
+    for (const pose of poses.slice(0, 4)) {
+      man.applyPose(pose);
+      computeBodyTransforms(HUMANOID, pose, 1, bodies);
+      HUMANOID.bodies.forEach((def, b) => {
+        const c = new Float64Array(3);
+        quatRotate(bodies, b * BODY_STRIDE + 3, def.shape.center, 0, c, 0);
+        const want = new Vector3(bodies[b * BODY_STRIDE]! + c[0]!, bodies[b * BODY_STRIDE + 1]! + c[1]!, bodies[b * BODY_STRIDE + 2]! + c[2]!);
+        expect(new Vector3().setFromMatrixPosition(man.bodies[b]!.children[0]!.matrixWorld).distanceTo(want)).toBeLessThan(1e-6);
+      });
+    }
+    man.dispose();
   });
 });
