@@ -215,15 +215,11 @@ function readmeExample(): string {
   return block[1]!;
 }
 
-test('the README example runs as written, in Node, from the installed package', () => {
+test('the README example runs verbatim, in Node, from the installed package', () => {
   const example = readmeExample();
   expect(example.split('\n').length).toBeLessThan(40);
-  // The example leaves `pose` and `velocity` to the game: a frame of the walk, standing still.
-  const before = `import { loadShippedLibrary as __load } from 'burst/node';
-const __walk = (await __load()).clips.find((c) => c.name === 'humanoid3d_walk');
-const pose = __walk.poses.slice(12 * 67, 13 * 67);
-const velocity = new Float32Array(51);
-`;
+  // Verbatim: the example defines everything it uses.
+  const before = '';
   const after = `
 process.stdout.write('\\nREADME ' + JSON.stringify({
   contact: result.contact, clip: result.match?.clip ?? null, poses: result.recipient.poses.length / result.frameCount,
