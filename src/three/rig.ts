@@ -38,7 +38,8 @@ export interface RigOptions {
   map?: string | BvhMap;
   /**
    * The rest pose to align with: "current" (default: the bones as they stand when the rig is made,
-   * e.g. a glTF rig right after loading), or "bind" (the skeleton's bind pose; the bones are set to it).
+   * e.g. a glTF rig right after loading), or "bind" (the skeleton's bind pose, from its
+   * boneInverses; the bones are not moved).
    */
   rest?: 'current' | 'bind';
   /** Rig units per Burst metre (default: the rig's leg length over Burst's). */
@@ -122,12 +123,19 @@ export class BurstRig {
     this.character = options.character ?? HUMANOID;
     const { bones, skeleton, top } = bonesOf(root);
     if (bones.length === 0) throw new BurstError(`${E}: no bones found (pass a SkinnedMesh, its Skeleton, or an object holding one)`);
-    if (options.rest === 'bind') {
-      if (!skeleton) throw new BurstError(`${E}: rest "bind" needs a SkinnedMesh's skeleton; these bones have none`);
-      skeleton.pose();
-    }
     top.updateWorldMatrix(true, true);
     for (const b of bones) b.updateWorldMatrix(true, false);
+    // The rest pose's world matrices: the bones' own, or the bind pose's (the inverses of the
+    // skeleton's boneInverses: world space at the time of binding, which O_b does not mind).
+    let rest: Matrix4[];
+    if (options.rest === 'bind') {
+      if (!skeleton || skeleton.boneInverses.length !== skeleton.bones.length) throw new BurstError(`${E}: rest "bind" needs a SkinnedMesh's skeleton with its boneInverses; these bones have none`);
+      const byBone = new Map(skeleton.bones.map((b, i) => [b, new Matrix4().copy(skeleton.boneInverses[i]!).invert()]));
+      rest = bones.map((b) => byBone.get(b)!);
+    } else {
+      rest = bones.map((b) => b.matrixWorld.clone());
+    }
+    const restOf = new Map(bones.map((b, i) => [b, rest[i]!]));
 
     // Tree order: a bone after its parent.
     const set = new Set(bones);
@@ -138,7 +146,7 @@ export class BurstRig {
     };
     const ordered = [...bones].sort((a, b) => depth(a) - depth(b));
     const index = new Map(ordered.map((b, i) => [b, i]));
-    const pos = ordered.map((b) => new Vector3().setFromMatrixPosition(b.matrixWorld));
+    const pos = ordered.map((b) => new Vector3().setFromMatrixPosition(restOf.get(b)!));
     const bvh: Bvh = {
       file: 'rig',
       joints: ordered.map((b, i) => {
@@ -179,9 +187,14 @@ export class BurstRig {
     this.#restLocalP = new Float64Array(3 * n);
     this.#restLocalS = new Float64Array(3 * n);
     this.driven.forEach((b, i) => {
-      this.#restLocalQ.set([b.quaternion.x, b.quaternion.y, b.quaternion.z, b.quaternion.w], 4 * i);
-      this.#restLocalP.set([b.position.x, b.position.y, b.position.z], 3 * i);
-      this.#restLocalS.set([b.scale.x, b.scale.y, b.scale.z], 3 * i);
+      // Local rest transforms: relative to the parent bone's rest; a top bone keeps its own.
+      const p = restOf.get(b.parent as Bone);
+      const m = p ? new Matrix4().copy(p).invert().multiply(restOf.get(b)!) : new Matrix4().compose(b.position, b.quaternion, b.scale);
+      const lp = new Vector3(), lq = new Quaternion(), ls = new Vector3();
+      m.decompose(lp, lq, ls);
+      this.#restLocalQ.set([lq.x, lq.y, lq.z, lq.w], 4 * i);
+      this.#restLocalP.set([lp.x, lp.y, lp.z], 3 * i);
+      this.#restLocalS.set([ls.x, ls.y, ls.z], 3 * i);
     });
     this.#pelvisDriven = di.get(this.pelvisBone)!;
     this.#worldQ = new Float64Array(4 * n);
@@ -192,7 +205,7 @@ export class BurstRig {
     for (let b = 0; b < BODY_COUNT; b++) {
       const bone = this.bodyBones[b];
       if (!bone) continue;
-      bone.matrixWorld.decompose(_v, _q, _s);
+      restOf.get(bone)!.decompose(_v, _q, _s);
       B[0] = _q.x; B[1] = _q.y; B[2] = _q.z; B[3] = _q.w;
       quatMulConjA(Q, 4 * b, B, 0, this.#offset, 4 * b);
       quatNormalize(this.#offset, 4 * b);

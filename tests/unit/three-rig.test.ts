@@ -5,7 +5,7 @@
  * bodies do, the hip centre stands at Burst's scaled by leg length, readPose gives the pose back,
  * and the AnimationClip plays the same frames in three's own AnimationMixer.
  */
-import { AnimationMixer, Group, LoopOnce, Vector3, type Bone } from 'three';
+import { AnimationMixer, BufferGeometry, Group, LoopOnce, Quaternion, Skeleton, SkinnedMesh, Vector3, type Bone } from 'three';
 import { beforeAll, describe, expect, it } from 'vitest';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE, VEL_STRIDE } from '../../src/core/character/layout.ts';
@@ -161,6 +161,43 @@ describe('BurstRig on a rig of its own', () => {
     expect(hip.x - (pose[0]! - 1)).toBeCloseTo(rig.scale, 6);
   });
 
+  it('rest "bind" aligns with the skeleton\'s bind pose, whatever pose the bones are in', () => {
+    const { armature, bones } = buildRig(rigSpec('T', 'mixamorig'));
+    const mesh = new SkinnedMesh(new BufferGeometry());
+    const model = new Group();
+    model.add(armature, mesh);
+    model.updateMatrixWorld(true);
+    mesh.bind(new Skeleton(bones));
+    // The game has played something since: the bones are far from the bind pose.
+    const perturb = (bs: Bone[]) => bs.forEach((b, i) => b.quaternion.multiply(new Quaternion().setFromAxisAngle(new Vector3(1, 0.5, -0.3).normalize(), 0.3 + 0.05 * i)));
+    perturb(bones);
+    model.updateMatrixWorld(true);
+    const bound = new BurstRig(mesh, { rest: 'bind' });
+    expectAligned(bound);
+    // Bone for bone, twist included, as a rig made in the bind pose itself; the same bones taken
+    // as they stand (rest "current") turn some bone another way.
+    const fresh = buildRig(rigSpec('T', 'mixamorig'));
+    const atRest = new BurstRig(fresh.armature);
+    const other = buildRig(rigSpec('T', 'mixamorig'));
+    perturb(other.bones);
+    other.armature.updateMatrixWorld(true);
+    const standing = new BurstRig(other.armature);
+    const worldQ = (b: Bone) => b.getWorldQuaternion(new Quaternion());
+    let worstBind = 0, worstCurrent = 0;
+    for (const pose of poses) {
+      bound.applyPose(pose);
+      atRest.applyPose(pose);
+      standing.applyPose(pose);
+      for (let i = 0; i < bones.length; i++) {
+        if (!bound.driven.includes(bones[i]!)) continue;
+        worstBind = Math.max(worstBind, worldQ(bones[i]!).angleTo(worldQ(fresh.bones[i]!)));
+        worstCurrent = Math.max(worstCurrent, worldQ(other.bones[i]!).angleTo(worldQ(fresh.bones[i]!)));
+      }
+    }
+    expect(worstBind).toBeLessThan(1e-5);
+    expect(worstCurrent).toBeGreaterThan(0.1);
+  });
+
   it('follows Burst in world coordinates when the model itself is moved and turned', () => {
     const { armature } = buildRig(rigSpec('A', 'mixamorig'));
     const model = new Group();
@@ -172,7 +209,12 @@ describe('BurstRig on a rig of its own', () => {
   });
 
   it('reads the pose back (readPose inverts applyPose) and the velocity between two samples', () => {
-    const rig = new BurstRig(buildRig(rigSpec('A', 'mixamorig')).armature);
+    const built = buildRig(rigSpec('A', 'mixamorig'));
+    const rig = new BurstRig(built.armature);
+    // The rig's own rest, read and applied, gives every bone back its rest rotation, twist included.
+    const rest = built.bones.map((b) => b.quaternion.clone());
+    rig.applyPose(rig.readPose());
+    built.bones.forEach((b, i) => expect(b.quaternion.angleTo(rest[i]!)).toBeLessThan(1e-6));
     for (const pose of poses) {
       rig.applyPose(pose);
       const back = rig.readPose();
