@@ -3,7 +3,7 @@
  * frame by frame (ResponsePlayer). Both place the rig in world coordinates: the rig's ancestors
  * (the model's root) should stand still while the response plays.
  */
-import { AnimationClip, PropertyBinding, QuaternionKeyframeTrack, VectorKeyframeTrack } from 'three';
+import { AnimationClip, LoopOnce, PropertyBinding, QuaternionKeyframeTrack, VectorKeyframeTrack, type AnimationAction, type AnimationMixer } from 'three';
 import { POSE_STRIDE } from '../core/character/layout.ts';
 import { interpolatePoses } from '../core/motion/sample.ts';
 import type { ResponseResult } from '../core/response/types.ts';
@@ -62,6 +62,18 @@ export function responseToClip(rig: BurstRig, result: ResponseResult, options: C
   }
   const tracks = rig.driven.map((b, i) => new QuaternionKeyframeTrack(`${b.name}.quaternion`, times, q.subarray(i * n * 4, (i + 1) * n * 4)));
   return new AnimationClip(options.name ?? 'burst-response', (n - 1) / result.fps, [...tracks, new VectorKeyframeTrack(`${rig.pelvisBone.name}.position`, times, p)]);
+}
+
+/**
+ * Plays a response on the game's mixer: stops its other actions, then plays responseToClip's clip
+ * once and holds its last frame (a LoopOnce action that is not clamped would drop the rig back to
+ * its rest pose when it ends). Returns the action; the mixer's 'finished' event says when it ended.
+ */
+export function playResponse(mixer: AnimationMixer, rig: BurstRig, result: ResponseResult, options: ClipOptions = {}): AnimationAction {
+  mixer.stopAllAction();
+  const action = mixer.clipAction(responseToClip(rig, result, options)).setLoop(LoopOnce, 1);
+  action.clampWhenFinished = true;
+  return action.play();
 }
 
 /**

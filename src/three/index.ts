@@ -3,11 +3,12 @@
  *
  *   const rig = new BurstRig(gltf.scene);                       // Mixamo, CMU, Biovision, Unreal names
  *   const result = await responder.respondToImpulse(rig.impulse({ body: 'chest', point, impulse, clip: 'humanoid3d_walk', time: 0 }));
- *   mixer.clipAction(responseToClip(rig, result)).setLoop(LoopOnce, 1).play();
+ *   playResponse(mixer, rig, result);                           // or responseToClip(rig, result): an AnimationClip
  *
  * Frames: three.js world (Y up, right-handed) is Burst's world; metres, seconds, radians.
  */
 export { BurstRig, type RigHit, type RigOptions } from './rig.ts';
-export { responseToClip, ResponsePlayer, resultAnchor, type ClipOptions } from './clip.ts';
+export { playResponse, responseToClip, ResponsePlayer, resultAnchor, type ClipOptions } from './clip.ts';
 export { CapsuleMan } from './capsules.ts';
+export { clipsFromAnimations, type AnimationImportOptions } from './import.ts';
 export { BVH_PRESETS as RIG_PRESETS, type BvhMap as RigMap } from '../core/motion/bvh-maps.ts';

@@ -5,7 +5,8 @@
  * physics and the search in their Web Workers. The page then steps three's AnimationMixer through
  * the response's clip and reads the rig back: every limb bone points along its Burst body, the hip
  * centre stands where Burst's root does (scaled by leg length), and the skinned mesh stays on the
- * ground and draws.
+ * ground and draws; and the file's own animation, imported by clipsFromAnimations, is the shipped
+ * walk it was keyed from.
  */
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -34,6 +35,8 @@ const point = [0, 1.3, 0.1];
 const AFTER = `
 import * as __B from 'burst';
 import * as __T from 'three';
+import { clipsFromAnimations as __import } from 'burst/three';
+import { fetchShippedLibrary as __library } from 'burst/shipped-library';
 {
   const fps = result.fps, n = result.frameCount, S = __B.POSE_STRIDE;
   const limbs = [[1, 2], [4, 5], [5, 6], [7, 8], [8, 9], [10, 11], [11, 12], [13, 14], [14, 15]];
@@ -43,7 +46,7 @@ import * as __T from 'three';
   let mesh = null;
   gltf.scene.traverse((o) => { if (o.isSkinnedMesh) mesh = o; });
   const v = new __T.Vector3();
-  let worstAngle = 0, worstHip = 0, lowest = Infinity, highest = -Infinity;
+  let worstAngle = 0, worstHip = 0, lowest = Infinity, first = NaN;
   for (let k = 0; k < n; k += 3) {
     mixer.setTime(k / fps);
     gltf.scene.updateMatrixWorld(true);
@@ -60,7 +63,7 @@ import * as __T from 'three';
     let lo = Infinity;
     for (let i = 0; i < mesh.geometry.attributes.position.count; i++) lo = Math.min(lo, mesh.getVertexPosition(i, v).applyMatrix4(mesh.matrixWorld).y);
     lowest = Math.min(lowest, lo);
-    highest = Math.max(highest, lo);
+    if (k === 0) first = lo;
   }
   // One picture of the last frame, to see that the skinned mesh draws.
   const canvas = document.createElement('canvas');
@@ -80,11 +83,25 @@ import * as __T from 'three';
   gl.readPixels(0, 0, 160, 160, gl.RGBA, gl.UNSIGNED_BYTE, px);
   let lit = 0;
   for (let i = 0; i < px.length; i += 4) if (px[i] + px[i + 1] + px[i + 2] > 30) lit++;
+  // The file's own animation ("Walk", the shipped walk as keyed on this skeleton) imported as a Burst clip.
+  const imported = __import(gltf.scene, gltf.animations, { fps: 30, prefix: 'rig/' });
+  const walk = (await __library()).clips.find((c) => c.name === 'humanoid3d_walk');
+  const imp = imported[0];
+  let importAngle = 0, importRoot = 0;
+  for (let k = 0; k < Math.min(imp.frameCount, walk.frameCount); k++) {
+    const a = imp.poses, b = walk.poses, o = k * S;
+    for (const c of [0, 1, 2]) importRoot = Math.max(importRoot, Math.abs(a[o + c] - (c === 1 ? 0 : a[c]) - (b[o + c] - (c === 1 ? 0 : b[c]))));
+    for (let q = 3; q < S; q += 4) {
+      const d = Math.abs(a[o + q] * b[o + q] + a[o + q + 1] * b[o + q + 1] + a[o + q + 2] * b[o + q + 2] + a[o + q + 3] * b[o + q + 3]);
+      importAngle = Math.max(importAngle, 2 * Math.acos(Math.min(1, d)));
+    }
+  }
   window.__three = {
+    imported: imported.map((c) => [c.name, c.frameCount, c.fps]), walkFrames: walk.frameCount, importAngle, importRoot,
     ok: true, mapName: rig.mapName, mapped: rig.mappedBodies, pelvisBone: rig.pelvisBone.name, scale: rig.scale,
     contact: result.contact, frameCount: n, finite: result.recipient.poses.every(Number.isFinite),
     clip: result.match && result.match.clip, tracks: mixer._actions.length,
-    worstAngle, worstHip, lowest, highest, lit: lit / (160 * 160),
+    worstAngle, worstHip, lowest, first, lit: lit / (160 * 160),
   };
 }
 `;
@@ -103,7 +120,7 @@ afterAll(async () => {
   await built?.close();
 });
 
-test('the README\'s glTF example plays a response on a Mixamo-named glTF rig, bones along Burst\'s bodies', async () => {
+test('the README\'s glTF example plays a response on a Mixamo-named glTF rig, bones along Burst\'s bodies; the file\'s animation imports as a clip', async () => {
   const { page, errors } = session!;
   await page.goto(built!.url, { waitUntil: 'load' });
   await page.waitForFunction(() => (window as unknown as { __three?: unknown }).__three !== undefined, undefined, { timeout: 120_000 });
@@ -122,9 +139,14 @@ test('the README\'s glTF example plays a response on a Mixamo-named glTF rig, bo
   // The mixer, through the AnimationClip's float32 keys, puts every limb along its Burst body.
   expect(got.worstAngle as number).toBeLessThan(1e-3);
   expect(got.worstHip as number).toBeLessThan(1e-3);
-  // The skin stands on the ground (within the rig's own foot height) at every frame, and draws.
+  // The skin stands on the ground at the hit and never sinks below it by more than the rig's own
+  // foot height (it may leave it: the found clip can be a backflip); and it draws.
+  expect(Math.abs(got.first as number)).toBeLessThan(0.12);
   expect(got.lowest as number).toBeGreaterThan(-0.12);
-  expect(got.highest as number).toBeLessThan(0.6);
   expect(got.lit as number).toBeGreaterThan(0.01);
+  // The glTF's own animation, imported through GLTFLoader and the same rig, is the walk it was keyed from.
+  expect(got.imported).toEqual([['rig/Walk', got.walkFrames, 30]]);
+  expect(got.importAngle as number).toBeLessThan(2e-3);
+  expect(got.importRoot as number).toBeLessThan(1e-4);
   expect(errors).toEqual([]);
 });

@@ -15,7 +15,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatRotate } from '../../src/core/motion/quat.ts';
 import { poseVelocity } from '../../src/core/motion/sample.ts';
 import type { ResponseResult } from '../../src/core/response/types.ts';
-import { BurstRig, CapsuleMan, responseToClip, ResponsePlayer } from '../../src/three/index.ts';
+import { BurstRig, CapsuleMan, clipsFromAnimations, playResponse, responseToClip, ResponsePlayer } from '../../src/three/index.ts';
 import { buildRig, rigSpec, type RigBone } from '../fixtures/rig/make-rig-fixture.ts';
 
 const EPS_ANGLE = 1e-5; // radians
@@ -249,16 +249,17 @@ describe('BurstRig on a rig of its own', () => {
     const clip = responseToClip(rigA, result);
     expect(clip.duration).toBeCloseTo((n - 1) / kick.fps, 9);
     const mixer = new AnimationMixer(a.armature);
-    const action = mixer.clipAction(clip).setLoop(LoopOnce, 1);
-    action.clampWhenFinished = true;
-    action.play();
+    const action = playResponse(mixer, rigA, result);
+    expect(action.loop).toBe(LoopOnce);
     const player = new ResponsePlayer(rigB, result);
-    for (const k of [0, 7, 20, 39]) {
-      mixer.setTime(k / kick.fps);
+    // ... and as the game's clock runs on past its end, the rig holds the last frame (not its rest pose).
+    for (const t of [0, 7 / kick.fps, 20 / kick.fps, 39 / kick.fps, clip.duration + 0.5]) {
+      if (t > clip.duration) mixer.update(t - mixer.time);
+      else mixer.setTime(t);
       a.armature.updateMatrixWorld(true);
-      player.update(k / kick.fps - player.time);
+      player.update(t - player.time);
       for (let i = 0; i < a.bones.length; i++) {
-        expect(worldOf(a.bones[i]!).distanceTo(worldOf(b.bones[i]!))).toBeLessThan(1e-5);
+        expect(worldOf(a.bones[i]!).distanceTo(worldOf(b.bones[i]!)), `t ${t} bone ${i}`).toBeLessThan(1e-5);
       }
     }
     expect(player.update(1)).toBe(false);
@@ -278,5 +279,31 @@ describe('BurstRig on a rig of its own', () => {
       });
     }
     man.dispose();
+  });
+
+  it('imports a three.js animation as a Burst clip: the walk, played on the rig and read back, is the walk', () => {
+    const walk = library.clips.find((c) => c.name === 'humanoid3d_walk')!;
+    const result = { fps: walk.fps, frameCount: walk.frameCount, recipient: { poses: walk.poses, segment: new Uint8Array(walk.frameCount) } } as unknown as ResponseResult;
+    const { armature, bones } = buildRig(rigSpec('A', 'mixamorig'));
+    const model = new Group();
+    const mesh = new SkinnedMesh(new BufferGeometry());
+    model.add(armature, mesh);
+    model.updateMatrixWorld(true);
+    mesh.bind(new Skeleton(bones));
+    const anim = responseToClip(new BurstRig(model), result, { name: 'walk on the rig' });
+    const [clip, ...rest] = clipsFromAnimations(model, [anim], { fps: walk.fps, prefix: 'hero/' });
+    expect(rest).toEqual([]);
+    expect(clip!.name).toBe('hero/walk on the rig');
+    expect(clip!.frameCount).toBe(walk.frameCount);
+    const S = POSE_STRIDE;
+    for (let k = 0; k < walk.frameCount; k++) {
+      const a = clip!.poses, b = walk.poses, o = k * S;
+      // The travel from the first frame and the height are the walk's (the rig's scale undone).
+      expect(Math.abs(a[o]! - a[0]! - (b[o]! - b[0]!))).toBeLessThan(1e-4);
+      expect(Math.abs(a[o + 1]! - b[o + 1]!)).toBeLessThan(1e-4);
+      expect(Math.abs(a[o + 2]! - a[2]! - (b[o + 2]! - b[2]!))).toBeLessThan(1e-4);
+      for (let q = 3; q < S; q += 4) expect(quatAngleBetween(a, o + q, b, o + q)).toBeLessThan(1e-3);
+    }
+    expect(() => clipsFromAnimations(model, [anim], { fps: 0 })).toThrow(/^Burst\.Three: fps: expected a positive number/);
   });
 });
