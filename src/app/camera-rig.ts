@@ -7,14 +7,16 @@
  * Until the user turns the view it looks from three-quarters (THREE_QUARTER off the line from the
  * attacker to the recipient, a little from above), so a strike along that line is seen from the
  * side and never hidden behind the attacker; after that, framing keeps the user's direction.
- * World frame: Y up, metres.
+ * Framing fits the clear part of the view (the rectangle the panels leave free, setClear): the
+ * projection's centre moves to that rectangle's centre (a view offset), so the fight is never
+ * under a panel. World frame: Y up, metres; the clear rectangle in CSS pixels of the view.
  */
 import * as THREE from 'three';
 import { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
 import type { CameraMessage } from './render/protocol.ts';
 
 /** Angle between the default view direction and the attacker-to-recipient line, radians. */
-export const THREE_QUARTER = (62 * Math.PI) / 180;
+export const THREE_QUARTER = (72 * Math.PI) / 180;
 /** Height of the default view above the horizon, radians. */
 export const ELEVATION = (14 * Math.PI) / 180;
 /** Rate of the glide to a new framing, 1/s (about 95% there after 0.6 s). */
@@ -27,11 +29,22 @@ export interface FightView {
   line: [number, number];
 }
 
+/** A rectangle of the view no panel covers, CSS pixels from the view's top left. */
+export interface ClearRect {
+  left: number;
+  top: number;
+  right: number;
+  bottom: number;
+}
+
 export class CameraRig {
   readonly camera = new THREE.PerspectiveCamera(40, 1, 0.05, 100);
   private controls: OrbitControls;
   private dirty = true;
-  private readonly message: CameraMessage = { position: [0, 0, 0], quaternion: [0, 0, 0, 1], fov: 40 };
+  private readonly message: CameraMessage = { position: [0, 0, 0], quaternion: [0, 0, 0, 1], fov: 40, offset: null };
+  /** The view's size and the clear rectangle in it, CSS pixels. */
+  private size = { width: 1, height: 1 };
+  private clear: ClearRect | null = null;
   /** The user turned or zoomed the view since the last "frame the fight". */
   userMoved = false;
   private view: FightView | null = null;
@@ -65,11 +78,26 @@ export class CameraRig {
     return c;
   }
 
-  setAspect(aspect: number): void {
-    this.camera.aspect = aspect;
+  /** The view's size (CSS pixels) and the part of it no panel covers (null: all of it). */
+  setViewport(width: number, height: number, clear: ClearRect | null): void {
+    const w = Math.max(1, width), h = Math.max(1, height);
+    const same = this.size.width === w && this.size.height === h &&
+      JSON.stringify(clear) === JSON.stringify(this.clear);
+    if (same) return;
+    this.size = { width: w, height: h };
+    this.clear = clear && clear.right - clear.left > 40 && clear.bottom - clear.top > 40 ? { ...clear } : null;
+    this.camera.aspect = w / h;
+    const c = this.clear;
+    if (c) this.camera.setViewOffset(w, h, w / 2 - (c.left + c.right) / 2, h / 2 - (c.top + c.bottom) / 2, w, h);
+    else this.camera.clearViewOffset();
     this.camera.updateProjectionMatrix();
     this.dirty = true;
     if (this.view) this.frameFight(this.view, { glide: false, keepDirection: true });
+  }
+
+  /** The clear rectangle (CSS pixels), or the whole view. */
+  get clearRect(): ClearRect {
+    return this.clear ?? { left: 0, top: 0, right: this.size.width, bottom: this.size.height };
   }
 
   /** True while the camera glides to a framing. */
@@ -99,7 +127,9 @@ export class CameraRig {
       const hx = c * lx + s * lz, hz = -s * lx + c * lz;
       dir.set(hx * Math.cos(ELEVATION), Math.sin(ELEVATION), hz * Math.cos(ELEVATION));
     }
-    const distance = fitDistance(lo, hi, centre, dir, this.camera.fov, this.camera.aspect);
+    const r = this.clearRect;
+    const sx = (r.right - r.left) / this.size.width, sy = (r.bottom - r.top) / this.size.height;
+    const distance = fitDistance(lo, hi, centre, dir, this.camera.fov, this.camera.aspect, sx, sy);
     this.goalTarget.copy(centre);
     this.goalPosition.copy(centre).addScaledVector(dir, distance);
     if (opts.glide) {
@@ -135,16 +165,22 @@ export class CameraRig {
     this.camera.position.toArray(m.position);
     this.camera.quaternion.toArray(m.quaternion);
     m.fov = this.camera.fov;
+    const v = this.camera.view;
+    m.offset = v?.enabled ? [v.fullWidth, v.fullHeight, v.offsetX, v.offsetY] : null;
     return m;
   }
 }
 
 /**
  * The camera distance from `centre` along unit `dir` at which every corner of the box lo..hi lies
- * inside a view of vertical field `fovDeg` and `aspect`, with a small margin (metres).
+ * inside a view of vertical field `fovDeg` and `aspect`, or inside the centred fraction sx by sy
+ * of it, with a small margin (metres).
  */
-export function fitDistance(lo: THREE.Vector3, hi: THREE.Vector3, centre: THREE.Vector3, dir: THREE.Vector3, fovDeg: number, aspect: number): number {
-  const tv = Math.tan((fovDeg * Math.PI) / 360) * 0.92, th = tv * aspect;
+export function fitDistance(
+  lo: THREE.Vector3, hi: THREE.Vector3, centre: THREE.Vector3, dir: THREE.Vector3, fovDeg: number, aspect: number, sx = 1, sy = 1,
+): number {
+  const t = Math.tan((fovDeg * Math.PI) / 360) * 0.92;
+  const tv = t * sy, th = t * aspect * sx;
   // camera basis: forward looks back along dir, right and up across it
   const f = _f.copy(dir).negate();
   const r = _r.crossVectors(f, _up).normalize();

@@ -103,6 +103,11 @@ export class ControlPanel {
     c.setValue(value);
   }
 
+  /** Closes the folder titled `title` (small screens keep only the response controls open). */
+  closeFolder(title: string): void {
+    for (const f of this.gui.folders) if (f._title === title) f.close();
+  }
+
   /** Redraws every controller from the Controls object (after it was changed elsewhere). */
   refresh(): void {
     for (const c of this.controllers.values()) c.updateDisplay();

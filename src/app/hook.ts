@@ -6,6 +6,7 @@
 import type { ResponseResult } from '../core/response/types.ts';
 import type { Controls } from './controls-state.ts';
 import type { LoadingScreen } from './loading.ts';
+import type { TextBox } from './render/figure1-painter.ts';
 import type { ViewCheck } from './view-check.ts';
 
 export interface ResultSummary {
@@ -66,6 +67,10 @@ export interface BurstHook {
   loading: LoadingScreen['state'];
   /** The orbit camera: gliding to a framing; turned by the user. */
   camera: { settling: boolean; userMoved: boolean };
+  /** The part of the 3D view no panel covers, CSS pixels of the view, which the camera frames the fight in. */
+  clear: { left: number; top: number; right: number; bottom: number } | null;
+  /** The text the Figure 1 plot and the timeline drew (boxes in canvas pixels), and the plot's size. */
+  labels: { plot: TextBox[]; timeline: TextBox[]; plotSize: [number, number] } | null;
   /** Where the shown fight sits in the picture (view-check.ts); null before the camera or a result. */
   viewCheck(): ViewCheck | null;
   /** BVH imports in progress. */

@@ -24,12 +24,19 @@ export class LibraryPanel {
   /** Called when a clip in the list is clicked: as the recipient's clip, or (shift-click) the strike's. */
   onChoose: (clip: string, as: 'recipient' | 'attacker') => void = () => {};
 
+  /** Folds the panel to its title (and any errors), or unfolds it. */
+  setCollapsed(collapsed: boolean): void {
+    this.element.classList.toggle('collapsed', collapsed);
+  }
+
   constructor(jointMaps: string[]) {
     const el = this.element;
     el.id = 'library';
     const title = document.createElement('div');
     title.className = 'panel-title';
     title.append('library ', this.count);
+    title.title = 'fold or unfold the library';
+    title.addEventListener('click', () => this.setCollapsed(!this.element.classList.contains('collapsed')));
     const row = document.createElement('div');
     row.className = 'row';
     const label = document.createElement('label');

@@ -11,7 +11,7 @@ import type { Clip, MotionLibrary } from '../core/motion/clip.ts';
 import { mergeLibraries } from '../core/motion/library-file.ts';
 import { fetchLibrary, SHIPPED_LIBRARY_PUBLIC_PATH } from '../core/motion/shipped.ts';
 import type { ResponseResult } from '../core/response/types.ts';
-import { CameraRig } from './camera-rig.ts';
+import { CameraRig, type ClearRect } from './camera-rig.ts';
 import { CandidatesPanel } from './candidates.ts';
 import {
   controlsFromQuery, controlsToQuery, DEFAULT_CONTROLS, RESPONSE_KEYS, scenarioKey, scenarioOf, type Controls,
@@ -73,9 +73,11 @@ const hook: BurstHook = {
   playback: { time: 0, duration: 0, playing: true, speed: 1, played: 0, renderFps: 0, drawnTime: -1, sent: 0, drawnCommands: 0 },
   loading: loading.state,
   camera: { settling: false, userMoved: false },
-  viewCheck: () => (rig && shown ? viewCheck(rig.camera, shown) : null),
+  viewCheck: () => (rig && shown ? viewCheck(rig.camera, shown, renderClient.viewSize, rig.clearRect) : null),
   query: '',
   status: { text: '', suggestedDistance: null },
+  clear: null,
+  labels: null,
   setControl: (name, value) => panel?.setControl(name, value),
   seek: (t) => playbackCommand({ op: 'seek', value: t }),
   play: () => playbackCommand({ op: 'play' }),
@@ -122,7 +124,38 @@ let panel: ControlPanel | null = null;
 // --- drawing: all of it in the render worker; the page keeps the orbit camera ---------------------
 const renderClient = new RenderClient({ view: $('viewport'), plot: plotHost, timeline: timeline.barHost });
 let rig: CameraRig | null = null;
-renderClient.onResize = (w, h) => rig?.setAspect(w / h);
+renderClient.onResize = () => updateClear();
+
+/**
+ * The part of the 3D view no panel covers, CSS pixels of the view. Each panel over the view takes
+ * either a column at its side or a band at its top or bottom, whichever leaves more room.
+ */
+function clearRect(): ClearRect {
+  const v = $('viewport').getBoundingClientRect();
+  const r: ClearRect = { left: 0, top: 0, right: v.width, bottom: v.height };
+  const area = (c: ClearRect): number => Math.max(0, c.right - c.left) * Math.max(0, c.bottom - c.top);
+  const gap = 6;
+  const cover = (el: Element | null | undefined, side: 'left' | 'right'): void => {
+    if (!el) return;
+    const b = el.getBoundingClientRect();
+    if (b.width < 1 || b.height < 1 || b.top - v.top > r.bottom || b.bottom - v.top < r.top) return;
+    const column = { ...r, [side]: side === 'left' ? Math.max(r.left, b.right - v.left + gap) : Math.min(r.right, b.left - v.left - gap) };
+    const fromTop = b.top - v.top < v.height / 2;
+    const band = fromTop ? { ...r, top: Math.max(r.top, b.bottom - v.top + gap) } : { ...r, bottom: Math.min(r.bottom, b.top - v.top - gap) };
+    Object.assign(r, area(column) >= area(band) ? column : band);
+  };
+  // the tallest first: it takes a column, and a short one above the view's middle then takes a band
+  cover(panel?.gui.domElement, 'right');
+  cover($('side'), 'left');
+  if (statusLine.textContent) cover(statusLine, 'left');
+  return r;
+}
+
+function updateClear(): void {
+  const v = renderClient.viewSize;
+  rig?.setViewport(v.width, v.height, clearRect());
+  hook.clear = rig ? rig.clearRect : null;
+}
 
 function playbackCommand(command: PlaybackCommand): void {
   hook.playback.sent++;
@@ -136,6 +169,7 @@ renderClient.onRestart = (why) => {
 };
 renderClient.onMessage = (m) => {
   if (m.type === 'error') showError(m.message);
+  else if (m.type === 'labels') hook.labels = { plot: m.plot, timeline: m.timeline, plotSize: m.plotSize };
   else if (m.type === 'stats') hook.render = { frames: m.frames, pixelRatio: m.pixelRatio, frameMs: m.frameMs, intervalMs: m.intervalMs, mode: renderClient.mode };
   else if (m.type === 'clock') {
     hook.playback.time = m.time;
@@ -379,7 +413,9 @@ async function start(): Promise<void> {
   await renderClient.start();
   loading.advance('module');
   rig = new CameraRig(renderClient.canvases.view);
-  rig.setAspect(renderClient.viewSize.width / renderClient.viewSize.height);
+  updateClear();
+  const panels = new ResizeObserver(() => updateClear());
+  for (const el of [$('side'), statusLine]) panels.observe(el);
   playbackCommand({ op: 'speed', value: controls.speed });
   playbackCommand({ op: 'loop', value: controls.loop });
   timeline.setSpeed(controls.speed);
@@ -429,6 +465,13 @@ async function start(): Promise<void> {
     },
   });
   updateUrl();
+  new ResizeObserver(() => updateClear()).observe(panel.gui.domElement);
+  // small screens: the playback folder closed (the timeline has play and speed) and the library folded
+  if (matchMedia('(max-width: 1100px), (max-height: 760px)').matches) {
+    panel.closeFolder('playback');
+    libraryPanel.setCollapsed(true);
+  }
+  updateClear();
   renderClient.post({ type: 'row-visible', visible: controls.showRow });
   showPreview();
 

@@ -8,6 +8,10 @@
  * rasteriser feels). Shapes are built in their body frames, so the bind pose is the identity: a
  * vertex lands at bone transform * body-frame position.
  *
+ * The head carries a face (a nose and two dark eyes, toward +Z, where the character looks), so
+ * a character's facing reads from its head and not only from its feet; the eyes are dark through
+ * vertex colours, which multiply the material's colour.
+ *
  * The view owns its material and skeleton; the geometry is shared between every view of the same
  * definition. setBodyFrame allocates nothing.
  */
@@ -33,6 +37,29 @@ function shapeGeometry(shape: BodyShape): THREE.BufferGeometry {
   return g;
 }
 
+/** Vertex colour of every shape but the eyes (white: the material's colour shows as it is). */
+function tinted(g: THREE.BufferGeometry, shade: number): THREE.BufferGeometry {
+  const n = g.getAttribute('position').count;
+  g.setAttribute('color', new THREE.Float32BufferAttribute(new Float32Array(3 * n).fill(shade), 3));
+  return g;
+}
+
+/** A face on a capsule head, in the head's body frame: a nose at its centre's height and two eyes above it, on its +Z side. */
+function faceGeometry(shape: BodyShape): THREE.BufferGeometry[] {
+  if (shape.kind !== 'capsule') return [];
+  const [cx, cy, cz] = shape.center;
+  const r = shape.radius;
+  const nose = new THREE.ConeGeometry(0.022, 0.05, 10);
+  nose.rotateX(Math.PI / 2); // the cone's tip along +Z
+  nose.translate(cx, cy - 0.005, cz + r + 0.018);
+  const eyes = [-1, 1].map((side) => {
+    const e = new THREE.SphereGeometry(0.016, 10, 8);
+    e.translate(cx + side * 0.036, cy + 0.03, cz + r * 0.9);
+    return tinted(e, 0.08);
+  });
+  return [tinted(nose, 1), ...eyes];
+}
+
 /** Every body's shape in its own body frame, merged, each vertex bound to its body (skinIndex = body). */
 function geometryOf(def: CharacterDefinition): THREE.BufferGeometry {
   let merged = geometries.get(def);
@@ -41,7 +68,9 @@ function geometryOf(def: CharacterDefinition): THREE.BufferGeometry {
     throw new Error(`Burst.Render: character "${def.name}": expected ${BODY_COUNT} bodies, got ${def.bodies.length}`);
   }
   const parts = def.bodies.map((body, b) => {
-    const g = shapeGeometry(body.shape);
+    const pieces = [tinted(shapeGeometry(body.shape), 1), ...(body.name === 'head' ? faceGeometry(body.shape) : [])];
+    const g = pieces.length > 1 ? mergeGeometries(pieces) ?? pieces[0]! : pieces[0]!;
+    if (g !== pieces[0]) for (const q of pieces) q.dispose();
     const n = g.getAttribute('position').count;
     const index = new Uint16Array(4 * n);
     const weight = new Float32Array(4 * n);
@@ -85,6 +114,7 @@ export class CharacterView {
       transparent: ghost,
       opacity,
       depthWrite: !ghost,
+      vertexColors: true,
     });
     this.colour = options.colour;
     const mesh = new THREE.SkinnedMesh(geometryOf(def), this.material);

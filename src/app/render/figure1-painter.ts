@@ -32,8 +32,29 @@ export interface PlotData {
 const STYLE = {
   sim1: { colour: '#f0a640', dash: [5, 4], label: 'simulation 1' },
   sim2: { colour: '#c77dff', dash: [2, 3], label: 'simulation 2' },
-  blend: { colour: '#f4f4f4', dash: [] as number[], label: 'final blend' },
+  // cyan, not white: a thin white line over the red transition reads as pink
+  blend: { colour: '#5fd7e8', dash: [] as number[], label: 'final blend' },
 };
+
+/** A piece of text the painter drew: its words and its box, canvas pixels. */
+export interface TextBox {
+  text: string;
+  x: number;
+  y: number;
+  w: number;
+  h: number;
+}
+
+/** Tick spacing (seconds) for a time axis `duration` seconds long drawn `pixels` wide: about 60 px apart. */
+export function timeStep(duration: number, pixels: number): number {
+  for (const s of [0.1, 0.25, 0.5, 1, 2, 5]) if ((pixels * s) / Math.max(duration, 1e-6) >= 60) return s;
+  return 10;
+}
+
+/** "0.5 s": a tick label. */
+export function timeLabel(t: number): string {
+  return `${Number(t.toFixed(2))} s`;
+}
 
 type Ctx2D = CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D;
 
@@ -47,11 +68,19 @@ export class Figure1Painter {
   private yMin = 0;
   private yMax = 1.2;
   private readonly pad = { l: 34, r: 8, t: 16, b: 18 };
+  /** The text drawn with the current background (title, legend, tick labels), for the layout test. */
+  labels: TextBox[] = [];
+  /** Bumped each time the labels change. */
+  labelsVersion = 0;
 
   private drawnAt = NaN;
 
   constructor(private readonly canvas: AnyCanvas) {
     this.ctx = canvas.getContext('2d') as Ctx2D;
+  }
+
+  get size(): [number, number] {
+    return [this.width, this.height];
   }
 
   /** The canvas's size in pixels. */
@@ -96,11 +125,14 @@ export class Figure1Painter {
     ctx.drawImage(this.background, 0, 0);
     const d = this.data;
     if (d && d.duration > 0) {
-      const x = this.x(time, w);
-      ctx.strokeStyle = 'rgba(255,255,255,0.7)';
-      ctx.lineWidth = 1;
+      // the playhead: brighter and wider than any mark, with a head, so it never reads as the transition's edge
+      const x = Math.round(this.x(time, w)) + 0.5;
+      ctx.strokeStyle = '#ffffff';
+      ctx.lineWidth = 2;
       ctx.setLineDash([]);
       ctx.beginPath(); ctx.moveTo(x, this.pad.t); ctx.lineTo(x, h - this.pad.b); ctx.stroke();
+      ctx.fillStyle = '#ffffff';
+      ctx.beginPath(); ctx.moveTo(x - 4, this.pad.t - 1); ctx.lineTo(x + 4, this.pad.t - 1); ctx.lineTo(x, this.pad.t + 5); ctx.fill();
     }
   }
 
@@ -119,9 +151,35 @@ export class Figure1Painter {
     ctx.fillStyle = '#1f2228';
     ctx.fillRect(0, 0, w, h);
     ctx.font = '10px system-ui, sans-serif';
-    ctx.fillStyle = '#9aa3b2';
-    ctx.fillText('waist height (m) over time (s)', p.l, 11);
     const d = this.data;
+    // the title at the left, the legend right-aligned after it: on the same line when both fit, else below
+    const title = 'waist height (m) over time (s)';
+    const legend: { text: string; colour: string }[] = [
+      { text: 'before', colour: css(SEGMENT_COLOURS[0]!) },
+      { text: 'transition', colour: css(SEGMENT_COLOURS[1]!) },
+      { text: 'after', colour: css(SEGMENT_COLOURS[2]!) },
+    ];
+    if (d) for (const name of ['sim1', 'sim2', 'blend'] as const) if (d[name] && d[name]!.times.length >= 2) legend.push({ text: STYLE[name].label, colour: STYLE[name].colour });
+    const gapPx = 10;
+    const titleW = ctx.measureText(title).width;
+    const legendW = legend.reduce((sum, l) => sum + ctx.measureText(l.text).width + gapPx, -gapPx);
+    const oneLine = p.l + titleW + 16 + legendW <= w - p.r - 4;
+    p.t = oneLine ? 16 : 28;
+    this.labels = [];
+    const text = (t: string, x: number, y: number, colour: string): void => {
+      ctx.fillStyle = colour;
+      ctx.fillText(t, x, y);
+      this.labels.push({ text: t, x, y: y - 9, w: ctx.measureText(t).width, h: 11 });
+    };
+    text(title, p.l, 11, '#9aa3b2');
+    {
+      const y = oneLine ? 11 : 23;
+      let x = oneLine ? w - p.r - 4 - legendW : Math.max(p.l, w - p.r - 4 - legendW);
+      for (const l of legend) {
+        text(l.text, x, y, l.colour);
+        x += ctx.measureText(l.text).width + gapPx;
+      }
+    }
     // axes and ticks
     ctx.strokeStyle = '#4a505c';
     ctx.lineWidth = 1;
@@ -129,14 +187,22 @@ export class Figure1Painter {
     const yStep = this.yMax - this.yMin > 0.8 ? 0.2 : 0.1;
     for (let v = Math.ceil(this.yMin / yStep) * yStep; v <= this.yMax; v += yStep) {
       const y = this.y(v, h);
-      ctx.fillStyle = '#7c8594';
-      ctx.fillText(v.toFixed(1), 4, y + 3);
+      if (y < p.t + 4) continue; // under the legend
+      text(v.toFixed(1), 4, y + 3, '#7c8594');
       ctx.fillStyle = '#2c3038';
       ctx.fillRect(p.l + 1, Math.round(y), w - p.l - p.r - 1, 1);
     }
+    this.labelsVersion++;
     if (!d || d.duration <= 0) return;
-    ctx.fillStyle = '#7c8594';
-    for (let s = 0; s <= d.duration + 1e-6; s += 1) ctx.fillText(String(s), this.x(s, w) - 3, h - 5);
+    // time ticks with their unit, about 60 px apart
+    const step = timeStep(d.duration, w - p.l - p.r);
+    for (let k = 0; k * step <= d.duration + 1e-6; k++) {
+      const t = k * step, label = timeLabel(t), x = this.x(t, w);
+      const tw = ctx.measureText(label).width;
+      ctx.fillStyle = '#3a3f49';
+      ctx.fillRect(Math.round(x), h - p.b, 1, 3);
+      text(label, Math.min(Math.max(x - tw / 2, p.l - 4), w - tw - 1), h - 5, '#7c8594');
+    }
     const hits = d.impactTime >= 0 ? [{ impactTime: d.impactTime, transition: d.transition }, ...d.later] : [];
     for (const hit of hits) {
       if (hit.transition) {
@@ -160,15 +226,6 @@ export class Figure1Painter {
       ctx.stroke();
     }
     // the intermediate trajectories
-    let legendX = w - p.r - 4;
-    // the segment colours, then the trajectories, right-aligned along the top
-    for (const [label, colour] of [['after', SEGMENT_COLOURS[2]!], ['transition', SEGMENT_COLOURS[1]!], ['before', SEGMENT_COLOURS[0]!]] as const) {
-      const tw = ctx.measureText(label).width;
-      legendX -= tw;
-      ctx.fillStyle = css(colour);
-      ctx.fillText(label, legendX, 11);
-      legendX -= 10;
-    }
     for (const name of ['blend', 'sim2', 'sim1'] as const) {
       const curve = d[name];
       const st = STYLE[name];
@@ -184,11 +241,6 @@ export class Figure1Painter {
       }
       ctx.stroke();
       ctx.setLineDash([]);
-      const tw = ctx.measureText(st.label).width;
-      legendX -= tw;
-      ctx.fillStyle = st.colour;
-      ctx.fillText(st.label, legendX, 11);
-      legendX -= 12;
     }
   }
 }

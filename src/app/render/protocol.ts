@@ -8,10 +8,10 @@
  * Body frames are world body transforms, BODY_FRAME_STRIDE floats a frame (layout.ts), metres,
  * quaternions x y z w. Arrays are copied by structured clone; the sender keeps its own.
  */
-import type { PlotData } from './figure1-painter.ts';
+import type { PlotData, TextBox } from './figure1-painter.ts';
 import type { TimelineMarks } from './timeline-painter.ts';
 
-export type { PlotData, TimelineMarks };
+export type { PlotData, TextBox, TimelineMarks };
 
 /** A result (or preview) as the renderer needs it. */
 export interface FramesMessage {
@@ -47,6 +47,12 @@ export interface CameraMessage {
   quaternion: [number, number, number, number];
   /** Vertical field of view, degrees (three.js's convention). */
   fov: number;
+  /**
+   * The projection's view offset (three.js setViewOffset: full width and height, offset x and y,
+   * CSS pixels; the rendered window is the full size), which moves the picture's centre to the
+   * part of the view no panel covers; null for none.
+   */
+  offset: [number, number, number, number] | null;
 }
 
 export type PlaybackCommand =
@@ -85,6 +91,8 @@ export type ToRender =
 
 export type FromRender =
   | { type: 'ready' }
+  /** The text the Figure 1 plot and the timeline bar drew (canvas pixels), whenever it changes. */
+  | { type: 'labels'; plot: TextBox[]; timeline: TextBox[]; plotSize: [number, number] }
   /** The first picture is drawn (the page shows the canvas from then on). */
   | { type: 'drawn' }
   /** Something failed in the renderer; `message` says what, with the Burst.Render prefix. */

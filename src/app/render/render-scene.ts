@@ -60,6 +60,7 @@ export class RenderScene {
   private drawnTime = -1;
   private commands = 0;
   private drawnCommands = 0;
+  private labelsSent = -1;
   /** The frame drawn last (its time and commands), until the next animation frame says it reached the screen. */
   private presenting = false;
   private presentingTime = -1;
@@ -202,6 +203,11 @@ export class RenderScene {
     if (t !== before) this.dirty = true;
     this.timeline!.draw(t);
     this.plot!.draw(t);
+    const labels = this.plot!.labelsVersion + 1000 * this.timeline!.labelsVersion;
+    if (labels !== this.labelsSent) {
+      this.labelsSent = labels;
+      this.post({ type: 'labels', plot: this.plot!.labels, timeline: this.timeline!.labels, plotSize: this.plot!.size });
+    }
     if (now - this.fpsSince >= 1000) {
       // 3D frames per second of wall time; a paused, unchanging view draws none
       this.renderFps = (1000 * this.fpsFrames) / (now - this.fpsSince);

@@ -5,7 +5,33 @@
  * Y up, metres.
  */
 import * as THREE from 'three';
+import { mergeGeometries } from 'three/examples/jsm/utils/BufferGeometryUtils.js';
 import type { CameraMessage } from './protocol.ts';
+
+/**
+ * A ground grid of `size` metres with a line every `step` metres, as thin quads rather than GL
+ * lines (one-pixel lines vanish near the camera on some rasterisers, SwiftShader's among them):
+ * lines clearly lighter than the ground, every fifth brighter, so a foot that slides shows.
+ */
+function groundGrid(size: number, step: number): THREE.Mesh {
+  const half = size / 2;
+  const parts: THREE.BufferGeometry[] = [];
+  for (let k = 0, n = Math.round(size / step); k <= n; k++) {
+    const at = -half + k * step;
+    const width = k % 5 === 0 ? 0.022 : 0.012;
+    for (const along of ['x', 'z'] as const) {
+      const g = new THREE.PlaneGeometry(along === 'x' ? size : width, along === 'x' ? width : size);
+      g.rotateX(-Math.PI / 2);
+      if (along === 'x') g.translate(0, 0, at); else g.translate(at, 0, 0);
+      parts.push(g);
+    }
+  }
+  const merged = mergeGeometries(parts)!;
+  for (const p of parts) p.dispose();
+  const grid = new THREE.Mesh(merged, new THREE.MeshBasicMaterial({ color: 0x6f7886, polygonOffset: true, polygonOffsetFactor: -1, polygonOffsetUnits: -4 }));
+  grid.position.y = 0.001;
+  return grid;
+}
 
 export class Stage {
   readonly renderer: THREE.WebGLRenderer;
@@ -37,14 +63,12 @@ export class Stage {
 
     const ground = new THREE.Mesh(
       new THREE.PlaneGeometry(60, 60),
-      new THREE.MeshStandardMaterial({ color: 0x3b4048, roughness: 0.95 }),
+      new THREE.MeshStandardMaterial({ color: 0x343940, roughness: 0.95 }),
     );
     ground.rotation.x = -Math.PI / 2;
     ground.receiveShadow = true;
     scene.add(ground);
-    const grid = new THREE.GridHelper(60, 60, 0x8a93a3, 0x535a66);
-    grid.position.y = 0.001;
-    scene.add(grid);
+    scene.add(groundGrid(60, 1));
   }
 
   /** Sizes in CSS pixels; the drawing buffer is that times pixelRatio. */
@@ -59,8 +83,13 @@ export class Stage {
   setCamera(c: CameraMessage): void {
     this.camera.position.fromArray(c.position);
     this.camera.quaternion.fromArray(c.quaternion);
-    if (c.fov !== this.camera.fov) {
+    const o = c.offset;
+    const v = this.camera.view;
+    const same = o ? !!v?.enabled && v.fullWidth === o[0] && v.fullHeight === o[1] && v.offsetX === o[2] && v.offsetY === o[3] : !v?.enabled;
+    if (c.fov !== this.camera.fov || !same) {
       this.camera.fov = c.fov;
+      if (o) this.camera.setViewOffset(o[0], o[1], o[2], o[3], o[0], o[1]);
+      else this.camera.clearViewOffset();
       this.camera.updateProjectionMatrix();
     }
   }

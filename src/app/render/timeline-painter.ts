@@ -1,10 +1,12 @@
 /**
  * The timeline bar, painted in the render worker: the recipient's segments (blue before, red
- * transition, green after), the transition band, the impact, a tick each second and the playhead.
+ * transition, green after), the transition band, the impact, labelled time ticks (with their unit)
+ * and the playhead.
  * A cached background is repainted when the marks or the size change; DOM-free.
  */
 import { cssColour as css, SEGMENT_COLOURS } from '../colours.ts';
 import { makeCanvas, type AnyCanvas } from './canvas.ts';
+import { timeLabel, timeStep, type TextBox } from './figure1-painter.ts';
 
 export interface TimelineMarks {
   duration: number;
@@ -28,6 +30,9 @@ export class TimelinePainter {
   private height = 1;
   private painted = false;
   private drawnTime = NaN;
+  /** The tick labels drawn with the current background, for the layout test. */
+  labels: TextBox[] = [];
+  labelsVersion = 0;
 
   constructor(private readonly canvas: AnyCanvas) {
     this.ctx = canvas.getContext('2d') as Ctx2D;
@@ -92,9 +97,22 @@ export class TimelinePainter {
       ctx.fillStyle = 'rgba(224, 70, 60, 0.35)';
       ctx.fillRect(xOf(hit.transition.start), 0, xOf(hit.transition.end) - xOf(hit.transition.start), h * 0.55);
     }
-    // one tick a second
-    ctx.fillStyle = '#6d7584';
-    for (let s = 0; s <= m.duration; s += 1) ctx.fillRect(Math.round(xOf(s)), 0, 1, h * 0.25);
+    // labelled ticks, about 60 px apart, in the upper half
+    this.labels = [];
+    this.labelsVersion++;
+    ctx.font = '9px system-ui, sans-serif';
+    const step = timeStep(m.duration, w);
+    for (let k = 0; k * step <= m.duration + 1e-6; k++) {
+      const x = Math.round(xOf(k * step));
+      ctx.fillStyle = '#8d96a5';
+      ctx.fillRect(x, 0, 1, h * 0.3);
+      if (k === 0) continue;
+      const label = timeLabel(k * step), tw = ctx.measureText(label).width;
+      const lx = Math.min(x + 2, w - tw - 1);
+      ctx.fillStyle = '#c3cad5';
+      ctx.fillText(label, lx, 9);
+      this.labels.push({ text: label, x: lx, y: 1, w: tw, h: 9 });
+    }
     ctx.fillStyle = '#ffd34d';
     for (const hit of hits) ctx.fillRect(Math.round(xOf(hit.impactTime)) - 1, 0, 3, h);
   }
