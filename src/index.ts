@@ -25,7 +25,7 @@ export type { SearchOptions } from './core/search/query.ts';
 export { BurstError, asBurstError, type BurstErrorCode } from './core/errors.ts';
 export { SEGMENT, FELL_PELVIS_HEIGHT } from './core/response/types.ts';
 export { DEFAULT_RESPONSE_OPTIONS, type ResponseOptions } from './core/response/pipeline.ts';
-export { Responder, type ResponderConfig } from './core/response/responder.ts';
+export { Responder, type ResponderConfig, type RespondOptions } from './core/response/responder.ts';
 export { summarizeResult } from './core/response/summary.ts';
 export { writeResultBvh } from './core/response/export.ts';
 export { loadPhysics, Physics, World, Character } from './core/physics/index.ts';

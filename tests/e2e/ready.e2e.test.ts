@@ -26,8 +26,17 @@ const t3 = performance.now();
 const own = await responder.respond(s, { mirrored: false, clips: (c) => !c.name.startsWith('walker/') });
 const ownClips = [own.match.clip, ...own.match.alternatives.map((m) => m.clip)];
 const filtered = ownClips.every((n) => !library.clips.find((c) => c.name === n).mirrored && !n.startsWith('walker/'));
+// Aborted while it computes (in the workers): the call rejects before the one queued after it is done,
+// and that one computes as ever.
+const order = [];
+const ac = new AbortController();
+const p1 = responder.respond(s, { signal: ac.signal }).then(() => order.push('resolved'), (e) => order.push(e.name));
+const p2 = responder.respond(s).then((r) => (order.push('next'), r));
+setTimeout(() => ac.abort(), 30);
+const [, next] = await Promise.all([p1, p2]);
+const nextSame = next.recipient.poses.every((v, i) => Object.is(v, a.recipient.poses[i]));
 responder.free();
-window.__ready = { ok: true, readyMs: t1 - t0, firstMs: t2 - t1, secondMs: t3 - t2, filtered, ownClips: ownClips.length, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
+window.__ready = { ok: true, readyMs: t1 - t0, firstMs: t2 - t1, secondMs: t3 - t2, filtered, order, nextSame, ownClips: ownClips.length, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
 `;
 
 let built: LibPage | undefined;
@@ -43,7 +52,7 @@ afterAll(async () => {
   await built?.close();
 });
 
-test('the first response after ready() is not much slower than the second; a clip filter works through the workers', async () => {
+test('the first response after ready() is not much slower than the second; a clip filter and an abort work through the workers', async () => {
   const { page, errors } = session!;
   await page.goto(built!.url, { waitUntil: 'load' });
   await page.waitForFunction(() => (window as unknown as { __ready?: unknown }).__ready !== undefined, undefined, { timeout: 120_000 });
@@ -53,9 +62,11 @@ test('the first response after ready() is not much slower than the second; a cli
   // The warm-up leaves nothing behind: the two responses are bit-identical.
   expect(got.same).toBe(true);
   expect(got.filtered).toBe(true);
+  expect(got.order).toEqual(['AbortError', 'next']);
+  expect(got.nextSame).toBe(true);
   expect(got.ownClips as number).toBeGreaterThan(1);
   const first = got.firstMs as number, second = got.secondMs as number;
-  // Generous (seen: 1.3; 2.7 to 3 before the warm-up), as the second still runs on warmer code.
+  // Generous (seen: 0.8 to 1.5 on a loaded machine; 2.7 to 3 before the warm-up).
   expect(first).toBeLessThan(2 * second);
   expect(errors).toEqual([]);
 });

@@ -87,7 +87,7 @@ describe('hand-back', () => {
 });
 
 describe('warm start', () => {
-  it('ready() runs a warm-up response, after which a response is bit-identical to a cold responder\'s', async () => {
+  it('ready() runs its warm-up responses, after which a response is bit-identical to a cold responder\'s', async () => {
     const warm = createLocalResponder({ library, physicsSource: readFileSync(WASM_PATH) });
     const cold = createLocalResponder({ library, physicsSource: readFileSync(WASM_PATH) });
     try {

@@ -10,11 +10,16 @@ import { computeImpulseResponse } from './impulse.ts';
 import { computeResponse, type PhysicsService, type ResponseOptions, type SearchService } from './pipeline.ts';
 import type { ImpulseScenario, ResponseResult, Scenario } from './types.ts';
 import { validateResponseOptions } from './validate-options.ts';
-import { warmUpScenario } from './warm.ts';
+import { warmUpScenario, warmUpStrike } from './warm.ts';
 import { filterLibrary, type MatchFilter } from './clip-filter.ts';
 import { asBurstError } from '../errors.ts';
 
 const E = 'Burst.Respond';
+
+/** Per-call options of respond and respondToImpulse: a clip filter (clip-filter.ts) and an AbortSignal. */
+export interface RespondOptions extends MatchFilter {
+  signal?: AbortSignal;
+}
 
 const kindOf = (v: unknown) => (v === null ? 'null' : Array.isArray(v) ? 'an array' : typeof v === 'object' ? 'an object' : `${typeof v} ${String(v).slice(0, 40)}`);
 
@@ -101,7 +106,7 @@ export class Responder {
 
   /**
    * Resolves once the physics module is loaded (in its worker, in a page), the search database
-   * built, and one small response computed and thrown away (warm.ts): the first response after
+   * built, and two small responses computed and thrown away (warm.ts): the first response after
    * it costs what later ones do.
    */
   ready(): Promise<void> {
@@ -109,8 +114,10 @@ export class Responder {
       const s = await this.#services;
       await s.warm?.();
       const scenario = warmUpScenario(this.#library, this.character);
+      const strike = warmUpStrike(this.#library);
       // Best effort: a library the warm-up cannot use still makes a responder that is ready.
       if (scenario) await this.respondToImpulse(scenario).catch(() => undefined);
+      if (strike) await this.respond(strike).catch(() => undefined);
     })().catch((e: unknown) => {
       this.#warm = null; // a service that failed to start is tried again by the next call
       throw asBurstError(e);
@@ -118,15 +125,30 @@ export class Responder {
     return this.#warm;
   }
 
-  // One response at a time: the services hold one world and one searcher each.
-  #serial<T>(job: (s: ResponderServices) => Promise<T>): Promise<T> {
+  // One response at a time: the services hold one world and one searcher each. Calls made while
+  // one computes wait their turn, in the order they were made.
+  #serial<T>(job: (s: ResponderServices) => Promise<T>, signal?: AbortSignal): Promise<T> {
     if (this.#freed) return Promise.reject(asBurstError(new Error('Burst.Responder: used after free()')));
+    if (signal?.aborted) return Promise.reject(signal.reason);
     // Every error out of a response is a BurstError (errors.ts), its message unchanged.
-    const run = this.#queue.then(async () => job(await this.#services)).catch((e: unknown) => {
+    const run = this.#queue.then(async () => {
+      signal?.throwIfAborted(); // aborted while waiting: its turn computes nothing
+      return job(await this.#services);
+    }).catch((e: unknown) => {
       throw asBurstError(e);
     });
     this.#queue = run.catch(() => undefined);
-    return run;
+    if (!signal) return run;
+    // Aborted while computing: the caller hears at once; the computation ends unseen (the calls
+    // after it still wait for it, as the services are busy until then).
+    return new Promise<T>((resolve, reject) => {
+      const abort = () => reject(signal.reason);
+      signal.addEventListener('abort', abort, { once: true });
+      run.then(
+        (v) => { signal.removeEventListener('abort', abort); resolve(v); },
+        (e: unknown) => { signal.removeEventListener('abort', abort); reject(e); },
+      );
+    });
   }
 
   /** The search for a call: the responder's own, or one over the clips `filter` allows (built once, then kept). */
@@ -153,10 +175,12 @@ export class Responder {
   }
 
   /**
-   * Computes the response to a strike between two mocap characters. `filter` restricts the clips
-   * the recipient may end in (clip-filter.ts): names or a test, and `mirrored: false`.
+   * Computes the response to a strike between two mocap characters. `options` restricts the clips
+   * the recipient may end in (clip-filter.ts: names or a test, and `mirrored: false`) and may carry
+   * an AbortSignal: aborted, the call rejects with the signal's reason at once (while it waits its
+   * turn, nothing is computed for it).
    */
-  respond(scenario: Scenario, filter?: MatchFilter): Promise<ResponseResult> {
+  respond(scenario: Scenario, options?: RespondOptions): Promise<ResponseResult> {
     try {
       checkScenario('respond', scenario, 'a Scenario ({ attackerClip, recipientClip, facingDeg, ... })');
     } catch (e) {
@@ -164,14 +188,15 @@ export class Responder {
     }
     return this.#serial(async (s) =>
       computeResponse(
-        { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, filter), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
+        { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, options), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
       ),
+      options?.signal,
     );
   }
 
-  /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. `filter` as for respond. */
-  respondToImpulse(scenario: ImpulseScenario, filter?: MatchFilter): Promise<ResponseResult> {
+  /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. `options` as for respond. */
+  respondToImpulse(scenario: ImpulseScenario, options?: RespondOptions): Promise<ResponseResult> {
     try {
       checkScenario('respondToImpulse', scenario, 'an ImpulseScenario ({ pose, velocity, recipientClip, recipientTime, body, point, impulse })');
     } catch (e) {
@@ -179,9 +204,10 @@ export class Responder {
     }
     return this.#serial(async (s) =>
       computeImpulseResponse(
-        { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, filter), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
+        { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, options), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
       ),
+      options?.signal,
     );
   }
 
