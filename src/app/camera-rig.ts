@@ -143,6 +143,16 @@ export class CameraRig {
     this.dirty = true;
   }
 
+  /** Puts the camera at `from` looking at `to` (world, metres), as a user's turn would (framing keeps the direction). */
+  lookAt(from: [number, number, number], to: [number, number, number]): void {
+    this.userMoved = true;
+    this.gliding = false;
+    this.controls.target.fromArray(to);
+    this.camera.position.fromArray(from);
+    this.controls.update();
+    this.dirty = true;
+  }
+
   /** Steps the glide and the damping; returns the camera pose if it changed since the last call, else null. */
   update(now = performance.now()): CameraMessage | null {
     const dt = this.lastUpdate > 0 ? Math.min(0.1, (now - this.lastUpdate) / 1000) : 0;

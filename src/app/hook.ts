@@ -71,6 +71,10 @@ export interface BurstHook {
   clear: { left: number; top: number; right: number; bottom: number } | null;
   /** The text the Figure 1 plot and the timeline drew (boxes in canvas pixels), and the plot's size. */
   labels: { plot: TextBox[]; timeline: TextBox[]; plotSize: [number, number] } | null;
+  /** Test hook: puts the camera at `from` looking at `to` (world, metres). */
+  lookAt(from: [number, number, number], to: [number, number, number]): void;
+  /** A body's world position (m) and its +Z axis (where a head looks) at scene time t (s), from the shown frames; null before any. */
+  bodyPose(role: 'recipient' | 'attacker', body: number, t: number): { position: number[]; forward: number[] } | null;
   /** Where the shown fight sits in the picture (view-check.ts); null before the camera or a result. */
   viewCheck(): ViewCheck | null;
   /** BVH imports in progress. */

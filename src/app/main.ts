@@ -7,6 +7,7 @@
 import './style.css';
 import * as THREE from 'three';
 import { HUMANOID } from '../core/character/humanoid.ts';
+import { BODY_FRAME_STRIDE, BODY_STRIDE } from '../core/character/layout.ts';
 import type { Clip, MotionLibrary } from '../core/motion/clip.ts';
 import { mergeLibraries } from '../core/motion/library-file.ts';
 import { fetchLibrary, SHIPPED_LIBRARY_PUBLIC_PATH } from '../core/motion/shipped.ts';
@@ -73,6 +74,16 @@ const hook: BurstHook = {
   playback: { time: 0, duration: 0, playing: true, speed: 1, played: 0, renderFps: 0, drawnTime: -1, sent: 0, drawnCommands: 0 },
   loading: loading.state,
   camera: { settling: false, userMoved: false },
+  lookAt: (from, to) => rig?.lookAt(from, to),
+  bodyPose: (role, body, t) => {
+    if (!shown) return null;
+    const track = role === 'attacker' ? shown.attacker : shown.recipient;
+    const f = Math.min(shown.frameCount - 1, Math.max(0, Math.round(t * shown.fps)));
+    const o = f * BODY_FRAME_STRIDE + body * BODY_STRIDE;
+    const q = new THREE.Quaternion(track[o + 3]!, track[o + 4]!, track[o + 5]!, track[o + 6]!);
+    const fwd = new THREE.Vector3(0, 0, 1).applyQuaternion(q);
+    return { position: [track[o]!, track[o + 1]!, track[o + 2]!], forward: [fwd.x, fwd.y, fwd.z] };
+  },
   viewCheck: () => (rig && shown ? viewCheck(rig.camera, shown, renderClient.viewSize, rig.clearRect) : null),
   query: '',
   status: { text: '', suggestedDistance: null },

@@ -122,3 +122,39 @@ test('the ground grid shows around the fight: light lines on the darker ground, 
   expect(ground / total).toBeGreaterThan(0.5);
   expect(lines / total).toBeGreaterThan(0.01);
 });
+
+test('the head has a face: its dark eyes show from the front and not from behind', async () => {
+  const { page } = session;
+  await page.setViewportSize({ width: 1280, height: 800 });
+  // a recipient standing still, the attacker far off (the strike misses)
+  await page.goto(`${inject('burstUrl')}?row=0&hold=1&distance=3`, { waitUntil: 'load' });
+  await waitReady(page, { responder: true });
+  const HEAD = 3;
+  const dark = async (side: 1 | -1): Promise<number> => {
+    await page.evaluate(({ side, head }) => {
+      const h = window.__burst!;
+      const p = h.bodyPose('recipient', head, 0)!;
+      const [x, y, z] = p.position as [number, number, number];
+      const f = p.forward as [number, number, number];
+      const n = Math.hypot(f[0], f[2]);
+      // 0.16 m above the head joint is the middle of the head (humanoid.ts)
+      const c: [number, number, number] = [x, y + 0.17, z];
+      h.lookAt([c[0] + (side * 0.8 * f[0]) / n, c[1] + 0.05, c[2] + (side * 0.8 * f[2]) / n], c);
+    }, { side, head: HEAD });
+    await holdAt(page, 0);
+    const px = await viewPixels(page);
+    const w = 160, hgt = px.length / 3 / w;
+    let count = 0;
+    for (let y = Math.floor(0.25 * hgt); y < 0.75 * hgt; y++) {
+      for (let x = Math.floor(0.3 * w); x < 0.7 * w; x++) {
+        const i = 3 * (y * w + x);
+        if (px[i]! + px[i + 1]! + px[i + 2]! < 50) count++;
+      }
+    }
+    return count;
+  };
+  const front = await dark(1);
+  const back = await dark(-1);
+  expect(front).toBeGreaterThan(8);
+  expect(back).toBeLessThan(front / 4);
+});
