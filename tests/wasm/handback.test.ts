@@ -137,3 +137,24 @@ describe('per-call clip filter', () => {
     await expect(responder.respond(SCENARIO, { clips: () => false })).rejects.toThrow(/^Burst\.Respond: clips: the filter allows no clip of the library's 40/);
   });
 });
+
+describe('placed in the world', () => {
+  it('place turns and moves the whole response: frames, roots, blow and hand-back alike', async () => {
+    const place = { x: 12, z: -4, yaw: 2.2 };
+    const [plain, placed] = [await responder.respond(SCENARIO), await responder.respond(SCENARIO, { place })];
+    const want = plain.recipient.poses.slice();
+    for (let o = 0; o < want.length; o += POSE_STRIDE) placePose(place, want, o);
+    expect(Buffer.from(placed.recipient.poses.buffer).equals(Buffer.from(want.buffer))).toBe(true);
+    const wantA = plain.attacker.poses.slice();
+    for (let o = 0; o < wantA.length; o += POSE_STRIDE) placePose(place, wantA, o);
+    expect(Buffer.from(placed.attacker.poses.buffer).equals(Buffer.from(wantA.buffer))).toBe(true);
+    // The hand-back's composed placement is the one the placed frames show.
+    expectHandBack(placed);
+    expect(placed.handBack!.clip).toBe(plain.handBack!.clip);
+    // The attacker started at the scene's origin: now at (12, -4); the blow keeps its size.
+    expect(placed.attacker.poses[0]! - 12).toBeCloseTo(plain.attacker.poses[0]! * Math.cos(2.2) + plain.attacker.poses[2]! * Math.sin(2.2), 5);
+    const [bx, , bz] = plain.blow!.impulse, [px, , pz] = placed.blow!.impulse;
+    expect(Math.hypot(px, pz)).toBeCloseTo(Math.hypot(bx, bz), 9);
+    await expect(responder.respond(SCENARIO, { place: { x: 1, z: Number.NaN, yaw: 0 } })).rejects.toThrow(/^Burst\.Respond: place: expected \{ x, z, yaw \}/);
+  });
+});

@@ -13,12 +13,19 @@ import { validateResponseOptions } from './validate-options.ts';
 import { warmUpScenario, warmUpStrike } from './warm.ts';
 import { filterLibrary, type MatchFilter } from './clip-filter.ts';
 import { asBurstError } from '../errors.ts';
+import { checkPlacement, placeResult } from './world.ts';
 
 const E = 'Burst.Respond';
 
 /** Per-call options of respond and respondToImpulse: a clip filter (clip-filter.ts) and an AbortSignal. */
 export interface RespondOptions extends MatchFilter {
   signal?: AbortSignal;
+  /**
+   * respond only: where Burst's scene frame (the attacker starting at the origin facing +Z) lies
+   * in the game's world: turned by `yaw` about +Y (radians), then moved by (x, z) metres
+   * (world.ts). Default: the scene frame is the world.
+   */
+  place?: { x: number; z: number; yaw: number };
 }
 
 const kindOf = (v: unknown) => (v === null ? 'null' : Array.isArray(v) ? 'an array' : typeof v === 'object' ? 'an object' : `${typeof v} ${String(v).slice(0, 40)}`);
@@ -181,18 +188,20 @@ export class Responder {
    * turn, nothing is computed for it).
    */
   respond(scenario: Scenario, options?: RespondOptions): Promise<ResponseResult> {
+    const place = options?.place;
     try {
       checkScenario('respond', scenario, 'a Scenario ({ attackerClip, recipientClip, facingDeg, ... })');
+      if (place !== undefined) checkPlacement(place);
     } catch (e) {
       return Promise.reject(asBurstError(e));
     }
-    return this.#serial(async (s) =>
-      computeResponse(
+    return this.#serial(async (s) => {
+      const r = await computeResponse(
         { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, options), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
-      ),
-      options?.signal,
-    );
+      );
+      return place ? placeResult(r, place) : r;
+    }, options?.signal);
   }
 
   /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. `options` as for respond. */
