@@ -8,9 +8,11 @@
  */
 import type { PhysicsSource } from './core/physics/index.ts';
 import { createLocalResponder } from './core/response/local.ts';
+import { HUMANOID } from './core/character/humanoid.ts';
 import type { Responder, ResponderConfig } from './core/response/responder.ts';
 import { createWorkerResponder } from './workers/responder.ts';
 import { asBurstError } from './core/errors.ts';
+import { checkProportions } from './core/response/proportions.ts';
 
 export * from './core/character/layout.ts';
 export type { BodyDefinition, BodyShape, CharacterDefinition, Vec3 } from './core/character/types.ts';
@@ -52,6 +54,10 @@ export function createResponder(options: CreateResponderOptions): Responder {
   const inPage = typeof window !== 'undefined' && typeof document !== 'undefined' && typeof Worker !== 'undefined';
   const mode = options.mode ?? (inPage ? 'workers' : 'in-process');
   try {
+    // A character of its own must fit the library's clips (proportions.ts); Burst's own does by construction.
+    const clips = (options?.library as { clips?: unknown } | undefined)?.clips;
+    const wellFormed = Array.isArray(clips) && clips.every((c) => c !== null && typeof c === 'object' && (c as { poses?: unknown }).poses instanceof Float32Array);
+    if (options?.character !== undefined && options.character !== HUMANOID && wellFormed) checkProportions(options.character, options.library);
     if (mode === 'workers') return createWorkerResponder(options);
     return createLocalResponder({ ...options, physicsSource: options.physics ?? WASM_URL });
   } catch (e) {

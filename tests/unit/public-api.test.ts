@@ -12,6 +12,10 @@ import {
   type CostBreakdown, type HandBack, type MatchFilter, type SearchOptions, type Segment, type SpliceQuality, type Track,
 } from '../../src/index.ts';
 import { BurstRig } from '../../src/three/index.ts';
+import { HUMANOID } from '../../src/core/character/humanoid.ts';
+import type { CharacterDefinition, Vec3 } from '../../src/core/character/types.ts';
+import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
+import { libraryGroundOffset } from '../../src/core/response/proportions.ts';
 
 describe('layout strides', () => {
   it('are literal types, equal to the sums they stand for', () => {
@@ -84,5 +88,41 @@ describe('package.json', () => {
     const notices = readFileSync(new URL('../../THIRD-PARTY-NOTICES.md', import.meta.url), 'utf8');
     for (const s of ['Bullet Physics SDK', 'zlib', 'pybullet 3.2.7', 'DeepMimic', 'MIT License']) expect(notices).toContain(s);
     expect(readFileSync(new URL('../../LICENSE', import.meta.url), 'utf8')).toContain("This software is provided 'as-is'");
+  });
+});
+
+describe('a character of its own', () => {
+  /** HUMANOID with every length times k. */
+  const scaled = (k: number): CharacterDefinition => ({
+    ...HUMANOID,
+    name: `HUMANOID x ${k}`,
+    bodies: HUMANOID.bodies.map((b) => ({
+      ...b,
+      jointOffset: b.jointOffset.map((v) => v * k) as Vec3,
+      com: b.com.map((v) => v * k) as Vec3,
+      shape: b.shape.kind === 'box'
+        ? { ...b.shape, center: b.shape.center.map((v) => v * k) as Vec3, halfExtents: b.shape.halfExtents.map((v) => v * k) as Vec3 }
+        : { ...b.shape, center: b.shape.center.map((v) => v * k) as Vec3, radius: b.shape.radius * k, halfLength: b.shape.halfLength * k },
+    })),
+  });
+
+  it('is refused, with how deep it would sink and what to do, when the library was recorded for other proportions', async () => {
+    const library = await loadShippedLibrary();
+    expect(Math.abs(libraryGroundOffset(HUMANOID, library))).toBeLessThan(0.02);
+    // 1.8 m instead of 1.62 m: the feet go 9 to 10 cm into the ground.
+    const tall = scaled(1.8 / 1.62);
+    expect(libraryGroundOffset(tall, library)).toBeLessThan(-0.06);
+    let thrown: unknown;
+    try {
+      createResponder({ library, character: tall, mode: 'in-process' });
+    } catch (e) {
+      thrown = e;
+    }
+    expect(thrown).toBeInstanceOf(BurstError);
+    expect((thrown as BurstError).code).toBe('Burst.Respond');
+    expect((thrown as Error).message).toMatch(/^Burst\.Respond: character: "HUMANOID x 1\.1+\d*" playing the library's clips has its lowest point \d+\.\d cm below the ground .* Retarget them onto this character/);
+    // The same proportions in another object pass.
+    const same = createResponder({ library, character: scaled(1), mode: 'in-process' });
+    same.free();
   });
 });
