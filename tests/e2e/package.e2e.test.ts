@@ -206,6 +206,37 @@ test('the installed CLI runs from the package (bundled) and finds the shipped li
   expect(bench.stderr).toMatch(/bench\/\) are in a clone of Burst's repository/);
 });
 
+test('the installed types check in a strict TypeScript project: the game API, its literal strides and typed errors', () => {
+  writeFileSync(join(work, 'consumer.ts'), `import { BurstError, createResponder, POSE_STRIDE, type HandBack, type ResponseResult, type RespondOptions, type Segment, type SpliceQuality, type CostBreakdown, type Track, type SearchOptions } from 'burst';
+import { fetchShippedLibrary } from 'burst/shipped-library';
+const stride: 67 = POSE_STRIDE;
+export async function run(): Promise<HandBack | null> {
+  const responder = createResponder({ library: await fetchShippedLibrary() });
+  const options: RespondOptions = { mirrored: false, clips: ['humanoid3d_walk'], place: { x: 0, z: 0, yaw: 0 }, signal: new AbortController().signal };
+  try {
+    const r: ResponseResult = await responder.respond({ attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: 0 }, options);
+    const s: Segment = r.recipient.segment[0] as Segment;
+    const q: SpliceQuality | undefined = r.quality?.spliceIn;
+    const c: CostBreakdown | undefined = r.match?.breakdown;
+    const t: Track = r.attacker;
+    const so: Partial<SearchOptions> = { latest: 1 };
+    void [s, q, c, t, so, stride];
+    return r.handBack;
+  } catch (e) {
+    if (e instanceof BurstError && e.code === 'Burst.Respond') return null;
+    throw e;
+  } finally {
+    responder.free();
+  }
+}
+`);
+  writeFileSync(join(work, 'tsconfig.json'), JSON.stringify({
+    compilerOptions: { target: 'ES2022', module: 'ESNext', moduleResolution: 'Bundler', strict: true, noEmit: true, lib: ['ES2022', 'DOM'], types: [] },
+    files: ['consumer.ts'],
+  }));
+  run(process.execPath, [join(repo, 'node_modules/typescript/bin/tsc'), '-p', join(work, 'tsconfig.json')], work);
+});
+
 /** The TypeScript block of the README's "Use it in a game" section. */
 function readmeExample(): string {
   const text = readFileSync(join(repo, 'README.md'), 'utf8');
