@@ -3,6 +3,7 @@
  * errors) and the few actions they drive (set a control as a user would, seek, pick a candidate).
  * Read-only figures are refreshed by the page; nothing here changes what the page computes.
  */
+import { POSE_ROOT_POS, POSE_STRIDE } from '../core/character/layout.ts';
 import type { ResponseResult } from '../core/response/types.ts';
 import type { Controls } from './controls-state.ts';
 import type { LoadingScreen } from './loading.ts';
@@ -21,6 +22,11 @@ export interface ResultSummary {
   transition: { start: number; end: number } | null;
   /** FNV-1a hash of the recipient's poses (bytes): equal hashes, equal motion. */
   recipientHash: string;
+  /** The recipient fell (its pelvis went below quality.ts's fall height), and how many later hits (a one-two) followed. */
+  fell: boolean;
+  laterHits: number;
+  /** The recipient's lowest root (pelvis) height over the result, metres. */
+  lowestRoot: number;
   /** The result's warnings (e.g. a simulation pass that diverged). */
   warnings: string[];
   /** Request-to-result wall time on the page, milliseconds, and the responder's own total. */
@@ -116,6 +122,12 @@ export function hashBytes(a: ArrayBufferView): string {
   return (h >>> 0).toString(16).padStart(8, '0');
 }
 
+function lowestRoot(r: ResponseResult): number {
+  let lo = Infinity;
+  for (let f = 0; f < r.frameCount; f++) lo = Math.min(lo, r.recipient.poses[f * POSE_STRIDE + POSE_ROOT_POS + 1]!);
+  return lo;
+}
+
 /** The summary the hook keeps of a result that answers scenario `key`, shown `pageMs` after its request. */
 export function summariseResult(key: string, r: ResponseResult, pageMs: number): ResultSummary {
   return {
@@ -128,6 +140,9 @@ export function summariseResult(key: string, r: ResponseResult, pageMs: number):
     alternatives: r.match ? r.match.alternatives.length : 0,
     transition: r.transition,
     recipientHash: hashBytes(r.recipient.poses),
+    fell: r.quality?.fell ?? false,
+    laterHits: (r.laterHits ?? []).length,
+    lowestRoot: lowestRoot(r),
     warnings: r.warnings ?? [],
     pageMs,
     totalMs: r.timings.totalMs,

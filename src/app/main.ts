@@ -22,6 +22,7 @@ import { ControlPanel } from './gui.ts';
 import { hashBytes, summariseResult, type BurstHook } from './hook.ts';
 import { LibraryPanel, type LibraryEntry } from './library-panel.ts';
 import { LoadingScreen } from './loading.ts';
+import { presetBar } from './presets.ts';
 import { Notices } from './notices.ts';
 import { importBvhFiles, JOINT_MAPS, resultToBvh } from './motion-io.ts';
 import type { FramesMessage, PlaybackCommand } from './render/protocol.ts';
@@ -129,6 +130,14 @@ const lower = document.createElement('div');
 lower.id = 'dock-lower';
 lower.append(plotHost, candidates.element);
 $('dock').append(lower);
+$('title').append(presetBar((p) => {
+  // every control of the preset at once, then one recompute
+  Object.assign(controls, p.controls);
+  panel?.refresh();
+  libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
+  updateUrl();
+  recompute(0);
+}));
 $('side').append(libraryPanel.element);
 let panel: ControlPanel | null = null;
 

@@ -1,0 +1,49 @@
+/**
+ * One-click presets (issue 14, item 8): each button sets its scenario's controls, recomputes once,
+ * and the result is the scenario it names: the strike lands, and the knockdown takes the recipient
+ * lower than the stumble does. (Whether the knockdown counts as a fall moves with the physics and
+ * the search, which other work tunes; the ordering is what the buttons promise.)
+ */
+import { afterAll, beforeAll, expect, inject, test } from 'vitest';
+import { openBrowser, type BrowserSession } from './browser.ts';
+import { hookState, waitForResult, waitReady } from './page-helpers.ts';
+
+let session: BrowserSession;
+
+beforeAll(async () => {
+  session = await openBrowser();
+});
+
+afterAll(async () => {
+  await session?.close();
+});
+
+test('each preset is one click: its controls, one recompute, and the response it names', async () => {
+  const { page, errors } = session;
+  await page.goto(`${inject('burstUrl')}?row=0`, { waitUntil: 'load' });
+  let s = await waitReady(page, { responder: true });
+  const cases = [
+    { id: 'knockdown', attacker: 'humanoid3d_spinkick', facing: 90 },
+    { id: 'stumble', attacker: 'humanoid3d_kick', facing: 90 },
+    { id: 'behind', attacker: 'humanoid3d_kick', facing: 180 },
+  ];
+  const lowest: Record<string, number> = {};
+  for (const c of cases) {
+    const before = s.counts.started;
+    await page.locator(`#presets button[data-preset="${c.id}"]`).click();
+    const r = await waitForResult(page, s.recomputeCount);
+    s = await hookState(page);
+    const key = JSON.parse(r.key);
+    expect(key[0], c.id).toBe(c.facing);
+    expect(key[3], c.id).toBe(c.attacker);
+    expect(r.contact, c.id).toBe(true);
+    lowest[c.id] = r.lowestRoot;
+    // one computation per click
+    expect(s.counts.started - before, c.id).toBe(1);
+    // the panel and the link show the preset
+    expect(Number(await page.inputValue('[data-control="facingDeg"] input'))).toBe(c.facing);
+    expect(new URL(page.url()).searchParams.get('attacker')).toBe(c.attacker);
+  }
+  expect(lowest.knockdown!).toBeLessThan(lowest.stumble! - 0.05);
+  expect(errors).toEqual([]);
+});
