@@ -1,6 +1,6 @@
 /**
- * `burst import FILE... --out DIR`: converts BVH files (and DeepMimic .txt motion files) into one
- * Burst motion library file in DIR. All files are read and converted first; if any fails, nothing
+ * `burst import FILE... --out DIR`: converts BVH files (and DeepMimic .txt motion files, and the
+ * animations of glTF/GLB files) into one Burst motion library file in DIR. All files are read and converted first; if any fails, nothing
  * is written and DIR's existing libraries are left as they were.
  */
 import { existsSync, readFileSync, statSync } from 'node:fs';
@@ -22,7 +22,9 @@ const usage = `usage: burst import FILE.bvh... --out DIR [--map NAME|FILE.json] 
                     [--up y|z] [--fps N] [--name NAME] [--no-mirror] [--force]
 
 Converts motion-capture files into a Burst motion library file, DIR/NAME${LIBRARY_EXTENSION}.
-  FILE          .bvh files (any skeleton with a known or given joint map), or DeepMimic .txt files
+  FILE          .bvh files (any skeleton with a known or given joint map), DeepMimic .txt files, or
+                .glb/.gltf files: each animation becomes a clip FILE/ANIMATION, read through the
+                skin's bones with the same maps (needs three.js installed; --units, --up do not apply)
   --out DIR     the library directory (created if missing); other library files there are kept
   --map         joint-name map: auto (default: the preset that maps the most bodies, named on
                 stderr), ${Object.keys(BVH_PRESETS).join(', ')},
@@ -100,9 +102,35 @@ function bvhClip(text: string, file: string, options: NonNullable<Parameters<typ
   return clip;
 }
 
+/**
+ * The animations of a glTF/GLB file as clips named FILE/ANIMATION, sampled at `fps`, through
+ * burst/three (three.js loaded only here, so that BVH import never needs it).
+ */
+async function gltfClips(file: string, map: string | BvhMap, fps: number): Promise<Clip[]> {
+  let bytes: Uint8Array;
+  try {
+    bytes = readFileSync(file);
+  } catch (e) {
+    throw new Error(`${file}: cannot read (${(e as NodeJS.ErrnoException).code ?? (e as Error).message})`);
+  }
+  const { parseGltfNode } = await import('../../three/gltf-node.ts');
+  const gltf = await parseGltfNode(bytes, file);
+  let clipsFromAnimations: typeof import('../../three/import.ts').clipsFromAnimations;
+  try {
+    ({ clipsFromAnimations } = await import('../../three/import.ts'));
+  } catch (e) {
+    throw new Error(`${file}: reading glTF needs three.js (npm install three): ${(e as Error).message}`);
+  }
+  if (gltf.animations.length === 0) throw new Error(`${file}: no animations`);
+  const base = basename(file).replace(/\.[^.]*$/, '');
+  const clips = clipsFromAnimations(gltf.scene, gltf.animations, { map, fps, prefix: `${base}/`, source: `glTF ${basename(file)}` });
+  console.error(`burst import: ${file}: ${clips.length} animation${clips.length === 1 ? '' : 's'} (${gltf.animations.map((a) => a.name).join(', ')})`);
+  return clips;
+}
+
 const command: Command = {
   name: 'import',
-  summary: 'convert BVH files into a Burst motion library',
+  summary: 'convert BVH files (or glTF animations) into a Burst motion library',
   usage,
   async run(args) {
     const { flags, positional } = parseArgs(args, {
@@ -126,6 +154,14 @@ const command: Command = {
 
     const clips: Clip[] = [];
     for (const file of positional) {
+      if (/\.(glb|gltf)$/i.test(file)) {
+        for (let clip of await gltfClips(file, map, fps > 0 ? fps : 30)) {
+          if (fps > 0 && clip.fps !== fps) clip = resampleClip(clip, fps);
+          clips.push(clip);
+          if (flags['no-mirror'] !== true) clips.push(mirrorClip(clip));
+        }
+        continue;
+      }
       let text: string;
       try {
         text = readFileSync(file, 'utf8');
