@@ -20,6 +20,7 @@ import { buildPivots, weightRadii } from './pivots.ts';
 import type { PivotIndex } from './pivots.ts';
 import { resampleBodies } from './resample.ts';
 import { buildTermScale } from './term-order.ts';
+import { frameComXZ, windowReach } from './reach.ts';
 import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowBodyDistances } from './window.ts';
 import { DEFAULT_WINDOW_FLOOR, DEFAULT_WINDOW_FRAMES, buildWeightTables, quadraticWindowWeights } from './weights.ts';
 import { MAX_CLIP_FRAMES, MAX_CLIP_SECONDS, MAX_FPS, MIN_FPS } from '../motion/limits.ts';
@@ -94,9 +95,15 @@ export interface SearchDatabase {
   bodyMass: Float64Array;
   /** BODY_COUNT * 3: centre of mass in each body frame, metres. */
   bodyCom: Float64Array;
+  /**
+   * frameCount * 2: the reach of the motion after each frame, in its own heading frame, metres
+   * (reach.ts windowReach).
+   */
+  reach: Float64Array;
 }
 
 const E = 'Burst.Search';
+const _c = new Float64Array(2);
 
 /**
  * Writes, for each of `count` frames of body transforms starting at frame `first`, which support
@@ -111,32 +118,11 @@ export function supportOfFrames(
   out: Uint8Array,
   oo: number,
 ): void {
-  let total = 0;
-  for (let b = 0; b < BODY_COUNT; b++) total += mass[b]!;
   for (let f = 0; f < count; f++) {
     const fo = (first + f) * BODY_FRAME_STRIDE;
-    let cx = 0;
-    let cz = 0;
-    for (let b = 0; b < BODY_COUNT; b++) {
-      const o = fo + b * BODY_STRIDE;
-      const x = frames[o + 3]!;
-      const y = frames[o + 4]!;
-      const z = frames[o + 5]!;
-      const w = frames[o + 6]!;
-      const vx = com[3 * b]!;
-      const vy = com[3 * b + 1]!;
-      const vz = com[3 * b + 2]!;
-      // x and z of q * v (the body's COM offset turned into the world).
-      const tx = 2 * (y * vz - z * vy);
-      const ty = 2 * (z * vx - x * vz);
-      const tz = 2 * (x * vy - y * vx);
-      const rx = vx + w * tx + (y * tz - z * ty);
-      const rz = vz + w * tz + (x * ty - y * tx);
-      cx += mass[b]! * (frames[o]! + rx);
-      cz += mass[b]! * (frames[o + 2]! + rz);
-    }
-    cx /= total;
-    cz /= total;
+    frameComXZ(frames, fo, mass, com, _c, 0);
+    const cx = _c[0]!;
+    const cz = _c[1]!;
     let best = 0;
     let bestD = Infinity;
     for (let s = 0; s < SUPPORT_BODIES.length; s++) {
@@ -275,6 +261,7 @@ export function buildSearchDatabase(
     termScale: buildTermScale(frames, align, index.clusterStart, index.clusterCount, L),
     bodyMass,
     bodyCom,
+    reach: windowReach(frames, align, ALIGN_STRIDE, clipStart, rate, bodyMass, bodyCom),
   };
 }
 

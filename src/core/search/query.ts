@@ -8,6 +8,7 @@ import { BODY_FRAME_STRIDE, BODY_NAMES, BODY_STRIDE } from '../character/layout.
 import type { SearchDatabase } from './database.ts';
 import { resampleBodies } from './resample.ts';
 import type { SearchWeights } from './weights.ts';
+import type { ReachTarget } from './reach.ts';
 
 export interface SearchQuery {
   /**
@@ -20,6 +21,11 @@ export interface SearchQuery {
   rate: number;
   /** Seconds after the impact at which the contact ended (0 when it ended at once). */
   contactEndTime?: number;
+  /**
+   * How far the hit should carry the body, with the term's weight and tolerance (reach.ts): each
+   * candidate then costs D plus the reach term. Absent: D alone.
+   */
+  reach?: ReachTarget;
 }
 
 export interface SearchOptions {

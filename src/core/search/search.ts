@@ -42,6 +42,7 @@ import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, bodyMajorCos
 import { B2 } from './pivots.ts';
 import type { LocalizedFrames } from './window.ts';
 import { datan2, dcos, dsin } from '../motion/dmath.ts';
+import { checkReachTarget } from './reach.ts';
 
 /** Cost of a match split by body group, position and orientation; the parts sum to the distance. */
 export type CostBreakdown = Record<BodyGroup, { position: number; orientation: number }>;
@@ -58,9 +59,12 @@ export interface SearchMatch {
    * yaw in radians about +Y in (-pi, pi], x and z in metres; rotations q_sim = yaw_q * q_clip.
    */
   alignment: { yaw: number; x: number; z: number };
-  /** D between the query window and the clip window (weighted metres). */
+  /** The match's cost: D between the query window and the clip window plus the reach term (weighted metres). */
   distance: number;
+  /** D by body group; the groups sum to distance - reach. */
   breakdown: CostBreakdown;
+  /** The reach term (reach.ts; 0 for a query without a reach target). */
+  reach: number;
   /** Raised support bodies (body indices): the query's and the clip's. */
   support: { query: number; clip: number };
 }
@@ -100,6 +104,12 @@ interface Prepared {
   ratioMin: number;
   /** True when the body weights are the defaults (the pivot tables are then precomputed). */
   defaultBodyWeights: boolean;
+  /** The reach target per hand-over start, in its window's heading frame (2 floats each), its weight (0 without one) and tolerance. */
+  reach: Float64Array;
+  reachWeight: number;
+  reachTolerance: number;
+  /** The target's length, at least 1 m: reach differences count relative to it. */
+  reachScale: number;
 }
 
 /**
@@ -111,6 +121,7 @@ export class MotionSearcher {
   private qWin = new Float64Array(0);
   private qAlign = new Float64Array(0);
   private qSupport = new Uint8Array(0);
+  private qReach = new Float64Array(0);
   private readonly repWin: Float64Array;
   private readonly memWin: Float64Array;
   private readonly dist = new Float64Array(2 * BODY_COUNT);
@@ -253,9 +264,11 @@ export class MotionSearcher {
       for (let qi = g * BLOCK; qi < stop; qi++) {
         const to = (2 * qSup[qi]! + db.support[rep]!) * 32;
         const cut = this.top.cutoff();
-        const d = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, to, cut);
+        const m = this.reachCost(p, rep, qi);
+        if (m > cut) continue;
+        const d = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, to, less(cut, m));
         this.evaluations++;
-        if (d <= cut) this.top.offer(d, rep, qi);
+        if (d + m <= cut) this.top.offer(d + m, rep, qi);
       }
     }
 
@@ -346,10 +359,11 @@ export class MotionSearcher {
         if (s === repSup) {
           // The bound's weights are the kept window's own, so d is its cost, up to the rounding
           // of the term order: rank it by the canonical sum (the brute force's, bit for bit).
-          if (d <= cut * (1 + 1e-9) + 1e-12) {
+          const m = this.reachCost(p, rep, qi);
+          if (d + m <= cut * (1 + 1e-9) + 1e-12) {
             localizeRest(db.frames, rep, db.align, rep * ALIGN_STRIDE, this.repWin, repHave, L);
-            const exact = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, 3 * s * 32, cut);
-            if (exact <= cut) this.top.offer(exact, rep, qi);
+            const exact = windowCost(qWin, qi * W, this.repWin, 0, L, win, T, 3 * s * 32, less(cut, m));
+            if (exact + m <= cut) this.top.offer(exact + m, rep, qi);
           }
           if (end - rep === 1) continue;
         }
@@ -366,13 +380,16 @@ export class MotionSearcher {
           const s = qSup[qi]!;
           if (f === rep && s === repSup) continue;
           const cut = this.top.cutoff();
+          const m = this.reachCost(p, f, qi);
+          if (m > cut) continue;
+          const dcut = less(cut, m);
           const to = (2 * s + fs) * 32;
           this.evaluations++;
           this.memberEvaluations++;
-          let d = firstFrameCost(qWin, qi * W, FF, f * 112, w0, T, to, cut);
-          if (d > cut) continue;
-          d = restCostLocalizing(qWin, qi * W, db.frames, f, db.align, f * ALIGN_STRIDE, this.memWin, memHave, L, win, T, to, d, cut);
-          if (d <= cut) this.top.offer(d, f, qi);
+          let d = firstFrameCost(qWin, qi * W, FF, f * 112, w0, T, to, dcut);
+          if (d > dcut) continue;
+          d = restCostLocalizing(qWin, qi * W, db.frames, f, db.align, f * ALIGN_STRIDE, this.memWin, memHave, L, win, T, to, d, dcut);
+          if (d + m <= cut) this.top.offer(d + m, f, qi);
         }
       }
     }
@@ -433,6 +450,15 @@ export class MotionSearcher {
     }
   }
 
+  /** The reach term of library window f against hand-over start qi (0 without a target). */
+  private reachCost(p: Prepared, f: number, qi: number): number {
+    if (p.reachWeight === 0) return 0;
+    const r = this.db.reach;
+    const dx = p.reach[2 * qi]! - r[2 * f]!, dz = p.reach[2 * qi + 1]! - r[2 * f + 1]!;
+    const d = Math.sqrt(dx * dx + dz * dz) / p.reachScale - p.reachTolerance;
+    return d > 0 ? p.reachWeight * d : 0;
+  }
+
   private order(n: number): Int32Array {
     if (this.orderBuf.length < n) this.orderBuf = new Int32Array(n);
     return this.orderBuf;
@@ -462,7 +488,7 @@ export class MotionSearcher {
           const to = (2 * p.qSupport[qi]! + fs) * 2 * BODY_COUNT;
           const d = windowCost(this.qWin, qi * W, this.memWin, 0, L, p.tables.window, p.tables.body, to, Infinity);
           this.evaluations++;
-          this.top.offer(d, f, qi);
+          this.top.offer(d + this.reachCost(p, f, qi), f, qi);
         }
       }
     }
@@ -499,11 +525,26 @@ export class MotionSearcher {
     const defaultBodyWeights =
       w.position === undefined && w.orientation === undefined && w.supportPosition === undefined && w.supportOrientation === undefined;
     this.top.reset(o.alternatives + 1, o.separation * db.rate, o.alternativeBand, db.clipOf);
+    // The reach target in each hand-over window's heading frame (rotation by -h, as window.ts).
+    let reachWeight = 0, reachTolerance = 0, reachScale = 1;
+    if (query.reach !== undefined) {
+      checkReachTarget(query.reach, 'Burst.Search: query: reach');
+      reachWeight = query.reach.weight;
+      reachTolerance = query.reach.tolerance;
+      if (this.qReach.length < 2 * nq) this.qReach = new Float64Array(2 * nq);
+      const [x, z] = query.reach.reach;
+      reachScale = Math.max(1, Math.hypot(x, z));
+      for (let qi = 0; qi < nq; qi++) {
+        const c = this.qAlign[qi * ALIGN_STRIDE]!, sn = this.qAlign[qi * ALIGN_STRIDE + 1]!;
+        this.qReach[2 * qi] = c * x - sn * z;
+        this.qReach[2 * qi + 1] = sn * x + c * z;
+      }
+    }
     this.evaluations = 0;
     this.keptEvaluations = 0;
     this.memberEvaluations = 0;
     this.bounds = 0;
-    return { nq, first: range.first, tables, qSupport: this.qSupport, ratio, ratioMin, defaultBodyWeights };
+    return { nq, first: range.first, tables, qSupport: this.qSupport, ratio, ratioMin, defaultBodyWeights, reach: this.qReach, reachWeight, reachTolerance, reachScale };
   }
 
   private result(p: Prepared, expanded: number): SearchResult {
@@ -544,6 +585,8 @@ export class MotionSearcher {
       breakdown[g].orientation += co;
       distance += cp + co;
     }
+    const reach = this.reachCost(p, frame, qi);
+    distance += reach;
     // Alignment: clip frame -> simulation, from the two first frames' roots.
     const qa = this.qAlign;
     const qo = qi * ALIGN_STRIDE;
@@ -563,9 +606,18 @@ export class MotionSearcher {
       alignment: { yaw, x: qa[qo + 4]! - (cy * rx + sy * rz), z: qa[qo + 5]! - (-sy * rx + cy * rz) },
       distance,
       breakdown,
+      reach,
       support: { query: SUPPORT_BODIES[qs]!, clip: SUPPORT_BODIES[cs]! },
     };
   }
+}
+
+/**
+ * The cut-off left for D once a candidate's reach term m is counted, a hair above cut - m so
+ * that rounding never stops a sum the full comparison d + m <= cut would keep.
+ */
+function less(cut: number, m: number): number {
+  return m === 0 ? cut : (cut - m) * (1 + 1e-12) + 1e-12;
 }
 
 /** Localises frames state.have .. L-1 of the window starting at `start` into B (see orderedCost). */

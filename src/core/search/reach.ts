@@ -1,0 +1,114 @@
+/**
+ * The reach term of the match distance: how far a library window's motion carries the body,
+ * against how far the hit should carry it.
+ *
+ * The window distance D (window.ts) compares poses over a third of a second. Right after a hit the
+ * struck body still looks like its pre-hit pose, so D alone finds a standing frame for a hard hit
+ * and a light one alike, and what follows (a fall, a step back, a stance held) is left to chance:
+ * a fall clip's first second is often a stance too. The reach term states what the hit implies:
+ *
+ *   R(q, f) = w max(0, |R(-h_q) r* - r(f)| / max(1 m, |r*|) - tol)
+ *
+ * where r(f) is the library motion's reach after frame f: the horizontal displacement of the
+ * centre of mass over the REACH_HORIZON after it that is farthest from where it starts (so a
+ * reaction that starts late in the horizon, or goes out and comes back, still counts in full), in
+ * frame f's heading frame; r* is the query's target (world x, z), given by the caller: the no-hit
+ * motion's displacement over the same horizon plus the blow's velocity change carried for a time
+ * (the response's hitReach); h_q is the heading of the query window's first frame (as D aligns
+ * it). The difference counts relative to the target's length (at least a metre), so a walker's
+ * 2.4 m of reach is matched as loosely as a stagger's metre. Within `tol` of the target a reach
+ * costs nothing, so D alone chooses among the candidates that carry the body about as far as the
+ * hit should; beyond it the term grows by w (in D's units) per target length.
+ * R >= 0, so every lower bound on D is one on D + R and the search stays exact for D + R.
+ */
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE } from '../character/layout.ts';
+
+/** The reach looks this far ahead of a window's first frame (seconds), or to the clip's end. */
+export const REACH_HORIZON = 2;
+
+/** A query's reach target. */
+export interface ReachTarget {
+  /** Horizontal centre-of-mass displacement the hit should lead to over REACH_HORIZON, world (x, z), metres. */
+  reach: readonly [number, number];
+  /** Weight per target length (at least 1 m) of reach difference beyond the tolerance, in units of D (weighted metres); >= 0. */
+  weight: number;
+  /** Reach differences up to this fraction of the target's length (at least 1 m) cost nothing; >= 0. */
+  tolerance: number;
+}
+
+/** Horizontal centre of mass (x, z) of the body transforms at offset fo into out[oo], out[oo + 1]. */
+export function frameComXZ(frames: ArrayLike<number>, fo: number, mass: Float64Array, com: Float64Array, out: Float64Array, oo: number): void {
+  let total = 0, cx = 0, cz = 0;
+  for (let b = 0; b < BODY_COUNT; b++) {
+    const o = fo + b * BODY_STRIDE;
+    const x = frames[o + 3]!, y = frames[o + 4]!, z = frames[o + 5]!, w = frames[o + 6]!;
+    const vx = com[3 * b]!, vy = com[3 * b + 1]!, vz = com[3 * b + 2]!;
+    // x and z of q * v (the body's centre-of-mass offset turned into the world).
+    const tx = 2 * (y * vz - z * vy);
+    const ty = 2 * (z * vx - x * vz);
+    const tz = 2 * (x * vy - y * vx);
+    const rx = vx + w * tx + (y * tz - z * ty);
+    const rz = vz + w * tz + (x * ty - y * tx);
+    cx += mass[b]! * (frames[o]! + rx);
+    cz += mass[b]! * (frames[o + 2]! + rz);
+    total += mass[b]!;
+  }
+  out[oo] = cx / total;
+  out[oo + 1] = cz / total;
+}
+
+/**
+ * Per frame of a database (clips back to back at `rate`, clip c at clipStart[c] ..), the reach
+ * r(f) of the motion after it (see the file comment), in the frame's own heading frame (align:
+ * cos h, sin h at f * alignStride; rotated by -h as window.ts localises positions): 2 floats a
+ * frame, metres; 0 for a clip's last frame.
+ */
+export function windowReach(
+  frames: Float32Array,
+  align: Float64Array,
+  alignStride: number,
+  clipStart: Int32Array,
+  rate: number,
+  mass: Float64Array,
+  com: Float64Array,
+): Float64Array {
+  const total = clipStart[clipStart.length - 1]!;
+  const c = new Float64Array(2 * total);
+  for (let f = 0; f < total; f++) frameComXZ(frames, f * BODY_FRAME_STRIDE, mass, com, c, 2 * f);
+  const out = new Float64Array(2 * total);
+  const H = Math.max(1, Math.round(REACH_HORIZON * rate));
+  for (let k = 0; k + 1 < clipStart.length; k++) {
+    const end = clipStart[k + 1]! - 1;
+    for (let f = clipStart[k]!; f < end; f++) {
+      let dx = 0, dz = 0, far = 0;
+      const stop = Math.min(end, f + H);
+      for (let g = f + 1; g <= stop; g++) {
+        const x = c[2 * g]! - c[2 * f]!, z = c[2 * g + 1]! - c[2 * f + 1]!;
+        const d = x * x + z * z;
+        if (d > far) {
+          far = d;
+          dx = x;
+          dz = z;
+        }
+      }
+      const cs = align[f * alignStride]!, sn = align[f * alignStride + 1]!;
+      out[2 * f] = cs * dx - sn * dz;
+      out[2 * f + 1] = sn * dx + cs * dz;
+    }
+  }
+  return out;
+}
+
+/** Throws unless `m` is a valid reach target; `where` names it in the message. */
+export function checkReachTarget(m: ReachTarget, where: string): void {
+  if (typeof m !== 'object' || m === null) throw new Error(`${where}: expected { reach: [x, z], weight, tolerance }, got ${String(m)}`);
+  const v = m.reach as ArrayLike<number> | undefined;
+  if (v === undefined || v === null || typeof v !== 'object' || v.length !== 2 || !Number.isFinite(v[0]) || !Number.isFinite(v[1])) {
+    throw new Error(`${where}: reach: expected two finite numbers [x, z] in metres, got ${v === undefined || v === null ? String(v) : `[${Array.from(v).join(', ')}]`}`);
+  }
+  for (const k of ['weight', 'tolerance'] as const) {
+    if (typeof m[k] !== 'number' || !Number.isFinite(m[k]) || m[k] < 0) {
+      throw new Error(`${where}: ${k}: expected a finite number >= 0, got ${String(m[k])}`);
+    }
+  }
+}
