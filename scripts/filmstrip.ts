@@ -4,14 +4,17 @@
  * their capsule proxies; the recipient coloured by segment (blue before the impact, red the
  * transition, green the found clip), the attacker grey. Drawn as SVG by Debian's Chromium.
  *
- *   npx tsx scripts/filmstrip.ts out.png '{"attackerClip":"humanoid3d_kick","recipientClip":"humanoid3d_walk","recipientHold":true,"facingDeg":0}' [panels] [stepSeconds]
+ *   npx tsx scripts/filmstrip.ts out.png '{"attackerClip":"humanoid3d_kick","recipientClip":"humanoid3d_walk","recipientHold":true,"facingDeg":0}' [panels] [stepSeconds] [libraryDir...]
+ *
+ * Library folders after the step (burst import's output) are added to the shipped clips.
  */
 import { writeFileSync } from 'node:fs';
 import { chromium } from 'playwright-core';
 import { HUMANOID } from '../src/core/character/humanoid.ts';
 import { BODY_FRAME_STRIDE, POSE_STRIDE } from '../src/core/character/layout.ts';
 import { computeBodyTransforms } from '../src/core/motion/fk.ts';
-import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
+import { loadShippedLibrary, readLibraryDir } from '../src/core/motion/node-library.ts';
+import { mergeLibraries } from '../src/core/motion/library-file.ts';
 import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
 import { computeResponse, type ResponseContext } from '../src/core/response/pipeline.ts';
 import { capsuleProxies, worldSegments } from '../src/core/response/proxies.ts';
@@ -20,7 +23,8 @@ const out = process.argv[2] ?? 'film.png';
 const scen = JSON.parse(process.argv[3] ?? '{"attackerClip":"humanoid3d_kick","recipientClip":"humanoid3d_walk","recipientHold":true,"facingDeg":0}');
 const panels = Number(process.argv[4] ?? 14);
 const step = Number(process.argv[5] ?? 0.1);
-const library = await loadShippedLibrary();
+const extra = process.argv.slice(6);
+const library = extra.length === 0 ? await loadShippedLibrary() : mergeLibraries([await loadShippedLibrary(), ...extra.map((d) => readLibraryDir(d))], ['the shipped library', ...extra]);
 const physics = await LocalPhysics.load(HUMANOID);
 const search = new LocalSearch(library, HUMANOID);
 const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };

@@ -120,8 +120,13 @@ test('a harder strike (a larger impulse on the chest) moves the recipient farthe
       pose, velocity: new Float32Array(VEL_STRIDE), recipientClip: 'humanoid3d_walk', recipientTime: 0,
       body: 2, point: [pose[0]!, 1.3, pose[2]!], impulse: [n, 0, 0],
     });
+  // Measured from the frames: the root's x a second after the impact, against its x at the impact.
   const shifts = [];
-  for (const n of [-60, -20, 20, 60]) shifts.push((await hit(n)).quality!.comShift[0]);
+  for (const n of [-60, -20, 20, 60]) {
+    const r = await hit(n);
+    const k0 = Math.round(r.impactTime * r.fps), k1 = Math.min(r.frameCount - 1, k0 + r.fps);
+    shifts.push(r.recipient.poses[k1 * POSE_STRIDE]! - r.recipient.poses[k0 * POSE_STRIDE]!);
+  }
   // Along the impulse: negative for the pushes toward -x, positive toward +x, and larger for harder ones.
   expect(shifts[0]).toBeLessThan(shifts[1]!);
   expect(shifts[1]).toBeLessThan(0);

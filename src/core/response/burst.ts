@@ -9,6 +9,7 @@ import type { Clip } from '../motion/clip.ts';
 import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
+import { REACH_HORIZON } from '../search/reach.ts';
 import { blendTransition, limitRootSpeed, limitRotationSpeed } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { lockFeet } from './feet.ts';
@@ -105,6 +106,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     attacker: attacker1,
     impulse: args.impulse,
     coarseAfter: o.coarseAfter,
+    blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
   });
   const tB = now();
 
@@ -113,17 +115,13 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const searchOpts = { ...o.search };
   const latestAllowed = latest - 1 / ctx.searchRate;
   searchOpts.earliest = Math.min(latestAllowed, Math.max(o.search.earliest ?? 0.1, args.delay + o.minActiveTime, (a?.strikeAt ?? 0) + 0.1));
-  const found = await ctx.search.query({ bodies: rec1.recipientBodies, rate: fps, contactEndTime: rec1.contactEnd }, searchOpts);
+  const reach = { reach: hitReach(def, o, args, a ? rec1.blowImpulse : (args.impulse?.impulse ?? [0, 0, 0])), weight: o.reachWeight, tolerance: o.reachTolerance };
+  const found = await ctx.search.query({ bodies: rec1.recipientBodies, rate: fps, contactEndTime: rec1.contactEnd, reach }, searchOpts);
   const tC = now();
-  // The response keeps at least the push the impact gave simulation 1: PUSH_CHECK_TIME after the
-  // impact its centre of mass is no nearer the attacker than simulation 1's, nor than the no-hit motion's.
-  let constraints = args.constraints;
-  if (constraints) {
-    const f = Math.min(frames1 - 1, Math.round(PUSH_CHECK_TIME * fps));
-    centreOfMass(def, rec1.recipientBodies, _c, f * BODY_FRAME_STRIDE);
-    const sim1Distance = Math.hypot(_c[0]! - constraints.from[0], _c[2]! - constraints.from[1]);
-    constraints = { ...constraints, noHitDistance: Math.max(constraints.noHitDistance, sim1Distance - o.pushSlack) };
-  }
+  // The response is pushed: PUSH_CHECK_TIME after the impact its centre of mass is at least
+  // pushMargin farther from the attacker than the no-hit motion's. (Not simulation 1's: a held
+  // pose in a narrow stance topples on its own within a second, hit or not.)
+  const constraints = args.constraints ? { ...args.constraints, noHitDistance: args.constraints.noHitDistance + o.pushMargin } : undefined;
   const m = constraints ? chooseMatch(def, ctx, [found.best, ...found.alternatives], constraints, o) : found.best;
   const mClip = resolveClip(ctx.library, m.clipName, 'match');
   const K = Math.max(1, Math.round(m.handoverTime * fps));
@@ -158,6 +156,38 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
   return { K, T, m, mClip, placement, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD } };
+}
+
+/**
+ * How far the hit should carry the body over the search's REACH_HORIZON, world (x, z), metres:
+ * the no-hit motion's reach (its centre of mass's farthest horizontal displacement over the
+ * horizon, as reach.ts measures a clip's) plus the blow's horizontal velocity change (impulse
+ * over the body's mass) carried for o.reachCarry seconds, that part at most o.maxBlowReach long.
+ * The search's reach target.
+ */
+export function hitReach(def: CharacterDefinition, o: ResponseOptions, args: BurstStart, impulse: readonly number[]): [number, number] {
+  let mass = 0;
+  for (const b of def.bodies) mass += b.mass;
+  const c0 = [0, 0];
+  let rx = 0, rz = 0, far = 0;
+  for (let k = 0; k <= REACH_HORIZON * RECORD_RATE; k += 2) {
+    trackPose(args.previous, args.previousStart + k / RECORD_RATE, _pa);
+    computeBodyTransforms(def, _pa, 1, _bb);
+    centreOfMass(def, _bb, _c);
+    if (k === 0) {
+      c0[0] = _c[0]!; c0[1] = _c[2]!;
+    }
+    const x = _c[0]! - c0[0]!, z = _c[2]! - c0[1]!;
+    if (x * x + z * z > far) {
+      far = x * x + z * z; rx = x; rz = z;
+    }
+  }
+  let bx = o.reachCarry * impulse[0]! / mass, bz = o.reachCarry * impulse[2]! / mass;
+  const bl = Math.hypot(bx, bz);
+  if (bl > o.maxBlowReach) {
+    bx *= o.maxBlowReach / bl; bz *= o.maxBlowReach / bl;
+  }
+  return [rx + bx, rz + bz];
 }
 
 /** No rotation of the transition turns faster than this between frames, rad/s (blend.ts limitRotationSpeed). */
@@ -259,13 +289,17 @@ export interface MatchConstraints {
   noHitDistance: number;
 }
 
+/** What a metre of a match's miss (below) adds to its search distance in chooseMatch. */
+export const MISS_COST = 20;
+
 /**
- * Of the search's best match and its alternatives, the first (in the search's order) that, placed
- * by the search's alignment, (1) stays out of the attacker's clip after the hand-over (deepest
- * proxy overlap at most maxCharacterOverlap, checked at 30 Hz over afterTime) and (2) does not
- * carry the centre of mass back toward the attacker: PUSH_CHECK_TIME after the impact it is
- * farther from the attacker than the no-hit motion's. A match that walks through the attacker, or
- * into the blow, costs it the choice; if none passes, the one that fails by the least.
+ * Of the search's best match and its alternatives, the one of least search distance plus
+ * MISS_COST per metre of its miss, placed by the search's alignment: (1) how far it comes into the
+ * attacker's clip after the hand-over beyond maxCharacterOverlap (deepest proxy overlap, checked
+ * at 30 Hz over afterTime) plus (2) how far short its centre of mass falls, PUSH_CHECK_TIME after
+ * the impact, of the distance from the attacker it must keep (noHitDistance). A match that walks
+ * through the attacker, or into the blow, pays for it; a small miss that moveClearOfAttacker
+ * mends by moving the placement may still be the best choice.
  */
 function chooseMatch(def: CharacterDefinition, ctx: ResponseContext, candidates: SearchMatch[], k: MatchConstraints, o: ResponseOptions): SearchMatch {
   const proxies = capsuleProxies(def);
@@ -280,7 +314,7 @@ function chooseMatch(def: CharacterDefinition, ctx: ResponseContext, candidates:
     }
     const rest = Math.min(o.afterTime, clipDuration(clip) - c.clipTime);
     let worst = -Infinity;
-    for (let t = 0; k.attacker && t <= rest + 1e-9 && worst + shortfall <= least; t += 1 / 30) {
+    for (let t = 0; k.attacker && t <= rest + 1e-9 && c.distance + MISS_COST * (worst - o.maxCharacterOverlap + shortfall) < least; t += 1 / 30) {
       samplePose(clip, c.clipTime + t, _pa);
       placePose(c.alignment, _pa);
       computeBodyTransforms(def, _pa, 1, _bb);
@@ -290,10 +324,10 @@ function chooseMatch(def: CharacterDefinition, ctx: ResponseContext, candidates:
       worldSegments(proxies, _bb, 0, _sb);
       worst = Math.max(worst, deepestOverlap(proxies, _sa, _sb).depth);
     }
-    const miss = Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
-    if (miss === 0) return c;
-    if (miss < least) {
-      least = miss; choice = c;
+    const score = c.distance + MISS_COST * (Math.max(0, worst - o.maxCharacterOverlap) + shortfall);
+    if (score < least) {
+      least = score;
+      choice = c;
     }
   }
   return choice;

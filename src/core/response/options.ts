@@ -61,13 +61,25 @@ export interface ResponseOptions {
    * this (seconds), so that the active response shows before the found clip takes over.
    */
   minActiveTime: number;
+  /**
+   * The search's reach term (search/reach.ts): a match costs more the farther the reach of its
+   * motion (how far its centre of mass goes over the next 2 s) is from the hit's (burst.ts
+   * hitReach: the no-hit motion's reach plus the blow's velocity change carried for reachCarry
+   * seconds, that part at most maxBlowReach metres): reachWeight (units of the search distance)
+   * per target length (at least 1 m) beyond reachTolerance of it. reachWeight 0: the paper's pose
+   * distance alone.
+   */
+  reachWeight: number;
+  reachTolerance: number;
+  reachCarry: number;
+  maxBlowReach: number;
   /** The found clip's frames may come into the attacker's by at most this much, metres; beyond, it is moved away. */
   maxCharacterOverlap: number;
   /**
-   * Half a second after the impact the response's centre of mass may be nearer the attacker than
-   * simulation 1's by at most this, metres (the push the impact gave is kept; burst.ts).
+   * Half a second after the impact the response's centre of mass is at least this much farther
+   * from the attacker than the no-hit motion's, metres (burst.ts chooseMatch, assemble.ts).
    */
-  pushSlack: number;
+  pushMargin: number;
   /**
    * The found clip is moved away from the attacker by at most this much, metres: the move is spread
    * over the transition as a slide, so a large one would skate the feet (a match that needs more is
@@ -101,8 +113,12 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   sim1Friction: 1.0,
   search: { alternatives: 10, alternativeBand: 3 },
   minActiveTime: 0.15,
+  reachWeight: 20,
+  reachTolerance: 0.25,
+  reachCarry: 1.5,
+  maxBlowReach: 2,
   maxCharacterOverlap: 0.01,
-  pushSlack: 0.05,
+  pushMargin: 0.03,
   maxMove: 1,
   maxBursts: 4,
   nextHitGap: 0.1,

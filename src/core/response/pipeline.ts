@@ -204,7 +204,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
     attacker: { poses: ap },
     match: { ...toCandidate(m), alternatives: [found.best, ...found.alternatives].filter((x) => x !== m).map(toCandidate) },
     transition: { start: ts, end: ts + T },
-    blow: { impulse: [...rec2.blowImpulse], contactTime: rec2.contactEnd },
+    blow: { impulse: [...b.rec1.blowImpulse], contactTime: rec2.contactEnd },
     trajectories: out.trajectories,
     timings: stageTimes(t0, tE, [b, ...later.map((l) => l.burst)]),
     quality: quality(nBefore, K),

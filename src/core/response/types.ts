@@ -197,9 +197,11 @@ export interface ResponseResult {
   /** Scene times of the transition, seconds. */
   transition: { start: number; end: number } | null;
   /**
-   * The blow as simulation 2 delivered it: the impulse of the attacker's contacts on the recipient
-   * up to 0.2 s after the strike's moment (N s, world [x, y, z]; what presses on after it is not
-   * the blow), and the time from the impact to the end of the contact (s).
+   * The blow: the impulse of the attacker's contacts on the recipient up to 0.2 s after the
+   * strike's moment (N s, world [x, y, z]; what presses on after it is not the blow) in simulation
+   * 1, where the body holds its pose (so it measures the strike, not the reaction: simulation 2's
+   * controller, acting after the delay, can shorten the contact); the search's reach target is
+   * made from it. And the time from the impact to the end of the contact shown, simulation 2's (s).
    * Null without contact, and for a game's own hit (whose impulse is the one it gave).
    */
   blow: { impulse: [number, number, number]; contactTime: number } | null;

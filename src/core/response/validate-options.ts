@@ -24,8 +24,12 @@
  * | afterTime                  | 0 to 10 s             | 2       |
  * | sim1Friction               | 0 to 5                | 1       |
  * | minActiveTime              | 0 to 2 s              | 0.15    |
+ * | reachWeight                | 0 to 1e3              | 20      |
+ * | reachTolerance             | 0 to 10               | 0.25    |
+ * | reachCarry                 | 0 to 10 s             | 1.5     |
+ * | maxBlowReach               | 0 to 10 m             | 2       |
  * | maxCharacterOverlap        | 0 to 0.5 m            | 0.01    |
- * | pushSlack                  | 0 to 5 m              | 0.05    |
+ * | pushMargin                 | 0 to 5 m              | 0.03    |
  * | maxMove                    | 0 to 2 m              | 1       |
  * | maxBursts                  | whole number 1 to 8   | 4       |
  * | nextHitGap                 | 0 to 5 s              | 0.1     |
@@ -83,8 +87,12 @@ export const RESPONSE_OPTION_RANGES: Readonly<Record<Exclude<keyof ResponseOptio
   afterTime: r(0, 10, 's'),
   sim1Friction: r(0, 5, ''),
   minActiveTime: r(0, 2, 's'),
+  reachWeight: r(0, 1e3, ''),
+  reachTolerance: r(0, 10, ''),
+  reachCarry: r(0, 10, 's'),
+  maxBlowReach: r(0, 10, 'm'),
   maxCharacterOverlap: r(0, 0.5, 'm'),
-  pushSlack: r(0, 5, 'm'),
+  pushMargin: r(0, 5, 'm'),
   maxMove: r(0, 2, 'm'),
   maxBursts: r(1, 8, '', { integer: true }),
   nextHitGap: r(0, 5, 's'),
