@@ -13,7 +13,6 @@ export interface GuiActions {
   playPause(): void;
   step(frames: number): void;
   frameFight(): void;
-  frameRow(): void;
   exportJson(): void;
   exportBvh(): void;
 }
@@ -54,11 +53,10 @@ export class ControlPanel {
     this.controllers.set('loop', loop);
 
     const views = gui.addFolder('views');
-    const row = views.add(controls, 'showRow').name('Figure 2 row (every 45\u00B0)').onChange(() => actions.changed('showRow', false));
+    const row = views.add(controls, 'showRow').name('Figure 2 strip (every 45\u00B0)').onChange(() => actions.changed('showRow', false));
     row.domElement.dataset.control = 'showRow';
     this.controllers.set('showRow', row);
     views.add({ f: () => actions.frameFight() }, 'f').name('frame the fight');
-    views.add({ f: () => actions.frameRow() }, 'f').name('frame the Figure 2 row');
 
     views.close();
     const exp = gui.addFolder('export current result');

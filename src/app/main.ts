@@ -23,12 +23,13 @@ import { hashBytes, summariseResult, type BurstHook } from './hook.ts';
 import { LibraryPanel, type LibraryEntry } from './library-panel.ts';
 import { LoadingScreen } from './loading.ts';
 import { presetBar } from './presets.ts';
+import { Figure2Strip } from './figure2-strip.ts';
 import { Notices } from './notices.ts';
 import { importBvhFiles, JOINT_MAPS, resultToBvh } from './motion-io.ts';
 import type { FramesMessage, PlaybackCommand } from './render/protocol.ts';
 import { RenderClient } from './render-client.ts';
 import { startResponder } from './responder-link.ts';
-import { ROW_FACINGS_DEG, rowExtent } from './row-layout.ts';
+import { ROW_FACINGS_DEG } from './row-layout.ts';
 import { viewCheck } from './view-check.ts';
 import { ResponseSession } from './session.ts';
 import { shownFromPreview, shownFromResult, type Shown } from './shown.ts';
@@ -125,7 +126,9 @@ const candidates = new CandidatesPanel();
 const libraryPanel = new LibraryPanel(JOINT_MAPS);
 const plotHost = document.createElement('div');
 plotHost.id = 'figure1-host';
-$('dock').append(timeline.element);
+const strip = new Figure2Strip();
+strip.onFacing = (f) => panel?.setControl('facingDeg', f);
+$('dock').append(timeline.element, strip.element);
 const lower = document.createElement('div');
 lower.id = 'dock-lower';
 lower.append(plotHost, candidates.element);
@@ -142,7 +145,7 @@ $('side').append(libraryPanel.element);
 let panel: ControlPanel | null = null;
 
 // --- drawing: all of it in the render worker; the page keeps the orbit camera ---------------------
-const renderClient = new RenderClient({ view: $('viewport'), plot: plotHost, timeline: timeline.barHost });
+const renderClient = new RenderClient({ view: $('viewport'), plot: plotHost, timeline: timeline.barHost, strip: strip.element });
 let rig: CameraRig | null = null;
 renderClient.onResize = () => updateClear();
 
@@ -204,7 +207,6 @@ renderClient.onMessage = (m) => {
     timeline.setClock(m.time, m.duration, m.playing, m.renderFps);
   }
 };
-const focus = new THREE.Vector3();
 let rowFilled = 0;
 
 function framesOf(s: Shown): FramesMessage {
@@ -234,14 +236,14 @@ function updateUrl(): void {
 
 function show(next: Shown): void {
   shown = next;
-  focus.set(next.focus.x, 0.9, next.focus.z);
   renderClient.post({
     type: 'shown',
     frames: framesOf(next),
     marks: { duration: next.duration, fps: next.fps, segment: next.segment, impactTime: next.impactTime, transition: next.transition, later: next.later },
     plot: next.plot,
   });
-  renderClient.post({ type: 'row-place', x: next.focus.x, z: next.focus.z });
+  renderClient.post({ type: 'row-facing', facingDeg: controls.facingDeg });
+  strip.setCurrent(controls.facingDeg);
   // frame both characters over the whole response: at once the first time, then gliding
   if (rig) {
     rig.frameFight(next.view, { glide: framedOnce });
@@ -334,12 +336,15 @@ function qualityLine(q: NonNullable<ResponseResult['quality']>): string {
 }
 
 let rowGeneration = 0;
+const filledFacings = new Set<number>();
 function clearRow(): void {
   rowGeneration++;
   rowFilled = 0;
   hook.facingRow.filled = 0;
   hook.facingRow.hashes = {};
   renderClient.post({ type: 'row-clear' });
+  filledFacings.clear();
+  strip.setFilled(filledFacings);
 }
 
 function queueRow(): void {
@@ -369,6 +374,7 @@ function onControl(name: keyof Controls, responseChanged: boolean): void {
   if (name === 'loop') playbackCommand({ op: 'loop', value: controls.loop });
   if (name === 'showRow') {
     renderClient.post({ type: 'row-visible', visible: controls.showRow });
+    $('app').classList.toggle('row-on', controls.showRow);
     if (controls.showRow && rowFilled === 0 && shown?.result) queueRow();
     if (!controls.showRow) session?.clearBackground();
   }
@@ -465,10 +471,7 @@ async function start(): Promise<void> {
     playPause: () => playbackCommand({ op: 'toggle' }),
     step: (n) => playbackCommand({ op: 'step', value: n }),
     frameFight: () => shown && rig?.frameFight(shown.view, { glide: true, reset: true }),
-    frameRow: () => {
-      const e = rowExtent(focus.x, focus.z);
-      rig?.frameFight({ min: [e.x - e.radius, 0, e.z - 1], max: [e.x + e.radius, 1.9, e.z + 1], line: [1, 0] }, { glide: true, keepDirection: true });
-    },
+
     exportJson: () => {
       const text = hook.exportJson();
       if (text) download(`${fileStem(controls)}.json`, text, 'application/json');
@@ -493,6 +496,7 @@ async function start(): Promise<void> {
   }
   updateClear();
   renderClient.post({ type: 'row-visible', visible: controls.showRow });
+  $('app').classList.toggle('row-on', controls.showRow);
   showPreview();
 
   try {
@@ -510,6 +514,8 @@ async function start(): Promise<void> {
           if (gen !== rowGeneration) return; // the row was cleared meanwhile
           renderClient.post({ type: 'row-result', facingDeg: Number(tag), frames: framesOf(shownFromResult(HUMANOID, r)) });
           hook.facingRow.filled = ++rowFilled;
+          filledFacings.add(Number(tag));
+          strip.setFilled(filledFacings);
           hook.facingRow.hashes[tag] = hashBytes(r.recipient.poses);
         });
       },

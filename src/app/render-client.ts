@@ -11,9 +11,11 @@ export interface RenderHosts {
   view: HTMLElement;
   plot: HTMLElement;
   timeline: HTMLElement;
+  /** The Figure 2 strip. */
+  strip: HTMLElement;
 }
 
-type Canvases = { view: HTMLCanvasElement; plot: HTMLCanvasElement; timeline: HTMLCanvasElement };
+type Canvases = { view: HTMLCanvasElement; plot: HTMLCanvasElement; timeline: HTMLCanvasElement; strip: HTMLCanvasElement };
 
 export class RenderClient {
   canvases!: Canvases;
@@ -23,7 +25,7 @@ export class RenderClient {
   private local: { handle(m: ToRender): void } | null = null;
   private readonly replay = new Map<string, ToRender>();
   private readonly rowResults = new Map<number, ToRender>();
-  private readonly sizes: Sizes = { view: { width: 1, height: 1 }, plot: { width: 1, height: 1 }, timeline: { width: 1, height: 1 } };
+  private readonly sizes: Sizes = { view: { width: 1, height: 1 }, plot: { width: 1, height: 1 }, timeline: { width: 1, height: 1 }, strip: { width: 1, height: 1 } };
   /** Renderer messages: stats, clock, errors. */
   onMessage: (m: FromRender) => void = () => {};
   onRestart: (why: string) => void = () => {};
@@ -48,14 +50,14 @@ export class RenderClient {
       const scene = new RenderScene((m) => this.receive(m));
       this.local = scene;
       const as = (c: HTMLCanvasElement) => c as unknown as OffscreenCanvas;
-      scene.handle({ type: 'init', canvas: as(canvases.view), plot: as(canvases.plot), timeline: as(canvases.timeline), sizes: this.sizes, pixelRatio: this.pixelRatio() });
+      scene.handle({ type: 'init', canvas: as(canvases.view), plot: as(canvases.plot), timeline: as(canvases.timeline), strip: as(canvases.strip), sizes: this.sizes, pixelRatio: this.pixelRatio() });
     }
     const observer = new ResizeObserver(() => {
       this.measure();
       this.post({ type: 'resize', sizes: this.sizes, pixelRatio: this.pixelRatio() });
       this.onResize(this.sizes.view.width, this.sizes.view.height);
     });
-    for (const h of [this.hosts.view, this.hosts.plot, this.hosts.timeline]) observer.observe(h);
+    for (const h of [this.hosts.view, this.hosts.plot, this.hosts.timeline, this.hosts.strip]) observer.observe(h);
   }
 
   get viewSize(): { width: number; height: number } {
@@ -63,7 +65,7 @@ export class RenderClient {
   }
 
   private measure(): void {
-    for (const k of ['view', 'plot', 'timeline'] as const) {
+    for (const k of ['view', 'plot', 'timeline', 'strip'] as const) {
       this.sizes[k].width = Math.max(1, this.hosts[k].clientWidth);
       this.sizes[k].height = Math.max(1, this.hosts[k].clientHeight);
     }
@@ -82,10 +84,12 @@ export class RenderClient {
       return c;
     };
     if (this.canvases) for (const c of Object.values(this.canvases)) c.remove();
-    const canvases = { view: make(), plot: make(), timeline: make() };
+    const canvases = { view: make(), plot: make(), timeline: make(), strip: make() };
     canvases.plot.id = 'figure1';
+    canvases.strip.id = 'figure2';
     this.hosts.plot.appendChild(canvases.plot);
     this.hosts.timeline.appendChild(canvases.timeline);
+    this.hosts.strip.prepend(canvases.strip);
     this.canvases = canvases;
     this.onCanvas(canvases.view);
     return canvases;
@@ -106,8 +110,9 @@ export class RenderClient {
     const view = c.view.transferControlToOffscreen();
     const plot = c.plot.transferControlToOffscreen();
     const timeline = c.timeline.transferControlToOffscreen();
-    const init: ToRender = { type: 'init', canvas: view, plot, timeline, sizes: this.sizes, pixelRatio: this.pixelRatio() };
-    worker.postMessage(init, [view, plot, timeline]);
+    const strip = c.strip.transferControlToOffscreen();
+    const init: ToRender = { type: 'init', canvas: view, plot, timeline, strip, sizes: this.sizes, pixelRatio: this.pixelRatio() };
+    worker.postMessage(init, [view, plot, timeline, strip]);
   }
 
   /** Replaces a dead render worker with a new one on new canvases and replays the scene. */

@@ -72,7 +72,8 @@ for (const [width, height] of [[1600, 1000], [800, 600]] as const) {
     expect(v.clear.maxV).toBeLessThanOrEqual(1);
 
     // the plot's text: no two pieces overprint, all inside the plot; time ticks carry their unit
-    await page.waitForFunction(() => (window.__burst!.labels?.plot.length ?? 0) > 5);
+    // (the labels of the result's plot, not of the preview drawn before it)
+    await page.waitForFunction(() => window.__burst!.labels?.plot.some((l) => l.text === 'final blend') ?? false, null, { timeout: 20_000 });
     const labels = (await page.evaluate(() => window.__burst!.labels))!;
     const plot = labels.plot;
     for (let i = 0; i < plot.length; i++) {

@@ -1,15 +1,21 @@
 /**
- * The paper's Figure 2: one pair of clips, a row of responses that differ only in the recipient's
- * facing (every 45 degrees). Each slot holds a ghost recipient (coloured by segment) and a faint
- * attacker, re-centred on its slot along a row behind the main fight, and plays in step with the
- * main playhead. The results are computed in the background after the main one.
+ * The paper's Figure 2 as a strip of eight small views, out of the main scene: one pair of clips,
+ * the recipient's facing every 45 degrees, each response drawn in its own cell (the recipient
+ * coloured by segment, the attacker faint) in step with the main playhead. The results are
+ * computed in the background after the main one.
+ *
+ * The cells are drawn by the main renderer into a small render target, read back and put into the
+ * strip's 2D canvas (a transferred OffscreenCanvas beside the timeline), so the strip needs no
+ * second WebGL context and never clutters the fight. Each cell looks at its fight from the main
+ * camera's direction. DOM-free; allocates nothing per frame after the first.
  */
 import * as THREE from 'three';
 import { BODY_FRAME_STRIDE } from '../../core/character/layout.ts';
 import type { CharacterDefinition } from '../../core/character/types.ts';
 import { ATTACKER_COLOUR, SEGMENT_COLOURS } from '../colours.ts';
-import { ROW_FACINGS_DEG, rowExtent, slotPosition } from '../row-layout.ts';
+import { ROW_FACINGS_DEG } from '../row-layout.ts';
 import { sampleBodies } from '../sampling.ts';
+import type { AnyCanvas } from './canvas.ts';
 import { CharacterView } from './character-view.ts';
 import type { FramesMessage } from './protocol.ts';
 
@@ -17,55 +23,65 @@ interface Slot {
   facingDeg: number;
   recipient: CharacterView;
   attacker: CharacterView;
-  label: THREE.Sprite;
   shown: FramesMessage | null;
 }
 
-function labelSprite(text: string): THREE.Sprite {
-  // an OffscreenCanvas: the row lives in the render worker, which has no document
-  const c = new OffscreenCanvas(128, 48);
-  const ctx = c.getContext('2d')!;
-  ctx.font = 'bold 30px system-ui, sans-serif';
-  ctx.fillStyle = '#e8e8e8';
-  ctx.textAlign = 'center';
-  ctx.fillText(text, 64, 36);
-  const tex = new THREE.CanvasTexture(c as unknown as HTMLCanvasElement);
-  tex.colorSpace = THREE.SRGBColorSpace;
-  const s = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, transparent: true, depthWrite: false }));
-  s.scale.set(0.6, 0.225, 1);
-  return s;
+type Ctx2D = CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D;
+
+/** Linear to sRGB, per 8-bit value: the render target holds linear colour. */
+const TO_SRGB = new Uint8ClampedArray(256);
+for (let i = 0; i < 256; i++) {
+  const c = i / 255;
+  TO_SRGB[i] = Math.round(255 * (c <= 0.0031308 ? 12.92 * c : 1.055 * Math.pow(c, 1 / 2.4) - 0.055));
 }
 
 export class FacingRow {
-  readonly group = new THREE.Group();
+  readonly scene = new THREE.Scene();
   private readonly slots: Slot[];
   private readonly frame = new Float32Array(BODY_FRAME_STRIDE);
-  private centre = new THREE.Vector3();
+  private readonly camera = new THREE.PerspectiveCamera(35, 1, 0.05, 60);
+  private readonly ctx: Ctx2D;
+  private target: THREE.WebGLRenderTarget | null = null;
+  private pixels = new Uint8Array(4);
+  private image: ImageData | null = null;
+  private width = 1;
+  private height = 1;
+  visible = true;
+  /** The facing the main response has (its cell is outlined), degrees. */
+  current = 0;
 
-  constructor(def: CharacterDefinition) {
+  constructor(def: CharacterDefinition, private readonly canvas: AnyCanvas) {
+    this.ctx = canvas.getContext('2d') as Ctx2D;
+    this.scene.background = new THREE.Color(0x262a31);
+    this.scene.add(new THREE.HemisphereLight(0xdde6ff, 0x3a3128, 1.6));
+    const sun = new THREE.DirectionalLight(0xffffff, 2.0);
+    sun.position.set(3, 7, 4);
+    this.scene.add(sun);
+    const ground = new THREE.Mesh(new THREE.CircleGeometry(3, 32), new THREE.MeshStandardMaterial({ color: 0x3b4048, roughness: 0.95 }));
+    ground.rotation.x = -Math.PI / 2;
+    this.scene.add(ground);
     this.slots = ROW_FACINGS_DEG.map((facingDeg) => {
-      const recipient = new CharacterView(def, { colour: SEGMENT_COLOURS[0]!, opacity: 0.55 });
-      const attacker = new CharacterView(def, { colour: ATTACKER_COLOUR, opacity: 0.25 });
-      const label = labelSprite(`${facingDeg}\u00B0`);
-      recipient.visible = attacker.visible = label.visible = false;
-      this.group.add(recipient.group, attacker.group, label);
-      return { facingDeg, recipient, attacker, label, shown: null };
+      const recipient = new CharacterView(def, { colour: SEGMENT_COLOURS[0]!, castShadow: false });
+      const attacker = new CharacterView(def, { colour: ATTACKER_COLOUR, opacity: 0.45 });
+      recipient.visible = attacker.visible = false;
+      this.scene.add(recipient.group, attacker.group);
+      return { facingDeg, recipient, attacker, shown: null };
     });
+  }
+
+  /** The strip's size, CSS pixels (one cell is an eighth of its width). */
+  setSize(width: number, height: number): void {
+    this.width = Math.max(8, Math.round(width));
+    this.height = Math.max(1, Math.round(height));
+    this.canvas.width = this.width;
+    this.canvas.height = this.height;
+    this.target?.dispose();
+    this.target = null;
   }
 
   /** Drops every slot's result (the controls changed). */
   clear(): void {
-    for (const s of this.slots) {
-      s.shown = null;
-      s.recipient.visible = s.attacker.visible = s.label.visible = false;
-    }
-  }
-
-  /** Lays the row out behind the main fight, whose centre is (x, z) on the ground. */
-  placeBehind(x: number, z: number): void {
-    const e = rowExtent(x, z);
-    this.centre.set(e.x, 0, e.z);
-    this.layout();
+    for (const s of this.slots) s.shown = null;
   }
 
   /** Number of slots with a result. */
@@ -81,27 +97,40 @@ export class FacingRow {
     const s = this.slots.find((q) => q.facingDeg === facingDeg);
     if (!s) return;
     s.shown = shown;
-    s.recipient.visible = s.attacker.visible = s.label.visible = this.group.visible;
-    this.layout();
+    // each fight re-centred on its cell's origin
+    s.recipient.group.position.set(-shown.focus.x, 0, -shown.focus.z);
+    s.attacker.group.position.set(-shown.focus.x, 0, -shown.focus.z);
   }
 
-  private layout(): void {
-    this.slots.forEach((s, k) => {
-      const [sx, sz] = slotPosition(k, this.centre.x, this.centre.z);
-      const f = s.shown?.focus;
-      const dx = f ? sx - f.x : sx, dz = f ? sz - f.z : sz;
-      s.recipient.group.position.set(dx, 0, dz);
-      s.attacker.group.position.set(dx, 0, dz);
-      s.label.position.set(sx, 2.05, sz);
-    });
-  }
-
-  /** Poses every filled slot at scene time `time` (seconds, clamped to each result). */
-  update(time: number): void {
-    if (!this.group.visible) return;
-    for (const s of this.slots) {
+  /** Draws every cell at scene time `time` (seconds, clamped to each result), seen along `view` (the main camera's rotation). */
+  draw(renderer: THREE.WebGLRenderer, time: number, view: THREE.Quaternion): void {
+    if (!this.visible) return;
+    const n = this.slots.length;
+    const cw = Math.floor(this.width / n), ch = this.height;
+    if (cw < 4) return;
+    if (!this.target) {
+      this.target = new THREE.WebGLRenderTarget(cw, ch, { depthBuffer: true });
+      this.pixels = new Uint8Array(4 * cw * ch);
+      this.image = new ImageData(cw, ch);
+    }
+    const ctx = this.ctx, img = this.image!, px = this.pixels;
+    ctx.fillStyle = '#17191d';
+    ctx.fillRect(0, 0, this.width, this.height);
+    const back = _f.set(0, 0, 1).applyQuaternion(view);
+    this.camera.aspect = cw / ch;
+    this.camera.quaternion.copy(view);
+    this.camera.updateProjectionMatrix();
+    const previous = renderer.getRenderTarget();
+    for (let k = 0; k < n; k++) {
+      const s = this.slots[k]!;
       const sh = s.shown;
-      if (!sh) continue;
+      const x0 = k * cw;
+      if (!sh) {
+        ctx.fillStyle = '#20242b';
+        ctx.fillRect(x0 + 1, 0, cw - 2, ch);
+        continue;
+      }
+      for (const o of this.slots) o.recipient.visible = o.attacker.visible = o === s;
       const t = Math.min(time, sh.duration);
       sampleBodies(sh.recipient, sh.frameCount, sh.fps, t, this.frame);
       s.recipient.setBodyFrame(this.frame);
@@ -109,6 +138,34 @@ export class FacingRow {
       s.attacker.setBodyFrame(this.frame);
       const seg = sh.segment ? sh.segment[Math.min(sh.frameCount - 1, Math.round(t * sh.fps))]! : 0;
       s.recipient.setColour(SEGMENT_COLOURS[seg] ?? SEGMENT_COLOURS[0]!);
+      // far enough to hold a standing figure's height and the fight's width, looking at its middle
+      const tv = Math.tan((this.camera.fov * Math.PI) / 360);
+      const d = Math.max(1.1 / tv, (0.75 * sh.focus.radius) / (tv * this.camera.aspect));
+      this.camera.position.set(back.x * d, 0.9 + back.y * d, back.z * d);
+      renderer.setRenderTarget(this.target);
+      renderer.render(this.scene, this.camera);
+      renderer.readRenderTargetPixels(this.target, 0, 0, cw, ch, px);
+      // bottom-up rows to top-down, linear to sRGB
+      const out = img.data;
+      for (let y = 0; y < ch; y++) {
+        const src = (ch - 1 - y) * cw * 4, dst = y * cw * 4;
+        for (let i = 0; i < cw * 4; i += 4) {
+          out[dst + i] = TO_SRGB[px[src + i]!]!;
+          out[dst + i + 1] = TO_SRGB[px[src + i + 1]!]!;
+          out[dst + i + 2] = TO_SRGB[px[src + i + 2]!]!;
+          out[dst + i + 3] = 255;
+        }
+      }
+      ctx.putImageData(img, x0, 0, 1, 0, cw - 2, ch);
+      if (s.facingDeg === this.current) {
+        ctx.strokeStyle = '#ffd34d';
+        ctx.lineWidth = 2;
+        ctx.strokeRect(x0 + 2, 1, cw - 4, ch - 2);
+      }
     }
+    renderer.setRenderTarget(previous);
+    for (const o of this.slots) o.recipient.visible = o.attacker.visible = false;
   }
 }
+
+const _f = new THREE.Vector3();

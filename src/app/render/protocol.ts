@@ -67,22 +67,25 @@ export type PlaybackCommand =
   | { op: 'speed'; value: number }
   | { op: 'loop'; value: boolean };
 
-/** CSS pixel sizes of the three drawing surfaces. */
+/** CSS pixel sizes of the four drawing surfaces. */
 export interface Sizes {
   view: { width: number; height: number };
   plot: { width: number; height: number };
   timeline: { width: number; height: number };
+  /** The Figure 2 strip (eight cells side by side). */
+  strip: { width: number; height: number };
 }
 
 export type ToRender =
-  | { type: 'init'; canvas: OffscreenCanvas; plot: OffscreenCanvas; timeline: OffscreenCanvas; sizes: Sizes; pixelRatio: number }
+  | { type: 'init'; canvas: OffscreenCanvas; plot: OffscreenCanvas; timeline: OffscreenCanvas; strip: OffscreenCanvas; sizes: Sizes; pixelRatio: number }
   | { type: 'resize'; sizes: Sizes; pixelRatio: number }
   /** A new result (or preview): the 3D frames, the timeline marks and the plot's curves. */
   | { type: 'shown'; frames: FramesMessage; marks: TimelineMarks; plot: PlotData }
   | { type: 'row-clear' }
   | { type: 'row-result'; facingDeg: number; frames: FramesMessage }
   | { type: 'row-visible'; visible: boolean }
-  | { type: 'row-place'; x: number; z: number }
+  /** The main response's facing (degrees): its Figure 2 cell is outlined. */
+  | { type: 'row-facing'; facingDeg: number }
   | { type: 'ghost'; ghost: GhostMessage | null }
   | { type: 'playback'; command: PlaybackCommand }
   /** Test hook: the worker fails on purpose (an uncaught error), to exercise the page's recovery. */

@@ -80,6 +80,7 @@ export class RenderScene {
     this.stage!.resize(sizes.view.width, sizes.view.height, pixelRatio);
     this.plot!.setSize(sizes.plot.width, sizes.plot.height);
     this.timeline!.setSize(sizes.timeline.width, sizes.timeline.height);
+    this.row!.setSize(sizes.strip.width, sizes.strip.height);
     this.dirty = true;
   }
 
@@ -90,8 +91,8 @@ export class RenderScene {
       this.attacker = new CharacterView(HUMANOID, { colour: ATTACKER_COLOUR });
       this.ghostView = new CharacterView(HUMANOID, { colour: GHOST_COLOUR, opacity: 0.4 });
       this.ghostView.visible = false;
-      this.row = new FacingRow(HUMANOID);
-      stage.scene.add(this.recipient.group, this.attacker.group, this.ghostView.group, this.row.group);
+      this.row = new FacingRow(HUMANOID, m.strip);
+      stage.scene.add(this.recipient.group, this.attacker.group, this.ghostView.group);
       this.stage = stage;
       this.plot = new Figure1Painter(m.plot);
       this.timeline = new TimelinePainter(m.timeline);
@@ -121,10 +122,10 @@ export class RenderScene {
         this.row!.setResult(m.facingDeg, m.frames);
         break;
       case 'row-visible':
-        this.row!.group.visible = m.visible;
+        this.row!.visible = m.visible;
         break;
-      case 'row-place':
-        this.row!.placeBehind(m.x, m.z);
+      case 'row-facing':
+        this.row!.current = m.facingDeg;
         break;
       case 'ghost':
         this.ghost = m.ghost;
@@ -239,9 +240,9 @@ export class RenderScene {
       sampleBodies(g.bodies, g.frameCount, g.fps, g.clipTime + (t - g.sceneTime), out);
       this.ghostView!.setBodyFrame(out);
     }
-    this.row!.update(t);
     const t0 = performance.now();
     stage.render();
+    this.row!.draw(stage.renderer, t, stage.camera.quaternion);
     this.frames++;
     this.fpsFrames++;
     this.presenting = true;
