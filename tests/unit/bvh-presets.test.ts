@@ -40,7 +40,7 @@ describe('joint-map presets tried by "auto"', () => {
     for (const [file, text, preset] of cases) {
       const bvh = parseBvh(text, file);
       expect(chooseBvhMap(bvh), file).toMatchObject({ name: preset, bodies: 16 });
-      const d = poseDiff(retargetBvh(bvh).poses, source.poses, source.frames);
+      const d = poseDiff(retargetBvh(bvh, { ground: 'as-is' }).poses, source.poses, source.frames);
       expect(d.rot, file).toBeLessThan(1e-4);
       expect(d.pos, file).toBeLessThan(1e-4);
     }

@@ -17,7 +17,8 @@ const RIGS = ['cmu-tpose.bvh', 'cmu-apose.bvh', 'mixamo-tpose.bvh', 'mixamo-apos
 describe('retargeting BVH rigs onto the Burst character', () => {
   it('CMU- and Mixamo-style rigs in T-pose and A-pose all give the pose they were made from', () => {
     for (const file of RIGS) {
-      const clip = bvhToClip(fixture(file), file);
+      // The rotation retarget itself, without the ground contact (ground.test.ts tests that).
+      const clip = bvhToClip(fixture(file), file, { ground: 'as-is' });
       expect(clip.frameCount, file).toBe(source.frames);
       expect(clip.fps, file).toBe(source.fps);
       const d = poseDiff(clip.poses, source.poses, source.frames);
@@ -92,8 +93,8 @@ describe('retargeting BVH rigs onto the Burst character', () => {
     });
     expect(parseBvh(biped, 'biped.bvh').joints.map((j) => j.name)).toContain('Bip01 L UpperArm');
     for (const [file, text, preset] of [['biped.bvh', biped, 'biped'], ['unreal.bvh', unreal, 'unreal']] as const) {
-      const auto = bvhToClip(text, file);
-      expect(auto.poses, file).toEqual(bvhToClip(text, file, { map: preset }).poses);
+      const auto = bvhToClip(text, file, { ground: 'as-is' });
+      expect(auto.poses, file).toEqual(bvhToClip(text, file, { map: preset, ground: 'as-is' }).poses);
       const d = poseDiff(auto.poses, source.poses, source.frames);
       expect(d.rot, file).toBeLessThan(1e-4);
       expect(d.pos, file).toBeLessThan(1e-4);
@@ -110,7 +111,7 @@ describe('retargeting BVH rigs onto the Burst character', () => {
 });
 
 describe('BVH round trip', () => {
-  const roundTrip = (clip: Clip, units: 'cm' | 'm') => bvhToClip(writeBvh(clip, { units }), `${clip.name}.bvh`, { map: 'burst' });
+  const roundTrip = (clip: Clip, units: 'cm' | 'm') => bvhToClip(writeBvh(clip, { units }), `${clip.name}.bvh`, { map: 'burst', ground: 'as-is' });
 
   it('a clip written as BVH and read back is the same clip', async () => {
     const lib = await loadShippedLibrary();
@@ -157,17 +158,17 @@ describe('BVH round trip', () => {
       }
     }
     expect(detectBvhUnits(b, 'z').units).toBe('cm');
-    const back = retargetBvh(b, { map: 'burst', up: 'z' });
+    const back = retargetBvh(b, { map: 'burst', up: 'z', ground: 'as-is' });
     const d = poseDiff(back.poses, clip.poses, clip.frameCount);
     expect(d.rot).toBeLessThan(1e-4);
     expect(d.pos).toBeLessThan(1e-4);
     // Read as Y-up, the same file lies on its back: the pelvis is rotated by 90 degrees.
-    const wrong = retargetBvh(b, { map: 'burst', up: 'y' });
+    const wrong = retargetBvh(b, { map: 'burst', up: 'y', ground: 'as-is' });
     expect(quatAngleBetween(wrong.poses, 3, clip.poses, 3)).toBeGreaterThan(1);
   });
 
   it('"auto" recognises Burst\'s own export', () => {
-    const clip = bvhToClip(writeBvh(makeStill()), 'still.bvh');
+    const clip = bvhToClip(writeBvh(makeStill()), 'still.bvh', { ground: 'as-is' });
     expect(clip.poses[1]).toBeCloseTo(0.9, 5);
   });
 });

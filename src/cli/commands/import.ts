@@ -19,7 +19,7 @@ import { withDirLock } from '../dir-lock.ts';
 import { CliError, numberFlag, parseArgs, shownArg, type Command } from '../command.ts';
 
 const usage = `usage: burst import FILE.bvh... --out DIR [--map NAME|FILE.json] [--units auto|cm|m|mm|in]
-                    [--up y|z] [--fps N] [--name NAME] [--no-mirror] [--force]
+                    [--up y|z] [--ground contact|as-is] [--fps N] [--name NAME] [--no-mirror] [--force]
 
 Converts motion-capture files into a Burst motion library file, DIR/NAME${LIBRARY_EXTENSION}.
   FILE          .bvh files (any skeleton with a known or given joint map), DeepMimic .txt files, or
@@ -32,6 +32,10 @@ Converts motion-capture files into a Burst motion library file, DIR/NAME${LIBRAR
                 leftForearm, leftHand, leftThigh, leftShin, leftFoot, right...) to BVH joint names
   --units       BVH file units; auto (default) guesses from the skeleton's height
   --up          the BVH file's up axis (default y)
+  --ground      contact (default): mend the ground contact the retarget breaks on a skeleton of
+                other proportions: no body below the floor (the root raised, an arm turned out of
+                it at the shoulder), a body lying down on it, a hover of a few cm lowered; what
+                changed is said on stderr. as-is: the retarget's frames untouched
   --fps N       resample every clip to N frames per second, ${MIN_FPS} to ${MAX_FPS} (default: keep each file's rate)
   --name NAME   library file name (default: the first file's name, or "imported" for several)
   --no-mirror   do not add a left-right mirrored copy of each clip (added by default)
@@ -97,7 +101,19 @@ function bvhClip(text: string, file: string, options: NonNullable<Parameters<typ
   const chosen = chooseBvhMap(bvh, options.map);
   const how = options.map === 'auto' ? 'auto: ' : '';
   console.error(`burst import: ${file}: joint map ${how}${typeof options.map === 'object' ? 'from --map' : `"${chosen.name}"`}, ${chosen.bodies} of ${BODY_COUNT} bodies`);
-  const clip = retargetBvh(bvh, { ...options, map: typeof options.map === 'object' ? options.map : chosen.name });
+  const cm = (m: number) => (m * 100).toFixed(0);
+  const clip = retargetBvh(bvh, {
+    ...options,
+    map: typeof options.map === 'object' ? options.map : chosen.name,
+    onGroundContact: (g) => {
+      const said = [
+        g.raised ? `raised ${g.raised} frames out of the floor (up to ${cm(g.maxRaise)} cm)` : '',
+        g.lowered ? `lowered ${g.lowered} onto it (up to ${cm(g.maxLower)} cm)` : '',
+        g.arms ? `turned an arm out of it at the shoulder ${g.arms} times (up to ${((g.maxArmTurn * 180) / Math.PI).toFixed(1)} deg)` : '',
+      ].filter((x) => x !== '');
+      if (said.length > 0) console.error(`burst import: ${file}: ground contact: ${said.join(', ')}`);
+    },
+  });
   for (const w of bvh.warnings) console.error(`burst import: warning: ${w}`);
   return clip;
 }
@@ -134,7 +150,7 @@ const command: Command = {
   usage,
   async run(args) {
     const { flags, positional } = parseArgs(args, {
-      out: 'string', map: 'string', units: 'string', up: 'string', fps: 'string', name: 'string', 'no-mirror': 'boolean', force: 'boolean',
+      out: 'string', map: 'string', units: 'string', up: 'string', ground: 'string', fps: 'string', name: 'string', 'no-mirror': 'boolean', force: 'boolean',
     });
     if (positional.length === 0) throw new CliError('no input files');
     if (typeof flags.out !== 'string') throw new CliError('--out DIR is required');
@@ -142,6 +158,8 @@ const command: Command = {
     const units = readUnits(flags.units);
     const up = flags.up ?? 'y';
     if (up !== 'y' && up !== 'z') throw new CliError(`--up: expected y or z, got "${String(up)}"`);
+    const ground = flags.ground ?? 'contact';
+    if (ground !== 'contact' && ground !== 'as-is') throw new CliError(`--ground: expected contact or as-is, got ${shownArg(String(ground))}`);
     const fps = numberFlag(flags, 'fps', 0);
     if (flags.fps !== undefined && !(fps >= MIN_FPS && fps <= MAX_FPS)) {
       throw new CliError(`--fps: expected ${MIN_FPS} to ${MAX_FPS} frames per second, got ${shownArg(String(flags.fps))}`);
@@ -171,7 +189,7 @@ const command: Command = {
       const clipName = basename(file).replace(/\.[^.]*$/, '');
       let clip = /\.(txt|json)$/i.test(file)
         ? parseDeepMimic(text, clipName, file, `DeepMimic ${basename(file)}`)
-        : bvhClip(text, file, { map, units, up, name: clipName, source: `BVH ${basename(file)}` });
+        : bvhClip(text, file, { map, units, up, ground, name: clipName, source: `BVH ${basename(file)}` });
       if (fps > 0) clip = resampleClip(clip, fps);
       clips.push(clip);
       if (flags['no-mirror'] !== true) clips.push(mirrorClip(clip));

@@ -21,6 +21,8 @@
  * A first frame far from the rest of the clip (CMU's MotionBuilder-friendly conversions start with
  * a T-pose the converter added) is dropped, with a warning in `bvh.warnings`; see addedFirstFrame.
  *
+ * Then the ground contact the retarget breaks is mended (ground.ts), unless `ground: "as-is"`.
+ *
  * BVH position channels replace the joint's OFFSET components they name (root translation as
  * written by most tools); rotation channels multiply in the order listed.
  */
@@ -34,6 +36,7 @@ import { makeClip } from './clip-ops.ts';
 import { echo } from '../echo.ts';
 import { quatAngleBetween, quatFromBasis, quatFromUnitVectors, quatMul, quatMulConjA, quatRotate } from './quat.ts';
 import { dcos, dsin } from './dmath.ts';
+import { keepGroundContact, type GroundContactReport } from './ground.ts';
 
 export const BVH_UNITS = { m: 1, cm: 0.01, mm: 0.001, in: 0.0254 } as const;
 export type BvhUnits = keyof typeof BVH_UNITS;
@@ -56,6 +59,14 @@ export interface RetargetOptions {
   keepFirstFrame?: boolean;
   /** Clip source (default: the file name). */
   source?: string;
+  /**
+   * "contact" (default): mend the ground contact the retarget breaks (ground.ts keepGroundContact:
+   * no body below the ground, a body lying down on it, arms turned out of it); "as-is": the
+   * rotations and the scaled root exactly as retargeted.
+   */
+  ground?: 'contact' | 'as-is';
+  /** Told what the ground contact changed (with ground "contact"). */
+  onGroundContact?: (report: GroundContactReport) => void;
   def?: CharacterDefinition;
 }
 
@@ -296,7 +307,14 @@ export function retargetBvh(bvh: Bvh, options: RetargetOptions = {}): Clip {
         `a pose the exporter added (CMU's conversions start with a T-pose); dropped`,
     );
   }
-  return makeClip(options.name ?? base, fps, added ? poses.slice(POSE_STRIDE) : poses, { source: options.source ?? bvh.file, def });
+  const kept = added ? poses.slice(POSE_STRIDE) : poses;
+  if ((options.ground ?? 'contact') === 'contact') {
+    const report = keepGroundContact(def, kept, kept.length / POSE_STRIDE, fps);
+    options.onGroundContact?.(report);
+  } else if (options.ground !== 'as-is') {
+    throw new Error(`Burst.BVH: ${bvh.file}: ground must be "contact" or "as-is", got ${String(options.ground)}`);
+  }
+  return makeClip(options.name ?? base, fps, kept, { source: options.source ?? bvh.file, def });
 }
 
 /** Largest rotation change (radians) of the root or any joint between frames a and b. */

@@ -39,28 +39,9 @@ export function poseErrorDeg(a: ArrayLike<number>, ao: number, b: ArrayLike<numb
   return worst * RAD2DEG;
 }
 
-/** Lowest point (metres, y) of body b's shape in one frame of body transforms at offset o. */
-export function bodyLowestY(def: CharacterDefinition, bodies: ArrayLike<number>, o: number, b: number): number {
-  const t = o + b * BODY_STRIDE;
-  const qx = bodies[t + 3]!, qy = bodies[t + 4]!, qz = bodies[t + 5]!, qw = bodies[t + 6]!;
-  // The world y of a body-frame vector v is row 1 of R(q) . v.
-  const r0 = 2 * (qx * qy + qw * qz), r1 = 1 - 2 * (qx * qx + qz * qz), r2 = 2 * (qy * qz - qw * qx);
-  const s = def.bodies[b]!.shape;
-  const cy = bodies[t + 1]! + r0 * s.center[0] + r1 * s.center[1] + r2 * s.center[2];
-  if (s.kind === 'capsule') {
-    const ry = s.axis === 'x' ? r0 : s.axis === 'y' ? r1 : r2;
-    return cy - Math.abs(ry) * s.halfLength - s.radius;
-  }
-  const h = s.halfExtents;
-  return cy - Math.abs(r0) * h[0] - Math.abs(r1) * h[1] - Math.abs(r2) * h[2];
-}
-
-/** Lowest point of any body in one frame of body transforms. */
-export function frameLowestY(def: CharacterDefinition, bodies: ArrayLike<number>, o: number): number {
-  let low = Infinity;
-  for (let b = 0; b < BODY_COUNT; b++) low = Math.min(low, bodyLowestY(def, bodies, o, b));
-  return low;
-}
+// Where a body's shape reaches lowest: motion/ground.ts (the import's ground contact uses it too).
+import { bodyLowestY, frameLowestY } from '../motion/ground.ts';
+export { bodyLowestY, frameLowestY };
 
 /** Body-frame points of a shape's underside candidates: a box's 8 corners, a capsule's 2 segment ends (then less its radius). */
 function solePoints(def: CharacterDefinition, b: number): { points: number[][]; radius: number } {
