@@ -20,7 +20,7 @@ import { buildPivots, weightRadii } from './pivots.ts';
 import type { PivotIndex } from './pivots.ts';
 import { resampleBodies } from './resample.ts';
 import { buildTermScale } from './term-order.ts';
-import { frameComXZ, windowReach } from './reach.ts';
+import { frameComXZ, reachBoxes, windowReach } from './reach.ts';
 import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowBodyDistances } from './window.ts';
 import { DEFAULT_WINDOW_FLOOR, DEFAULT_WINDOW_FRAMES, buildWeightTables, quadraticWindowWeights } from './weights.ts';
 import { MAX_CLIP_FRAMES, MAX_CLIP_SECONDS, MAX_FPS, MIN_FPS } from '../motion/limits.ts';
@@ -100,6 +100,8 @@ export interface SearchDatabase {
    * (reach.ts windowReach).
    */
   reach: Float64Array;
+  /** clusterCount * 4: the box (min x, max x, min z, max z) of the reach of each cluster's window starts, for the reach term's lower bound. */
+  clusterReach: Float64Array;
 }
 
 const E = 'Burst.Search';
@@ -237,6 +239,7 @@ export function buildSearchDatabase(
       `${E}: library: no clip is as long as one window (${L} frames at ${rate} Hz = ${((L - 1) / rate).toFixed(3)} s)`,
     );
   }
+  const reach = windowReach(frames, align, ALIGN_STRIDE, clipStart, rate, bodyMass, bodyCom);
   const clusterRadiusDefault = new Float64Array(2 * index.clusterCount);
   weightRadii(index.clusterRadius, index.clusterCount, buildWeightTables(undefined, window).body, clusterRadiusDefault);
   const pivots = buildPivots({ frames, align, windowFrames: L, window, ...index }, o.pivotCount);
@@ -261,7 +264,8 @@ export function buildSearchDatabase(
     termScale: buildTermScale(frames, align, index.clusterStart, index.clusterCount, L),
     bodyMass,
     bodyCom,
-    reach: windowReach(frames, align, ALIGN_STRIDE, clipStart, rate, bodyMass, bodyCom),
+    reach,
+    clusterReach: reachBoxes(reach, index.clusterStart, index.clusterEnd),
   };
 }
 

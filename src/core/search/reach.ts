@@ -99,6 +99,23 @@ export function windowReach(
   return out;
 }
 
+/** Per cluster (window starts start[u] .. end[u] - 1), the box of their reaches: min x, max x, min z, max z. */
+export function reachBoxes(reach: Float64Array, start: Int32Array, end: Int32Array): Float64Array {
+  const out = new Float64Array(4 * start.length);
+  for (let u = 0; u < start.length; u++) {
+    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+    for (let f = start[u]!; f < end[u]!; f++) {
+      const x = reach[2 * f]!, z = reach[2 * f + 1]!;
+      if (x < x0) x0 = x;
+      if (x > x1) x1 = x;
+      if (z < z0) z0 = z;
+      if (z > z1) z1 = z;
+    }
+    out[4 * u] = x0; out[4 * u + 1] = x1; out[4 * u + 2] = z0; out[4 * u + 3] = z1;
+  }
+  return out;
+}
+
 /** Throws unless `m` is a valid reach target; `where` names it in the message. */
 export function checkReachTarget(m: ReachTarget, where: string): void {
   if (typeof m !== 'object' || m === null) throw new Error(`${where}: expected { reach: [x, z], weight, tolerance }, got ${String(m)}`);

@@ -334,7 +334,10 @@ export class MotionSearcher {
           continue;
         }
         const s = qSup[qi]!;
-        const r = s === 0 ? r0 : r1;
+        // The reach term's least value over the cluster: D's bounds plus it bound D + R.
+        const rb = this.reachBound(p, u, qi);
+        if (rb > cut) continue;
+        const r = (s === 0 ? r0 : r1) - rb;
         const lb = pivotBound(QP, qi * np, PU, (s * K + u) * np, np, order, rmax, rmin, cut + r) - r;
         this.bounds++;
         if (lb > cut) continue;
@@ -448,6 +451,21 @@ export class MotionSearcher {
         if (lb < bar) seeds.offer(lb, u * nbk + g);
       }
     }
+  }
+
+  /**
+   * A lower bound on the reach term over the windows of cluster u against hand-over start qi: the
+   * target's distance to the box of the cluster's reaches (0 without a target).
+   */
+  private reachBound(p: Prepared, u: number, qi: number): number {
+    if (p.reachWeight === 0) return 0;
+    const b = this.db.clusterReach;
+    const x = p.reach[2 * qi]!, z = p.reach[2 * qi + 1]!;
+    const dx = x < b[4 * u]! ? b[4 * u]! - x : x > b[4 * u + 1]! ? x - b[4 * u + 1]! : 0;
+    const dz = z < b[4 * u + 2]! ? b[4 * u + 2]! - z : z > b[4 * u + 3]! ? z - b[4 * u + 3]! : 0;
+    const d = Math.sqrt(dx * dx + dz * dz) / p.reachScale - p.reachTolerance;
+    // A hair under the exact bound, so that rounding never prunes a window whose sum would be kept.
+    return d > 0 ? p.reachWeight * d * (1 - 1e-9) : 0;
   }
 
   /** The reach term of library window f against hand-over start qi (0 without a target). */
