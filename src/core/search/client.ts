@@ -12,7 +12,7 @@
  */
 import type { CharacterDefinition } from '../character/types.ts';
 import type { MotionLibrary } from '../motion/clip.ts';
-import type { SearchLibraryInfo, SearchReply, SearchRequest } from '../../workers/protocol.ts';
+import type { SearchLibraryInfo, SearchReply, SearchRequest } from './messages.ts';
 import type { DatabaseOptions } from './database.ts';
 import type { SearchOptions, SearchQuery } from './query.ts';
 import type { SearchResult } from './search.ts';

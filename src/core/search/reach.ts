@@ -129,3 +129,60 @@ export function checkReachTarget(m: ReachTarget, where: string): void {
     }
   }
 }
+
+/** A query's reach target in each hand-over window's heading frame, ready for reachTerm. */
+export interface LocalReach {
+  /** 2 floats per hand-over start: the target turned by -h of that window's first frame. */
+  target: Float64Array;
+  /** 0: no reach term. */
+  weight: number;
+  tolerance: number;
+  /** The target's length, at least 1 m: reach differences count relative to it. */
+  scale: number;
+}
+
+/**
+ * Checks `target` and turns it into each of nq hand-over windows' heading frames (align: cos h,
+ * sin h at qi * alignStride; rotation by -h, as window.ts localises positions), reusing `into`'s
+ * buffer when it is large enough. Without a target, weight 0.
+ */
+export function localReach(target: ReachTarget | undefined, align: Float64Array, alignStride: number, nq: number, into: LocalReach): LocalReach {
+  if (target === undefined) return { target: into.target, weight: 0, tolerance: 0, scale: 1 };
+  checkReachTarget(target, 'Burst.Search: query: reach');
+  const buf = into.target.length >= 2 * nq ? into.target : new Float64Array(2 * nq);
+  const [x, z] = target.reach;
+  for (let qi = 0; qi < nq; qi++) {
+    const c = align[qi * alignStride]!, sn = align[qi * alignStride + 1]!;
+    buf[2 * qi] = c * x - sn * z;
+    buf[2 * qi + 1] = sn * x + c * z;
+  }
+  return { target: buf, weight: target.weight, tolerance: target.tolerance, scale: Math.max(1, Math.sqrt(x * x + z * z)) };
+}
+
+/** The reach term R of library window f (its reach in `reach`, 2 floats a frame) against hand-over start qi. */
+export function reachTerm(q: LocalReach, reach: Float64Array, f: number, qi: number): number {
+  const dx = q.target[2 * qi]! - reach[2 * f]!, dz = q.target[2 * qi + 1]! - reach[2 * f + 1]!;
+  const d = Math.sqrt(dx * dx + dz * dz) / q.scale - q.tolerance;
+  return d > 0 ? q.weight * d : 0;
+}
+
+/**
+ * A lower bound on R over cluster u's windows against hand-over start qi: the target's distance
+ * to the box of the cluster's reaches (boxes: reachBoxes), a hair under the exact bound so that
+ * rounding never prunes a window whose sum would be kept.
+ */
+export function reachTermBound(q: LocalReach, boxes: Float64Array, u: number, qi: number): number {
+  const x = q.target[2 * qi]!, z = q.target[2 * qi + 1]!;
+  const dx = x < boxes[4 * u]! ? boxes[4 * u]! - x : x > boxes[4 * u + 1]! ? x - boxes[4 * u + 1]! : 0;
+  const dz = z < boxes[4 * u + 2]! ? boxes[4 * u + 2]! - z : z > boxes[4 * u + 3]! ? z - boxes[4 * u + 3]! : 0;
+  const d = Math.sqrt(dx * dx + dz * dz) / q.scale - q.tolerance;
+  return d > 0 ? q.weight * d * (1 - 1e-9) : 0;
+}
+
+/**
+ * The cut-off left for D once a candidate's reach term m is counted, a hair above cut - m so that
+ * rounding never stops a sum the full comparison d + m <= cut would keep.
+ */
+export function less(cut: number, m: number): number {
+  return m === 0 ? cut : (cut - m) * (1 + 1e-12) + 1e-12;
+}

@@ -42,7 +42,7 @@ import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, bodyMajorCos
 import { B2 } from './pivots.ts';
 import type { LocalizedFrames } from './window.ts';
 import { datan2, dcos, dsin } from '../motion/dmath.ts';
-import { checkReachTarget } from './reach.ts';
+import { less, localReach, reachTerm, reachTermBound, type LocalReach } from './reach.ts';
 
 /** Cost of a match split by body group, position and orientation; the parts sum to the distance. */
 export type CostBreakdown = Record<BodyGroup, { position: number; orientation: number }>;
@@ -104,12 +104,8 @@ interface Prepared {
   ratioMin: number;
   /** True when the body weights are the defaults (the pivot tables are then precomputed). */
   defaultBodyWeights: boolean;
-  /** The reach target per hand-over start, in its window's heading frame (2 floats each), its weight (0 without one) and tolerance. */
-  reach: Float64Array;
-  reachWeight: number;
-  reachTolerance: number;
-  /** The target's length, at least 1 m: reach differences count relative to it. */
-  reachScale: number;
+  /** The reach target per hand-over start (reach.ts; weight 0 without one). */
+  reach: LocalReach;
 }
 
 /**
@@ -121,7 +117,7 @@ export class MotionSearcher {
   private qWin = new Float64Array(0);
   private qAlign = new Float64Array(0);
   private qSupport = new Uint8Array(0);
-  private qReach = new Float64Array(0);
+  private qReach: LocalReach = { target: new Float64Array(0), weight: 0, tolerance: 0, scale: 1 };
   private readonly repWin: Float64Array;
   private readonly memWin: Float64Array;
   private readonly dist = new Float64Array(2 * BODY_COUNT);
@@ -453,28 +449,14 @@ export class MotionSearcher {
     }
   }
 
-  /**
-   * A lower bound on the reach term over the windows of cluster u against hand-over start qi: the
-   * target's distance to the box of the cluster's reaches (0 without a target).
-   */
-  private reachBound(p: Prepared, u: number, qi: number): number {
-    if (p.reachWeight === 0) return 0;
-    const b = this.db.clusterReach;
-    const x = p.reach[2 * qi]!, z = p.reach[2 * qi + 1]!;
-    const dx = x < b[4 * u]! ? b[4 * u]! - x : x > b[4 * u + 1]! ? x - b[4 * u + 1]! : 0;
-    const dz = z < b[4 * u + 2]! ? b[4 * u + 2]! - z : z > b[4 * u + 3]! ? z - b[4 * u + 3]! : 0;
-    const d = Math.sqrt(dx * dx + dz * dz) / p.reachScale - p.reachTolerance;
-    // A hair under the exact bound, so that rounding never prunes a window whose sum would be kept.
-    return d > 0 ? p.reachWeight * d * (1 - 1e-9) : 0;
+  /** The reach term of library window f against hand-over start qi. */
+  private reachCost(p: Prepared, f: number, qi: number): number {
+    return p.reach.weight === 0 ? 0 : reachTerm(p.reach, this.db.reach, f, qi);
   }
 
-  /** The reach term of library window f against hand-over start qi (0 without a target). */
-  private reachCost(p: Prepared, f: number, qi: number): number {
-    if (p.reachWeight === 0) return 0;
-    const r = this.db.reach;
-    const dx = p.reach[2 * qi]! - r[2 * f]!, dz = p.reach[2 * qi + 1]! - r[2 * f + 1]!;
-    const d = Math.sqrt(dx * dx + dz * dz) / p.reachScale - p.reachTolerance;
-    return d > 0 ? p.reachWeight * d : 0;
+  /** A lower bound on the reach term over cluster u's windows against hand-over start qi. */
+  private reachBound(p: Prepared, u: number, qi: number): number {
+    return p.reach.weight === 0 ? 0 : reachTermBound(p.reach, this.db.clusterReach, u, qi);
   }
 
   private order(n: number): Int32Array {
@@ -543,26 +525,12 @@ export class MotionSearcher {
     const defaultBodyWeights =
       w.position === undefined && w.orientation === undefined && w.supportPosition === undefined && w.supportOrientation === undefined;
     this.top.reset(o.alternatives + 1, o.separation * db.rate, o.alternativeBand, db.clipOf);
-    // The reach target in each hand-over window's heading frame (rotation by -h, as window.ts).
-    let reachWeight = 0, reachTolerance = 0, reachScale = 1;
-    if (query.reach !== undefined) {
-      checkReachTarget(query.reach, 'Burst.Search: query: reach');
-      reachWeight = query.reach.weight;
-      reachTolerance = query.reach.tolerance;
-      if (this.qReach.length < 2 * nq) this.qReach = new Float64Array(2 * nq);
-      const [x, z] = query.reach.reach;
-      reachScale = Math.max(1, Math.hypot(x, z));
-      for (let qi = 0; qi < nq; qi++) {
-        const c = this.qAlign[qi * ALIGN_STRIDE]!, sn = this.qAlign[qi * ALIGN_STRIDE + 1]!;
-        this.qReach[2 * qi] = c * x - sn * z;
-        this.qReach[2 * qi + 1] = sn * x + c * z;
-      }
-    }
+    this.qReach = localReach(query.reach, this.qAlign, ALIGN_STRIDE, nq, this.qReach);
     this.evaluations = 0;
     this.keptEvaluations = 0;
     this.memberEvaluations = 0;
     this.bounds = 0;
-    return { nq, first: range.first, tables, qSupport: this.qSupport, ratio, ratioMin, defaultBodyWeights, reach: this.qReach, reachWeight, reachTolerance, reachScale };
+    return { nq, first: range.first, tables, qSupport: this.qSupport, ratio, ratioMin, defaultBodyWeights, reach: this.qReach };
   }
 
   private result(p: Prepared, expanded: number): SearchResult {
@@ -628,14 +596,6 @@ export class MotionSearcher {
       support: { query: SUPPORT_BODIES[qs]!, clip: SUPPORT_BODIES[cs]! },
     };
   }
-}
-
-/**
- * The cut-off left for D once a candidate's reach term m is counted, a hair above cut - m so
- * that rounding never stops a sum the full comparison d + m <= cut would keep.
- */
-function less(cut: number, m: number): number {
-  return m === 0 ? cut : (cut - m) * (1 + 1e-12) + 1e-12;
 }
 
 /** Localises frames state.have .. L-1 of the window starting at `start` into B (see orderedCost). */

@@ -5,7 +5,7 @@
  */
 import { BODY_FRAME_STRIDE } from '../character/layout.ts';
 import type { Clip, MotionLibrary } from '../motion/clip.ts';
-import type { SearchClipHeader, SearchReply, SearchRequest } from '../../workers/protocol.ts';
+import type { SearchClipHeader, SearchReply, SearchRequest } from './messages.ts';
 import { buildSearchDatabase } from './database.ts';
 import { MotionSearcher } from './search.ts';
 
