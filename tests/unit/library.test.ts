@@ -7,6 +7,7 @@ import type { MotionLibrary } from '../../src/core/motion/clip.ts';
 import { makeClip } from '../../src/core/motion/clip-ops.ts';
 import { mergeLibraries, parseLibrary, serializeLibrary } from '../../src/core/motion/library-file.ts';
 import { readLibraryDir, writeLibraryFile } from '../../src/core/motion/node-library.ts';
+import { fetchLibrary } from '../../src/core/motion/shipped.ts';
 
 function lib(names: string[], seed = 1): MotionLibrary {
   let s = seed;
@@ -93,5 +94,10 @@ describe('library file', () => {
     const skipped: string[] = [];
     expect(readLibraryDir(dir, { onSkip: (_f, m) => skipped.push(m) }).clips.map((c) => c.name)).toEqual(['walk', 'run', 'kick']);
     expect(skipped).toEqual([`Burst.Library: ${join(dir, 'c.burstlib')}: clip "run" is already in ${join(dir, 'a.burstlib')}`]);
+  });
+
+  it('fetchLibrary needs a URL (a bundled game serves the shipped file at a path of its own) and says where the shipped one comes from', async () => {
+    await expect((fetchLibrary as (u?: string) => Promise<unknown>)()).rejects.toThrow("Burst.Library: fetchLibrary needs the URL of a .burstlib file, got undefined; for the shipped library, use fetchShippedLibrary() from 'burst/shipped-library'");
+    await expect(fetchLibrary('')).rejects.toThrow('got an empty string');
   });
 });
