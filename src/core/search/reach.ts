@@ -186,3 +186,36 @@ export function reachTermBound(q: LocalReach, boxes: Float64Array, u: number, qi
 export function less(cut: number, m: number): number {
   return m === 0 ? cut : (cut - m) * (1 + 1e-12) + 1e-12;
 }
+
+/**
+ * The box (min x, max x, min z, max z) of the localised targets of each block of `block`
+ * hand-over starts, then of all of them (index ceil(nq / block)): 4 floats each.
+ */
+export function targetBoxes(q: LocalReach, nq: number, block: number, into: Float64Array): Float64Array {
+  const nb = Math.ceil(nq / block);
+  const out = into.length >= 4 * (nb + 1) ? into : new Float64Array(4 * (nb + 1));
+  for (let g = 0; g <= nb; g++) {
+    out[4 * g] = Infinity; out[4 * g + 1] = -Infinity; out[4 * g + 2] = Infinity; out[4 * g + 3] = -Infinity;
+  }
+  for (let qi = 0; qi < nq; qi++) {
+    const x = q.target[2 * qi]!, z = q.target[2 * qi + 1]!;
+    for (const g of [(qi / block) | 0, nb]) {
+      if (x < out[4 * g]!) out[4 * g] = x;
+      if (x > out[4 * g + 1]!) out[4 * g + 1] = x;
+      if (z < out[4 * g + 2]!) out[4 * g + 2] = z;
+      if (z > out[4 * g + 3]!) out[4 * g + 3] = z;
+    }
+  }
+  return out;
+}
+
+/**
+ * A lower bound on R over cluster u's windows against every hand-over start of target box g (see
+ * targetBoxes): the gap between the two boxes, a hair under, as reachTermBound.
+ */
+export function reachBoxBound(q: LocalReach, targets: Float64Array, g: number, boxes: Float64Array, u: number): number {
+  const gx = Math.max(0, boxes[4 * u]! - targets[4 * g + 1]!, targets[4 * g]! - boxes[4 * u + 1]!);
+  const gz = Math.max(0, boxes[4 * u + 2]! - targets[4 * g + 3]!, targets[4 * g + 2]! - boxes[4 * u + 3]!);
+  const d = Math.sqrt(gx * gx + gz * gz) / q.scale - q.tolerance;
+  return d > 0 ? q.weight * d * (1 - 1e-9) : 0;
+}

@@ -42,7 +42,7 @@ import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, bodyMajorCos
 import { B2 } from './pivots.ts';
 import type { LocalizedFrames } from './window.ts';
 import { datan2, dcos, dsin } from '../motion/dmath.ts';
-import { less, localReach, reachTerm, reachTermBound, type LocalReach } from './reach.ts';
+import { less, localReach, reachBoxBound, reachTerm, reachTermBound, targetBoxes, type LocalReach } from './reach.ts';
 
 /** Cost of a match split by body group, position and orientation; the parts sum to the distance. */
 export type CostBreakdown = Record<BodyGroup, { position: number; orientation: number }>;
@@ -117,6 +117,7 @@ export class MotionSearcher {
   private qWin = new Float64Array(0);
   private qAlign = new Float64Array(0);
   private qSupport = new Uint8Array(0);
+  private reachBoxes: Float64Array = new Float64Array(0);
   private qReach: LocalReach = { target: new Float64Array(0), weight: 0, tolerance: 0, scale: 1 };
   private readonly repWin: Float64Array;
   private readonly memWin: Float64Array;
@@ -303,6 +304,7 @@ export class MotionSearcher {
     const w0 = win[0]!;
     let expanded = 0;
     const GT = this.groupTables(PU, RW, K, np);
+    const TB = p.reach.weight > 0 ? (this.reachBoxes = targetBoxes(p.reach, nq, BLOCK, this.reachBoxes)) : this.reachBoxes;
     for (let u = 0; u < K; u++) {
       if (u % GROUP === 0) {
         const gcut = this.top.cutoff();
@@ -314,7 +316,11 @@ export class MotionSearcher {
       const r0 = RW[u]! * rscale + slack;
       const r1 = RW[K + u]! * rscale + slack;
       let cut = this.top.cutoff();
-      if (blockBound(IV, nb, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut) continue;
+      // D's bounds for the cluster against a block of starts, with the reach term's least over
+      // that block taken off the cut-off (targetBoxes, reachBoxBound).
+      const reachOn = p.reach.weight > 0;
+      let bc = reachOn ? cut - reachBoxBound(p.reach, TB, nb, db.clusterReach, u) : cut;
+      if (blockBound(IV, nb, np, PU, K, u, r0, r1, rmax, rmin, bc) > bc) continue;
       const rep = db.clusterStart[u]!;
       const end = db.clusterEnd[u]!;
       const repSup = db.support[rep]!;
@@ -323,7 +329,8 @@ export class MotionSearcher {
       for (let qi = 0; qi < nq; qi++) {
         mark[qi] = 0;
         cut = this.top.cutoff();
-        if (qi % BLOCK === 0 && (blockBound(IV, (qi / BLOCK) | 0, np, PU, K, u, r0, r1, rmax, rmin, cut) > cut || (this.blockComponents(CI, (qi / BLOCK) | 0, unit, u, np, r0, r1, rmin, cut) > cut))) {
+        if (qi % BLOCK === 0) bc = reachOn ? cut - reachBoxBound(p.reach, TB, (qi / BLOCK) | 0, db.clusterReach, u) : cut;
+        if (qi % BLOCK === 0 && (blockBound(IV, (qi / BLOCK) | 0, np, PU, K, u, r0, r1, rmax, rmin, bc) > bc || (this.blockComponents(CI, (qi / BLOCK) | 0, unit, u, np, r0, r1, rmin, bc) > bc))) {
           const stop = Math.min(nq, qi + BLOCK);
           for (let k = qi + 1; k < stop; k++) mark[k] = 0;
           qi = stop - 1;
