@@ -35,7 +35,7 @@ const A = r.scenario.attackerRootAtImpact, B = r.scenario.recipientRootAtImpact;
 let ux = B[0] - A[0], uz = B[2] - A[2];
 const n = Math.hypot(ux, uz) || 1; ux /= n; uz /= n;
 const cx = (A[0] + B[0]) / 2, cz = (A[2] + B[2]) / 2;
-const W = 170, H = 230, TOP = 170, S = 70; // px per metre
+const W = 220, H = 230, TOP = 170, S = 55; // px per metre: each panel spans 4 m along the strike
 const t0 = Math.max(0, r.impactTime - 0.1);
 const segs = (poses: Float32Array, k: number) => {
   const b = new Float64Array(BODY_FRAME_STRIDE), s = new Float64Array(96);
@@ -49,6 +49,8 @@ for (let p = 0; p < panels; p++) {
   const t = t0 + p * step;
   const k = Math.min(r.frameCount - 1, Math.round(t * r.fps));
   const ox = p * W + W / 2, gy = H - 15;
+  // Each panel drawn inside its own clip, so a body that travels off it does not show in the next.
+  svg += `<clipPath id="c${p}"><rect x="${p * W}" y="0" width="${W}" height="${H + TOP}"/></clipPath><g clip-path="url(#c${p})">`;
   svg += `<line x1="${p * W}" y1="${gy}" x2="${(p + 1) * W}" y2="${gy}" stroke="#888"/><line x1="${(p + 1) * W}" y1="0" x2="${(p + 1) * W}" y2="${H + TOP}" stroke="#ddd"/>`;
   svg += `<text x="${p * W + 4}" y="12">${t.toFixed(2)} s${k / r.fps >= r.transition!.start && k / r.fps <= r.transition!.end ? ' T' : ''}</text>`;
   const draw = (s: Float64Array, c: string, view: 'side' | 'top') => {
@@ -67,6 +69,7 @@ for (let p = 0; p < panels; p++) {
   draw(sr, colour(r.recipient.segment[k]!), 'side');
   draw(sa, '#777', 'top');
   draw(sr, colour(r.recipient.segment[k]!), 'top');
+  svg += '</g>';
 }
 svg += `<text x="4" y="${H + TOP + 14}">${JSON.stringify(scen)} match ${r.match?.clip}@${r.match?.clipTime.toFixed(2)} handover ${r.match?.handoverTime.toFixed(2)} s; impact ${r.impactTime.toFixed(3)} s</text></svg>`;
 const browser = await chromium.launch({ executablePath: process.env.BURST_CHROMIUM ?? '/usr/bin/chromium', args: ['--no-sandbox'] });
