@@ -7,6 +7,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
 import { bodyLowestY } from '../../src/core/response/quality.ts';
+import { stepFeet } from '../../src/core/response/swing.ts';
 
 import { rng } from './search.fixture.ts';
 
@@ -440,5 +441,62 @@ describe('lockFeet', () => {
     expect(rb).toEqual(ra);
     expect(Buffer.from(b.buffer).equals(Buffer.from(a.buffer))).toBe(true);
     expect(a.some((v, i) => v !== make()[i])).toBe(true);
+  });
+});
+
+describe('stepFeet', () => {
+  /** Height of the foot's sole above the ground at frame k, metres. */
+  const sole = (bodies: Float64Array, foot: number, k: number) => bodyLowestY(HUMANOID, bodies, k * BODY_FRAME_STRIDE, foot);
+
+  test('a stance that the root drags along steps instead: each foot still while down, one foot in the air at a time, the ends exact', () => {
+    const frames = 19;
+    // Both feet down at both ends, 27 cm apart: the blend could only slide them.
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.015, 0, 0]);
+    const input = poses.slice();
+    const b0 = fk(poses, frames);
+    expect(stepFeet(HUMANOID, poses, frames)).toBe(2);
+    const b = fk(poses, frames);
+    const airborne: number[][] = [];
+    for (const leg of LEGS) {
+      const foot = LEG_PARTS[leg].foot;
+      const air: number[] = [];
+      let slid = 0, dragged = 0;
+      for (let k = 1; k < frames; k++) {
+        // Down (both frames under the audit's low height): the contact point barely moves (a
+        // straight leg falls a few millimetres short of its anchor as the root moves on).
+        if (sole(b, foot, k - 1) < 0.05 && sole(b, foot, k) < 0.05) slid += contactSlide(b, foot, k);
+        if (sole(b0, foot, k - 1) < 0.05 && sole(b0, foot, k) < 0.05) dragged += contactSlide(b0, foot, k);
+        if (sole(b, foot, k) > 0.05) air.push(k);
+      }
+      expect(dragged).toBeGreaterThan(0.25);
+      expect(slid).toBeLessThan(0.01);
+      expect(air.length).toBeGreaterThan(2);
+      airborne.push(air);
+    }
+    expect(airborne[0]!.filter((k) => airborne[1]!.includes(k))).toEqual([]);
+    for (const k of [0, frames - 1]) expect(Array.from(poses.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE))).toEqual(Array.from(input.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE)));
+    const legs = new Set([...legFloats('right'), ...legFloats('left')]);
+    for (let k = 0; k < frames; k++) for (let i = 0; i < POSE_STRIDE; i++) if (!legs.has(i)) expect(poses[k * POSE_STRIDE + i]).toBe(input[k * POSE_STRIDE + i]);
+    expectUnitQuats(poses, frames);
+  });
+
+  test('leaves alone feet that stand still, and a foot that steps already', () => {
+    const frames = 19;
+    const still = slidingRun(poseOf(walk, 0), frames, [0, 0, 0]);
+    const a = still.slice();
+    expect(stepFeet(HUMANOID, a, frames)).toBe(0);
+    expect(Array.from(a)).toEqual(Array.from(still));
+    // The walk's own frames: its feet travel while off the ground, none is dragged.
+    const w = walk.poses.slice(0, frames * POSE_STRIDE);
+    const before = w.slice();
+    const b0 = fk(w, frames);
+    const n = stepFeet(HUMANOID, w, frames);
+    for (const leg of LEGS) {
+      const foot = LEG_PARTS[leg].foot;
+      let high = 0;
+      for (let k = 1; k < frames - 1; k++) high = Math.max(high, sole(b0, foot, k));
+      if (high > 0.05) for (const i of legFloats(leg)) for (let k = 0; k < frames; k++) expect(w[k * POSE_STRIDE + i]).toBe(before[k * POSE_STRIDE + i]);
+    }
+    expect(n).toBeLessThanOrEqual(1);
   });
 });

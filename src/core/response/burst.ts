@@ -13,7 +13,7 @@ import { REACH_HORIZON } from '../search/reach.ts';
 import { blendTransition, limitRootSpeed, limitRotationSpeed } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { lockFeet } from './feet.ts';
-import { liftSwingFeet } from './swing.ts';
+import { liftSwingFeet, stepFeet } from './swing.ts';
 import { resolveClip, type ResponseContext, type ResponseOptions } from './options.ts';
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
 import { headingOf, placePose, wrapAngle, type Placement } from './placement.ts';
@@ -203,7 +203,8 @@ export const PLACEMENT_PLANT_HEIGHT = 0.04;
  * support foot (the lower one at the match frame, if it stands on the ground) on simulation 2's
  * same foot, when that one stands on the ground too; otherwise its horizontal centre of mass on
  * simulation 2's. The planted foot then stays where the physics put it across the blend, instead
- * of sliding by the difference; the centre-of-mass fallback keeps the displacement the physics gave
+ * of sliding by the difference (a foot that simulation 2 dragged along the ground steps in the
+ * blend instead: swing.ts stepFeet); the centre-of-mass fallback keeps the displacement the physics gave
  * the body when no foot is down (the clip's pelvis may sit several centimetres off its centre of mass).
  */
 export function footPlacement(def: CharacterDefinition, clipAt: Float32Array, sim2: Float32Array, sim2Bodies: Float32Array, K: number): Placement {
@@ -253,6 +254,8 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   // Plants found in the clip first (its anchors at the end), then any slow plant left in the result.
   const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, detectFrom: clipFrames });
   lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });
+  // A foot down at both ends in different places could only slide between them: it steps.
+  stepFeet(def, transition, K + 1);
   limitRotationSpeed(transition, K + 1, MAX_ROTATION_SPEED / fps);
   limitRootSpeed(transition, K + 1, MAX_ROOT_SPEED / fps);
   return { clipFrames, transition, feet };

@@ -9,6 +9,7 @@
 import { BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
+import { quatSlerp } from '../motion/quat.ts';
 import { twoBoneIk, type Leg } from './ik.ts';
 import { bodyLowestY } from './quality.ts';
 
@@ -61,4 +62,71 @@ export function liftSwingFeet(def: CharacterDefinition, poses: Float32Array, cli
     }
   }
   return most;
+}
+
+/** A foot down at both ends of the transition that must go farther than this between them takes a step, metres. */
+export const STEP_DISTANCE = 0.04;
+/** A foot counts as down at an end of the transition while its sole is lower than this, metres. */
+export const STEP_DOWN_HEIGHT = 0.04;
+/** A step's lift at its highest, metres (above PLANTED_LOW_HEIGHT of quality.ts, so the foot reads as off the ground). */
+export const STEP_HEIGHT = 0.1;
+/** Fewest frames a step takes: a shorter transition leaves its feet to lockFeet. */
+export const STEP_MIN_FRAMES = 6;
+
+const _p0 = new Float64Array(7);
+const _pK = new Float64Array(7);
+const _rot = new Float64Array(4);
+
+/**
+ * Steps, in place, each foot of `frames` poses (the final blend's transition, frame 0 simulation
+ * 2's and frame frames - 1 the found clip's) that is on the ground at both ends but stands in
+ * different places (farther apart than STEP_DISTANCE) and never rises off the ground in between:
+ * such a foot can only slide from one place to the other (the blend spreads the root's error over
+ * the transition, and the found clip may have been placed away from simulation 2's feet, e.g. out
+ * of the attacker), which a viewer reads as skating. Instead the foot stays where it stood at
+ * frame 0, lifts (STEP_HEIGHT at its highest), travels while in the air, and stays where it stands
+ * at the last frame, by two-bone IK (ik.ts) on its leg: a stagger step. Two such feet step one
+ * after the other (the one with farther to go first), each over half the transition. The root and
+ * the other joints are untouched, and frames 0 and frames - 1 are not written. Returns the number
+ * of feet stepped.
+ */
+export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: number): number {
+  const K = frames - 1;
+  if (K < STEP_MIN_FRAMES + 1) return 0;
+  const bodies = new Float32Array(frames * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, poses, frames, bodies);
+  const steps: { leg: Leg; foot: number; d: number }[] = [];
+  for (const { leg, foot } of FEET) {
+    const o0 = foot * BODY_STRIDE, oK = K * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
+    if (!(bodyLowestY(def, bodies, 0, foot) < STEP_DOWN_HEIGHT) || !(bodyLowestY(def, bodies, K * BODY_FRAME_STRIDE, foot) < STEP_DOWN_HEIGHT)) continue;
+    const d = Math.hypot(bodies[oK]! - bodies[o0]!, bodies[oK + 2]! - bodies[o0 + 2]!);
+    if (!(d > STEP_DISTANCE)) continue;
+    let high = 0;
+    for (let k = 1; k < K; k++) high = Math.max(high, bodyLowestY(def, bodies, k * BODY_FRAME_STRIDE, foot));
+    if (high > STEP_HEIGHT / 2) continue; // it steps already
+    steps.push({ leg, foot, d });
+  }
+  if (steps.length === 0) return 0;
+  steps.sort((a, b) => b.d - a.d);
+  const mid = steps.length === 2 ? Math.round(K / 2) : K - 1;
+  steps.forEach(({ leg, foot }, i) => {
+    const a = i === 0 ? 1 : mid, b = i === 0 ? mid : K - 1;
+    if (b - a < STEP_MIN_FRAMES / (steps.length === 2 ? 2 : 1)) return;
+    for (let c = 0; c < 7; c++) {
+      _p0[c] = bodies[foot * BODY_STRIDE + c]!;
+      _pK[c] = bodies[K * BODY_FRAME_STRIDE + foot * BODY_STRIDE + c]!;
+    }
+    if (_p0[3]! * _pK[3]! + _p0[4]! * _pK[4]! + _p0[5]! * _pK[5]! + _p0[6]! * _pK[6]! < 0) for (let c = 3; c < 7; c++) _pK[c] = -_pK[c]!;
+    for (let k = 1; k < K; k++) {
+      const u = k <= a ? 0 : k >= b ? 1 : (k - a) / (b - a);
+      // Up first, across while in the air, down last.
+      const x = Math.min(1, Math.max(0, (u - 0.25) / 0.5)), g = x * x * (3 - 2 * x);
+      const lift = k > a && k < b ? STEP_HEIGHT * Math.min(1, 3 * Math.min(u, 1 - u)) : 0;
+      for (let c = 0; c < 3; c++) _target[c] = (1 - g) * _p0[c]! + g * _pK[c]!;
+      _target[1]! += lift;
+      quatSlerp(_p0, 3, _pK, 3, g, _rot, 0);
+      twoBoneIk(def, poses, k * POSE_STRIDE, leg, _target, 0, _rot, 0);
+    }
+  });
+  return steps.length;
 }
