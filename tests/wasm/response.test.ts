@@ -185,7 +185,7 @@ test('the BVH export holds both characters, every frame, and reads back as the s
   expect(bvh.joints.filter((j) => j.name.startsWith('attacker_')).length).toBe(16);
   for (const who of ['recipient', 'attacker'] as const) {
     const map = Object.fromEntries(BODY_NAMES.map((b) => [b, `${who}_${b}`]));
-    const clip = retargetBvh(bvh, { map, units: 'cm', name: who });
+    const clip = retargetBvh(bvh, { map, units: 'cm', name: who, ground: 'as-is' });
     const poses = r[who].poses;
     let worst = 0, rootErr = 0;
     for (let f = 0; f < r.frameCount; f++) {
