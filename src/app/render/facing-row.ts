@@ -4,9 +4,10 @@
  * coloured by segment, the attacker faint) in step with the main playhead. The results are
  * computed in the background after the main one.
  *
- * The cells are drawn by the main renderer into a small render target, read back and put into the
- * strip's 2D canvas (a transferred OffscreenCanvas beside the timeline), so the strip needs no
- * second WebGL context and never clutters the fight. Each cell looks at its fight from the main
+ * The cells are drawn by the main renderer side by side into one small render target, read back
+ * in one go and put into the strip's 2D canvas (a transferred OffscreenCanvas beside the timeline),
+ * so the strip needs no second WebGL context and never clutters the fight; it is redrawn at most
+ * every STRIP_MS (a read-back stalls a software rasteriser, which the page's thread would feel). Each cell looks at its fight from the main
  * camera's direction. DOM-free; allocates nothing per frame after the first.
  */
 import * as THREE from 'three';
@@ -35,6 +36,9 @@ for (let i = 0; i < 256; i++) {
   TO_SRGB[i] = Math.round(255 * (c <= 0.0031308 ? 12.92 * c : 1.055 * Math.pow(c, 1 / 2.4) - 0.055));
 }
 
+/** Least wall time between two redraws of the strip, ms. */
+const STRIP_MS = 150;
+
 export class FacingRow {
   readonly scene = new THREE.Scene();
   private readonly slots: Slot[];
@@ -47,6 +51,9 @@ export class FacingRow {
   private width = 1;
   private height = 1;
   visible = true;
+  private drawnAt = -Infinity;
+  private drawnTime = NaN;
+  private dirty = true;
   /** The facing the main response has (its cell is outlined), degrees. */
   current = 0;
 
@@ -77,11 +84,18 @@ export class FacingRow {
     this.canvas.height = this.height;
     this.target?.dispose();
     this.target = null;
+    this.dirty = true;
   }
 
   /** Drops every slot's result (the controls changed). */
   clear(): void {
     for (const s of this.slots) s.shown = null;
+    this.dirty = true;
+  }
+
+  /** Redraws the strip at the next chance (its outline moved). */
+  invalidate(): void {
+    this.dirty = true;
   }
 
   /** Number of slots with a result. */
@@ -100,18 +114,25 @@ export class FacingRow {
     // each fight re-centred on its cell's origin
     s.recipient.group.position.set(-shown.focus.x, 0, -shown.focus.z);
     s.attacker.group.position.set(-shown.focus.x, 0, -shown.focus.z);
+    this.dirty = true;
   }
 
   /** Draws every cell at scene time `time` (seconds, clamped to each result), seen along `view` (the main camera's rotation). */
-  draw(renderer: THREE.WebGLRenderer, time: number, view: THREE.Quaternion): void {
+  draw(renderer: THREE.WebGLRenderer, time: number, view: THREE.Quaternion, now: number): void {
     if (!this.visible) return;
+    if (!this.dirty && (time === this.drawnTime || now - this.drawnAt < STRIP_MS)) return;
+    this.dirty = false;
+    this.drawnAt = now;
+    this.drawnTime = time;
     const n = this.slots.length;
     const cw = Math.floor(this.width / n), ch = this.height;
     if (cw < 4) return;
     if (!this.target) {
-      this.target = new THREE.WebGLRenderTarget(cw, ch, { depthBuffer: true });
-      this.pixels = new Uint8Array(4 * cw * ch);
-      this.image = new ImageData(cw, ch);
+      this.target = new THREE.WebGLRenderTarget(n * cw, ch, { depthBuffer: true });
+      // each cell clears and draws only its own part (three takes the scissor test from the target)
+      this.target.scissorTest = true;
+      this.pixels = new Uint8Array(4 * n * cw * ch);
+      this.image = new ImageData(n * cw, ch);
     }
     const ctx = this.ctx, img = this.image!, px = this.pixels;
     ctx.fillStyle = '#17191d';
@@ -121,6 +142,7 @@ export class FacingRow {
     this.camera.quaternion.copy(view);
     this.camera.updateProjectionMatrix();
     const previous = renderer.getRenderTarget();
+    let any = false;
     for (let k = 0; k < n; k++) {
       const s = this.slots[k]!;
       const sh = s.shown;
@@ -142,27 +164,41 @@ export class FacingRow {
       const tv = Math.tan((this.camera.fov * Math.PI) / 360);
       const d = Math.max(1.1 / tv, (0.75 * sh.focus.radius) / (tv * this.camera.aspect));
       this.camera.position.set(back.x * d, 0.9 + back.y * d, back.z * d);
+      // a render target's viewport and scissor are in its own pixels (no pixel ratio)
+      this.target.viewport.set(x0, 0, cw, ch);
+      this.target.scissor.set(x0, 0, cw, ch);
       renderer.setRenderTarget(this.target);
       renderer.render(this.scene, this.camera);
-      renderer.readRenderTargetPixels(this.target, 0, 0, cw, ch, px);
-      // bottom-up rows to top-down, linear to sRGB
+      any = true;
+    }
+    if (any) {
+      // one read-back for every cell: bottom-up rows to top-down, linear to sRGB
+      const W = n * cw;
+      renderer.readRenderTargetPixels(this.target, 0, 0, W, ch, px);
       const out = img.data;
       for (let y = 0; y < ch; y++) {
-        const src = (ch - 1 - y) * cw * 4, dst = y * cw * 4;
-        for (let i = 0; i < cw * 4; i += 4) {
+        const src = (ch - 1 - y) * W * 4, dst = y * W * 4;
+        for (let i = 0; i < W * 4; i += 4) {
           out[dst + i] = TO_SRGB[px[src + i]!]!;
           out[dst + i + 1] = TO_SRGB[px[src + i + 1]!]!;
           out[dst + i + 2] = TO_SRGB[px[src + i + 2]!]!;
           out[dst + i + 3] = 255;
         }
       }
-      ctx.putImageData(img, x0, 0, 1, 0, cw - 2, ch);
-      if (s.facingDeg === this.current) {
-        ctx.strokeStyle = '#ffd34d';
-        ctx.lineWidth = 2;
-        ctx.strokeRect(x0 + 2, 1, cw - 4, ch - 2);
+      for (let k = 0; k < n; k++) {
+        const s = this.slots[k]!;
+        if (!s.shown) continue;
+        const x0 = k * cw;
+        ctx.putImageData(img, 0, 0, x0 + 1, 0, cw - 2, ch);
+        if (s.facingDeg === this.current) {
+          ctx.strokeStyle = '#ffd34d';
+          ctx.lineWidth = 2;
+          ctx.strokeRect(x0 + 2, 1, cw - 4, ch - 2);
+        }
       }
     }
+    this.target.viewport.set(0, 0, n * cw, ch);
+    this.target.scissor.set(0, 0, n * cw, ch);
     renderer.setRenderTarget(previous);
     for (const o of this.slots) o.recipient.visible = o.attacker.visible = false;
   }

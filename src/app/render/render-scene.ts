@@ -123,9 +123,11 @@ export class RenderScene {
         break;
       case 'row-visible':
         this.row!.visible = m.visible;
+        this.row!.invalidate();
         break;
       case 'row-facing':
         this.row!.current = m.facingDeg;
+        this.row!.invalidate();
         break;
       case 'ghost':
         this.ghost = m.ghost;
@@ -242,7 +244,7 @@ export class RenderScene {
     }
     const t0 = performance.now();
     stage.render();
-    this.row!.draw(stage.renderer, t, stage.camera.quaternion);
+    this.row!.draw(stage.renderer, t, stage.camera.quaternion, now);
     this.frames++;
     this.fpsFrames++;
     this.presenting = true;
