@@ -427,6 +427,36 @@ describe('lockFeet', () => {
     expect(locked).toBeGreaterThan(500);
   });
 
+  test('holdFromStart: a foot that stood at frame 0 stays there while the root drags it fast, until it lifts', () => {
+    const frames = 24;
+    // The stance dragged at 0.9 m/s (60 fps) for 12 frames, then lifted 2 cm a frame.
+    const poses = new Float32Array(frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) {
+      poses.set(poseOf(walk, 0), k * POSE_STRIDE);
+      poses[k * POSE_STRIDE]! += 0.015 * Math.min(k, 12);
+      poses[k * POSE_STRIDE + 1]! += 0.02 * Math.max(0, k - 12);
+    }
+    const plain = poses.slice(), input = poses.slice();
+    lockFeet(HUMANOID, plain, frames, { fps: 60, keepFirstFrame: true });
+    const res = lockFeet(HUMANOID, poses, frames, { fps: 60, keepFirstFrame: true, holdFromStart: true });
+    const b = fk(poses, frames), bp = fk(plain, frames);
+    for (const leg of LEGS) {
+      const foot = LEG_PARTS[leg].foot;
+      const a0 = at(b, foot, 0);
+      let held = 0, dragged = 0;
+      for (let k = 1; k < frames; k++) {
+        if (!(bodyLowestY(HUMANOID, b, k * BODY_FRAME_STRIDE, foot) < 0.03)) break;
+        held = Math.max(held, Math.hypot(at(b, foot, k)[0] - a0[0], at(b, foot, k)[2] - a0[2]));
+        dragged = Math.max(dragged, Math.hypot(at(bp, foot, k)[0] - a0[0], at(bp, foot, k)[2] - a0[2]));
+      }
+      expect(dragged).toBeGreaterThan(0.1);
+      expect(held).toBeLessThan(0.01);
+    }
+    expect(res.lockedFrames[0]).toBeGreaterThan(5);
+    for (const k of [0, frames - 1]) expect(Array.from(poses.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE))).toEqual(Array.from(input.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE)));
+    expectUnitQuats(poses, frames);
+  });
+
   test('is deterministic', () => {
     const frames = walk.frameCount;
     const make = () => {

@@ -254,6 +254,8 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   // Plants found in the clip first (its anchors at the end), then any slow plant left in the result.
   const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, detectFrom: clipFrames });
   lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });
+  // A foot that stood at the impact stays there until it lifts, however fast the blend drags it.
+  lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, holdFromStart: true });
   // A foot down at both ends in different places could only slide between them: it steps.
   stepFeet(def, transition, K + 1);
   limitRotationSpeed(transition, K + 1, MAX_ROTATION_SPEED / fps);

@@ -62,6 +62,15 @@ export interface FootLockOptions {
    * anchors always come from `poses`.
    */
   detectFrom?: Float32Array;
+  /**
+   * A foot down at frame 0 (there, and on every frame after it while it stays down and below
+   * releaseSpeed) counts as planted however fast it starts (plantSpeed does not apply), in a run
+   * that starts at frame 0 and is anchored there, the only run locked (frame 0 is
+   * not written, keepFirstFrame or not), then eases out once the foot lifts: a foot that stood
+   * before the run stays where it stood until it leaves the ground, instead of gliding as the blend
+   * drags it toward the found clip's. Default false.
+   */
+  holdFromStart?: boolean;
 }
 
 /** What lockFeet did, for the caller to report. */
@@ -82,7 +91,7 @@ const PLANT_MIN_UP = 0.5;
 
 const LEGS: readonly Leg[] = ['right', 'left'];
 
-export const FOOT_LOCK_DEFAULTS = { groundY: 0, plantHeight: 0.03, plantSpeed: 0.5, releaseSpeed: 1.5, minFrames: 2, easeFrames: 4, easeSpeed: 1, softness: IK_SOFTNESS, keepFirstFrame: false };
+export const FOOT_LOCK_DEFAULTS = { groundY: 0, plantHeight: 0.03, plantSpeed: 0.5, releaseSpeed: 1.5, minFrames: 2, easeFrames: 4, easeSpeed: 1, softness: IK_SOFTNESS, keepFirstFrame: false, holdFromStart: false };
 
 // Per-call scratch, grown as needed: body transforms of the run (and of detectFrom), and per frame
 // the correction (dx, dy, dz, dyaw) of one foot.
@@ -232,12 +241,18 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
       const pk = k * BODY_FRAME_STRIDE + fo;
       const qx = det[pk + 3]!, qz = det[pk + 5]!;
       const upright = 1 - 2 * (qx * qx + qz * qz) > PLANT_MIN_UP;
-      const low = k >= first && upright && bodyLowestY(def, det, k * BODY_FRAME_STRIDE, foot) < ground + o.plantHeight;
+      const low = (k >= first || o.holdFromStart) && upright && bodyLowestY(def, det, k * BODY_FRAME_STRIDE, foot) < ground + o.plantHeight;
       planted[k] = !low || !(speed < o.releaseSpeed) ? FREE : speed < o.plantSpeed ? SLOW : LOW;
+    }
+    if (o.holdFromStart) {
+      // Only the run from frame 0, however fast it starts; no run after it.
+      let k = 0;
+      for (; k < frames && planted[k] !== FREE; k++) planted[k] = k === 0 ? SLOW : LOW;
+      for (; k < frames; k++) if (planted[k] === SLOW) planted[k] = LOW;
     }
     corr.fill(0, 0, 4 * frames);
     let prevEnd = first - 1; // the last frame the previous run (or a fixed frame 0) holds
-    let k = first;
+    let k = o.holdFromStart ? 0 : first;
     while (k < frames) {
       // A run starts on a slow frame (a foot still coming down fast has not landed yet) and goes
       // on while the sole stays low and the foot below releaseSpeed.
