@@ -1,7 +1,7 @@
 /**
  * One-click scenarios for a first visit: each sets the response controls (the others keep their
  * values) and recomputes once. What each shows is checked by the browser suite
- * (tests/e2e/presets.e2e.test.ts): the knockdown falls, the stumble stays up, the hit from behind
+ * (tests/e2e/presets.e2e.test.ts): the hard hit takes the recipient lower than the stumble, the hit from behind
  * lands on the recipient's back.
  */
 import type { Controls } from './controls-state.ts';
@@ -15,7 +15,10 @@ export interface Preset {
 
 export const PRESETS: readonly Preset[] = [
   {
-    id: 'knockdown', label: 'knockdown', title: 'a spin kick at 2.5x strength on a walker\'s left side: it goes down',
+    // Not called a knockdown: the shipped library has no fall to return to (its only clips on the
+    // floor are get-ups, rolls and a crawl), so a hit this hard throws the walker aside and low,
+    // but on its feet. With a reaction library (burst import, --library) the same hit falls.
+    id: 'knockdown', label: 'hard hit', title: 'a spin kick at 2.5x strength on a walker\'s left side: thrown aside, low (the shipped library has no falls; add your own reaction library for those)',
     controls: { attackerClip: 'humanoid3d_spinkick', recipientClip: 'humanoid3d_walk', facingDeg: 90, strength: 2.5, delay: 0.15, distance: 0, hold: false },
   },
   {
