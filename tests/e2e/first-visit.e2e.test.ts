@@ -6,7 +6,7 @@
  */
 import { afterAll, beforeAll, expect, inject, test } from 'vitest';
 import { openBrowser, type BrowserSession } from './browser.ts';
-import { hookState, waitForResult, waitReady } from './page-helpers.ts';
+import { hookState, waitForResult, waitReady, HARD_HIT_QUERY } from './page-helpers.ts';
 
 let session: BrowserSession;
 
@@ -18,8 +18,6 @@ afterAll(async () => {
   await session?.close();
 });
 
-/** A knockdown: the spin kick at 2.5x strength on a walker showing its left side. */
-const KNOCKDOWN = 'attacker=humanoid3d_spinkick&recipient=humanoid3d_walk&strength=2.5&facing=90&row=0';
 
 test('the first paint is the dark loading screen, whose four steps finish in order before the fight shows', async () => {
   const { page, errors } = session;
@@ -149,7 +147,7 @@ test('the camera frames both characters over the whole response from three-quart
   expect(v.lineAngleDeg).toBeLessThan(145);
 
   // a knockdown travels: the camera follows it to a new framing, and still holds everything
-  await page.goto(`${inject('burstUrl')}?${KNOCKDOWN}`, { waitUntil: 'load' });
+  await page.goto(`${inject('burstUrl')}?${HARD_HIT_QUERY}`, { waitUntil: 'load' });
   await waitReady(page, { responder: true });
   v = await settledView();
   expect(v.behind).toBe(0);

@@ -8,7 +8,7 @@
 import { mkdirSync, readFileSync, statSync } from 'node:fs';
 import { afterAll, beforeAll, expect, inject, test } from 'vitest';
 import { openBrowser, type BrowserSession } from './browser.ts';
-import { holdAt, viewPixels, waitReady } from './page-helpers.ts';
+import { holdAt, viewPixels, waitReady, HARD_HIT_QUERY } from './page-helpers.ts';
 
 let session: BrowserSession;
 
@@ -20,8 +20,6 @@ afterAll(async () => {
   await session?.close();
 });
 
-/** A knockdown: the spin kick at 2.5x strength on a walker showing its left side. */
-const KNOCKDOWN = 'attacker=humanoid3d_spinkick&recipient=humanoid3d_walk&strength=2.5&facing=90&row=0';
 
 type Box = { x: number; y: number; w: number; h: number };
 const overlap = (a: Box, b: Box): boolean => a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
@@ -30,7 +28,7 @@ for (const [width, height] of [[1600, 1000], [800, 600]] as const) {
   test(`at ${width}x${height}: a view that is not squeezed, nothing overprinted, time in seconds, the fight in the clear`, async () => {
     const { page, errors } = session;
     await page.setViewportSize({ width, height });
-    await page.goto(`${inject('burstUrl')}?${KNOCKDOWN}`, { waitUntil: 'load' });
+    await page.goto(`${inject('burstUrl')}?${HARD_HIT_QUERY}`, { waitUntil: 'load' });
     const s = await waitReady(page, { responder: true });
     const r = s.lastResult!;
     expect(r.contact).toBe(true);

@@ -159,3 +159,10 @@ export async function dropFiles(page: Page, files: { name: string; text: string 
     }
   }, files);
 }
+
+/**
+ * The page's query for the hard-hit preset's scenario (a spin kick at 2.5x strength on a walker
+ * showing its left side, the Figure 2 strip off): a response that travels, for the framing and
+ * layout tests. Not a knockdown: the shipped library has no fall to return to.
+ */
+export const HARD_HIT_QUERY = 'attacker=humanoid3d_spinkick&recipient=humanoid3d_walk&strength=2.5&facing=90&row=0';

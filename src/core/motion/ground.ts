@@ -83,7 +83,7 @@ export interface GroundContactReport {
 }
 
 const _b = new Float64Array(BODY_FRAME_STRIDE);
-const _q = new Float64Array(12);
+const _q = new Float64Array(16);
 
 /** 1 up to `full`, 0 from `none` on, linear between. */
 function ramp(x: number, full: number, none: number): number {
@@ -212,9 +212,8 @@ function liftArm(def: CharacterDefinition, pose: Float64Array, arm: readonly num
   const at = (angle: number): number => {
     // New upper-arm world rotation R(k, angle) * W_u; the joint is conj(W_chest) * that.
     quatFromAxisAngle(kx, 0, kz, angle, _q, 8);
-    const w = new Float64Array(4);
-    quatMul(_q, 8, _q, 4, w, 0);
-    quatMulConjA(_q, 0, w, 0, pose, j);
+    quatMul(_q, 8, _q, 4, _q, 12);
+    quatMulConjA(_q, 0, _q, 12, pose, j);
     quatNormalize(pose, j);
     // Same hemisphere as the joint it replaces.
     if (pose[j]! * joint0[0]! + pose[j + 1]! * joint0[1]! + pose[j + 2]! * joint0[2]! + pose[j + 3]! * joint0[3]! < 0) {
