@@ -140,6 +140,9 @@ test('the head has a face: its dark eyes show from the front and not from behind
       const c: [number, number, number] = [x, y + 0.17, z];
       h.lookAt([c[0] + (side * 0.8 * f[0]) / n, c[1] + 0.05, c[2] + (side * 0.8 * f[2]) / n], c);
     }, { side, head: HEAD });
+    // Twice: the first may draw before the worker has begun any glide the new view starts; the
+    // second waits for that glide to end and draws a fresh frame.
+    await holdAt(page, 0);
     await holdAt(page, 0);
     const px = await viewPixels(page);
     const w = 160, hgt = px.length / 3 / w;

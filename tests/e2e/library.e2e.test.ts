@@ -96,7 +96,9 @@ test('a dropped BVH file appears in the library, the clip choosers and the searc
   expect(await page.locator('#library-list li').count()).toBe(shipped + 1);
 
   // the search has it: with the responder, the dropped clip plays as the recipient and is answered
-  expect(s2.responder).toBe('ready');
+  // (ready() warms the workers up first, so on a loaded machine it may still be starting here)
+  await page.waitForFunction(() => window.__burst?.responder !== 'starting', null, { timeout: 90_000 });
+  expect((await hookState(page)).responder).toBe('ready');
   await page.waitForFunction(() => !window.__burst?.busy, null, { timeout: 90_000 });
   const before = (await hookState(page)).recomputeCount;
   await page.locator('[data-control="recipientClip"] select').selectOption('cmu_fixture_sway');
