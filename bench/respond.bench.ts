@@ -1,13 +1,19 @@
 /**
  * The response's end-to-end cost (issue: p50 <= 50 ms, p95 <= 100 ms): totalMs over the 8 facings
  * for each of kick, punch and spinkick against a standing recipient, with the stage breakdown, in
- * one Node process, the physics and search in-process (what the workers run in the page).
+ * one Node process, the physics and search in-process (what the workers run in the page). Of
+ * blendMs (everything outside the passes and the search), two stages are timed on their own:
+ * placementMs, the scene's placement and kinematic contact check (placeSceneApart, called again
+ * with the response's own arguments, outside its timing), and clearanceMs, moving the found clip
+ * out of the attacker (moveClearOfAttacker, read from its clock over the response's bursts).
  */
 import { HUMANOID } from '../src/core/character/humanoid.ts';
 import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
+import { clearanceClock } from '../src/core/response/assemble.ts';
 import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
-import { computeResponse, type ResponseContext } from '../src/core/response/pipeline.ts';
-import type { Timings } from '../src/core/response/types.ts';
+import { computeResponse, resolveClip, resolveScenario, type ResponseContext } from '../src/core/response/pipeline.ts';
+import { placeSceneApart } from '../src/core/response/scene.ts';
+import type { Scenario, Timings } from '../src/core/response/types.ts';
 
 function quantile(xs: number[], q: number): number {
   const s = [...xs].sort((a, b) => a - b);
@@ -18,6 +24,19 @@ function quantile(xs: number[], q: number): number {
 
 const round = (v: number) => Math.round(v * 100) / 100;
 
+/** placeSceneApart as computeResponse calls it for this scenario, ms. */
+function placementMs(ctx: ResponseContext, scenario: Scenario): number {
+  const s = resolveScenario(ctx.library, scenario);
+  const aClip = resolveClip(ctx.library, s.attackerClip, 'attackerClip'), rClip = resolveClip(ctx.library, s.recipientClip, 'recipientClip');
+  const t0 = performance.now();
+  placeSceneApart(ctx.character, aClip, rClip, {
+    facing: (s.facingDeg * Math.PI) / 180, distance: s.distance, attackerStart: s.attackerStart, recipientStart: s.recipientStart, recipientHold: s.recipientHold,
+  });
+  return performance.now() - t0;
+}
+
+type Stages = Timings & { placementMs: number; clearanceMs: number };
+
 export default async function respondBench(): Promise<object> {
   const library = await loadShippedLibrary();
   const physics = await LocalPhysics.load(HUMANOID);
@@ -27,27 +46,36 @@ export default async function respondBench(): Promise<object> {
   const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
   const strikes = ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick'];
   const out: Record<string, unknown> = { databaseMs: round(databaseMs), recipient: 'humanoid3d_walk held at 0 s', facings: [0, 45, 90, 135, 180, 225, 270, 315] };
-  const all: number[] = [];
+  const all: number[] = [], allPlacement: number[] = [], allClearance: number[] = [];
   try {
     // Warm-up: the first response pays for JIT compilation.
     await computeResponse(ctx, { attackerClip: strikes[0]!, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 0 });
     for (const strike of strikes) {
-      const timings: Timings[] = [];
+      const timings: Stages[] = [];
       let diverged = 0, withLaterHits = 0;
       for (let f = 0; f < 360; f += 45) {
-        const r = await computeResponse(ctx, { attackerClip: strike, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: f });
-        timings.push(r.timings);
+        const scenario: Scenario = { attackerClip: strike, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: f };
+        const placement = placementMs(ctx, scenario);
+        const clear0 = clearanceClock.ms;
+        const r = await computeResponse(ctx, scenario);
+        timings.push({ ...r.timings, placementMs: placement, clearanceMs: clearanceClock.ms - clear0 });
         if (r.warnings.some((w) => w.includes('diverged'))) diverged++;
         if (r.laterHits.length) withLaterHits++;
       }
-      const stage = (k: keyof Timings) => ({ p50: round(quantile(timings.map((t) => t[k]), 0.5)), p95: round(quantile(timings.map((t) => t[k]), 0.95)) });
+      const stage = (k: keyof Stages) => ({ p50: round(quantile(timings.map((t) => t[k]), 0.5)), p95: round(quantile(timings.map((t) => t[k]), 0.95)) });
       all.push(...timings.map((t) => t.totalMs));
+      allPlacement.push(...timings.map((t) => t.placementMs));
+      allClearance.push(...timings.map((t) => t.clearanceMs));
       out[strike.replace('humanoid3d_', '')] = {
         p50Ms: stage('totalMs').p50,
         p95Ms: stage('totalMs').p95,
         responsesWithADivergedPass: diverged,
         responsesWithLaterHits: withLaterHits,
-        stages: { sim1Ms: stage('sim1Ms'), searchMs: stage('searchMs'), sim2Ms: stage('sim2Ms'), blendMs: stage('blendMs') },
+        stages: {
+          sim1Ms: stage('sim1Ms'), searchMs: stage('searchMs'), sim2Ms: stage('sim2Ms'), blendMs: stage('blendMs'),
+          // Parts of blendMs.
+          placementMs: stage('placementMs'), clearanceMs: stage('clearanceMs'),
+        },
       };
     }
   } finally {
@@ -55,6 +83,8 @@ export default async function respondBench(): Promise<object> {
   }
   out.p50Ms = round(quantile(all, 0.5));
   out.p95Ms = round(quantile(all, 0.95));
+  out.placementMs = { p50: round(quantile(allPlacement, 0.5)), p95: round(quantile(allPlacement, 0.95)) };
+  out.clearanceMs = { p50: round(quantile(allClearance, 0.5)), p95: round(quantile(allClearance, 0.95)) };
   out.targets = { p50Ms: 50, p95Ms: 100 };
   return out;
 }

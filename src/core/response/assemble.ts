@@ -83,6 +83,25 @@ export function moveClearOfAttacker(
   def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array | null, at: number, afterFrames: number,
   push?: { from: [number, number]; noHitDistance: number },
 ): Pick<Burst, 'placement' | 'clipFrames' | 'transition' | 'feet'> & { moved: number } {
+  const t0 = performance.now();
+  try {
+    return moveClear(def, o, b, ap, at, afterFrames, push);
+  } finally {
+    clearanceClock.ms += performance.now() - t0;
+    clearanceClock.calls++;
+  }
+}
+
+/**
+ * Wall time spent in moveClearOfAttacker since the module loaded, ms, and its calls: the respond
+ * bench's stage breakdown reads it (the pipeline's own Timings count it in blendMs).
+ */
+export const clearanceClock = { ms: 0, calls: 0 };
+
+function moveClear(
+  def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array | null, at: number, afterFrames: number,
+  push?: { from: [number, number]; noHitDistance: number },
+): Pick<Burst, 'placement' | 'clipFrames' | 'transition' | 'feet'> & { moved: number } {
   const { K, m, mClip, rec2 } = b;
   const fps = RECORD_RATE;
   const proxies = capsuleProxies(def);
