@@ -20,6 +20,8 @@ export interface Controls {
   strength: number;
   /** The recipient holds its first pose (stands still) instead of playing its clip on. */
   hold: boolean;
+  /** The size of a click's hit on the recipient (click-hit.ts), N s, along the view direction. */
+  hitImpulse: number;
   /** Playback speed (1 = real time, below 1 = slow motion); display only. */
   speed: number;
   loop: boolean;
@@ -28,13 +30,14 @@ export interface Controls {
 }
 
 /** Numeric controls: URL key, range, step and unit (the unit is shown beside each slider). */
-export const NUMERIC: Record<'facingDeg' | 'delay' | 'friction' | 'distance' | 'strength' | 'speed',
+export const NUMERIC: Record<'facingDeg' | 'delay' | 'friction' | 'distance' | 'strength' | 'hitImpulse' | 'speed',
   { key: string; min: number; max: number; step: number; unit: string; label: string }> = {
   facingDeg: { key: 'facing', min: -180, max: 180, step: 1, unit: 'deg', label: 'facing' },
   delay: { key: 'delay', min: 0, max: 0.5, step: 0.01, unit: 's', label: 'reaction delay' },
   friction: { key: 'friction', min: 0, max: 1.5, step: 0.05, unit: 'mu', label: 'friction (pass 2)' },
   distance: { key: 'distance', min: 0, max: 3, step: 0.01, unit: 'm', label: 'distance (0 = auto)' },
   strength: { key: 'strength', min: 0.5, max: 3, step: 0.05, unit: 'x', label: 'strike strength (limb mass)' },
+  hitImpulse: { key: 'impulse', min: 10, max: 300, step: 5, unit: 'N s', label: 'click hit' },
   speed: { key: 'speed', min: 0.05, max: 1, step: 0.05, unit: 'x', label: 'playback speed' },
 };
 
@@ -47,6 +50,7 @@ export const DEFAULT_CONTROLS: Controls = {
   distance: 0,
   strength: 1,
   hold: false,
+  hitImpulse: 80,
   speed: 1,
   loop: true,
   showRow: true,

@@ -38,6 +38,11 @@ export class ControlPanel {
     hold.domElement.dataset.control = 'hold';
     this.controllers.set('hold', hold);
 
+    // a click's hit: its size applies to the next click (nothing recomputes)
+    const hit = gui.addFolder('click a body to hit it');
+    this.addNumber(hit, 'hitImpulse');
+    hit.domElement.title = 'click a body of the recipient in the 3D view: it is struck there along the view direction, this hard (N s)';
+
     const playback = gui.addFolder('playback');
     playback.add({ play: () => actions.playPause() }, 'play').name('play / pause (space)');
     playback.add({ back: () => actions.step(-1) }, 'back').name('step back one frame (\u2190)');

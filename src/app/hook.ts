@@ -103,6 +103,10 @@ export interface BurstHook {
   crashWorker(worker: string): Promise<boolean>;
   /** The current result as BVH text (both characters); null before a result. */
   exportBvh(): string | null;
+  /** Click hits on the current strike (click-hit.ts), shown or computing. */
+  clickHits: number;
+  /** Test hook: where a world point (metres) is on the page, CSS pixels from its top left; null before the camera. */
+  screenOf(p: [number, number, number]): [number, number] | null;
 }
 
 declare global {

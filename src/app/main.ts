@@ -7,7 +7,7 @@
 import './style.css';
 import * as THREE from 'three';
 import { HUMANOID } from '../core/character/humanoid.ts';
-import { BODY_FRAME_STRIDE, BODY_STRIDE } from '../core/character/layout.ts';
+import { BODY_FRAME_STRIDE, BODY_NAMES, BODY_STRIDE } from '../core/character/layout.ts';
 import type { Clip, MotionLibrary } from '../core/motion/clip.ts';
 import { mergeLibraries } from '../core/motion/library-file.ts';
 import { fetchLibrary, SHIPPED_LIBRARY_PUBLIC_PATH } from '../core/motion/shipped.ts';
@@ -38,6 +38,9 @@ import { shortClipName } from './candidates.ts';
 import { inTasks, nextTask } from './tasks.ts';
 import { Timeline } from './timeline.ts';
 import { crashWorker, trackWorkers } from './worker-registry.ts';
+import { HitChain } from './hit-chain.ts';
+import { clickImpulse, HitPicker } from './hit-pick.ts';
+import { roundHit } from './click-hit.ts';
 
 // before any worker starts, so that the crash hook and diagnostics can find them
 trackWorkers();
@@ -58,6 +61,16 @@ let session: ResponseSession | null = null;
 let responder: ReturnType<typeof startResponder> | null = null;
 let framedOnce = false;
 let resultsShown = 0;
+/** When the renderer's last clock arrived (performance.now(), ms): the time shown is extrapolated from it. */
+let clockAt = 0;
+const picker = new HitPicker(HUMANOID);
+const hits = new HitChain({
+  request: (key, hit) => session?.request(scenarioOf(controls), key, 0, hit),
+  clips: clipByName,
+  delay: () => controls.delay,
+  friction: () => controls.friction,
+});
+const hitProblems = hits.fromQuery(location.search);
 
 const hook: BurstHook = {
   ready: false,
@@ -98,6 +111,13 @@ const hook: BurstHook = {
   pickCandidate: (i) => candidates.pick(i),
   exportJson: () => (shown?.result ? resultToJson(shown.result, controls, location.href) : null),
   exportBvh: () => (shown?.result ? resultToBvh(shown.result) : null),
+  clickHits: 0,
+  screenOf: (p) => {
+    if (!rig) return null;
+    const v = new THREE.Vector3(p[0], p[1], p[2]).project(rig.camera);
+    const b = $('viewport').getBoundingClientRect();
+    return [b.left + ((v.x + 1) / 2) * b.width, b.top + ((1 - v.y) / 2) * b.height];
+  },
   crashWorker: async (worker) => {
     if (worker === 'render') {
       renderClient.post({ type: 'crash' });
@@ -107,7 +127,8 @@ const hook: BurstHook = {
     return crashWorker(worker);
   },
 };
-Object.defineProperty(hook, 'busy', { get: () => session?.busy ?? false, enumerable: true });
+Object.defineProperty(hook, 'busy', { get: () => (session?.busy ?? false) || hits.pending, enumerable: true });
+Object.defineProperty(hook, 'clickHits', { get: () => hits.count, enumerable: true });
 Object.defineProperty(hook, 'camera', { get: () => ({ settling: rig?.settling ?? false, userMoved: rig?.userMoved ?? false }), enumerable: true });
 window.__burst = hook;
 
@@ -136,6 +157,7 @@ $('dock').append(lower);
 $('title').append(presetBar((p) => {
   // every control of the preset at once, then one recompute
   Object.assign(controls, p.controls);
+  hits.clear();
   panel?.refresh();
   libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
   updateUrl();
@@ -203,6 +225,7 @@ renderClient.onMessage = (m) => {
     hook.playback.renderFps = m.renderFps;
     hook.playback.drawnTime = m.drawnTime;
     hook.playback.drawnCommands = m.drawnCommands;
+    clockAt = performance.now();
     if (hook.render) hook.render.frames = m.frames;
     timeline.setClock(m.time, m.duration, m.playing, m.renderFps);
   }
@@ -230,7 +253,7 @@ candidates.onPick = (c) => {
 };
 
 function updateUrl(): void {
-  hook.query = controlsToQuery(controls);
+  hook.query = controlsToQuery(controls) + hits.query();
   history.replaceState(null, '', `?${hook.query}`);
 }
 
@@ -261,6 +284,7 @@ function showPreview(): void {
 
 /** A current result: shown in a few short tasks (frames and 3D, then the panels, then the counts). */
 function onResult(key: string, r: ResponseResult, ms: number): void {
+  const byClick = key !== scenarioKey(controls);
   inTasks([
     () => {
       show(shownFromResult(HUMANOID, r));
@@ -276,7 +300,7 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
     },
     () => {
       const t = r.timings;
-      const { text, suggestion } = describe(r);
+      const { text, suggestion } = byClick ? describeHit(r) : describe(r);
       hook.status = { text, suggestedDistance: suggestion };
       statusLine.textContent = `${text}\ncomputed in ${(ms / 1000).toFixed(1)} s (hover for the figures)`;
       statusLine.title =
@@ -288,7 +312,8 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
       const first = warnings[0] ?? '';
       const more = first.length > 90 || warnings.length > 1 ? '\u2026' : '';
       setNotice('result', warnings.length ? `${warnings.length} warning${warnings.length > 1 ? 's' : ''}: ${first.slice(0, 90)}${more}` : '', 'info', warnings.join('\n'));
-      clearRow();
+      // a click's hit leaves the strike, and so its Figure 2 strip, as it was
+      if (!byClick) clearRow();
       if (controls.showRow) queueRow();
     },
     () => {
@@ -322,6 +347,17 @@ function describe(r: ResponseResult): { text: string; suggestion: number | null 
   };
 }
 
+/** A click's hit in plain words: where and how hard it landed, and where the recipient went back to motion capture. */
+function describeHit(r: ResponseResult): { text: string; suggestion: number | null } {
+  const h = lastHit;
+  const where = h ? `your ${h.impulse.toFixed(0)} N s hit on the ${BODY_NAMES[h.body]}` : 'your hit';
+  const fell = r.quality?.fell ? 'was knocked down and ' : '';
+  const tail = r.match && r.transition
+    ? `: the recipient ${fell}landed on ${shortClipName(r.match.clip)} at ${r.match.clipTime.toFixed(2)} s after a ${(r.transition.end - r.transition.start).toFixed(2)} s transition`
+    : '';
+  return { text: `${where} at ${r.impactTime.toFixed(2)} s${tail}`, suggestion: null };
+}
+
 /**
  * The result's quality figures in two lines: the seams (degrees, m/s), the transition's peak joint and
  * root speeds, how deep the characters go into each other and into the ground, foot skate, fall.
@@ -350,7 +386,7 @@ function clearRow(): void {
 function queueRow(): void {
   if (!session) return;
   session.queueBackground(
-    ROW_FACINGS_DEG.map((f) => ({ tag: String(f), scenario: scenarioOf({ ...controls, facingDeg: f }) })),
+    ROW_FACINGS_DEG.filter((f) => !filledFacings.has(f)).map((f) => ({ tag: String(f), scenario: scenarioOf({ ...controls, facingDeg: f }) })),
   );
 }
 
@@ -366,6 +402,7 @@ function recompute(debounceMs = 120): void {
 }
 
 function onControl(name: keyof Controls, responseChanged: boolean): void {
+  if (responseChanged && RESPONSE_KEYS.includes(name)) hits.clear();
   if (name === 'attackerClip' || name === 'recipientClip') libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
   if (name === 'speed') {
     playbackCommand({ op: 'speed', value: controls.speed });
@@ -421,6 +458,8 @@ libraryPanel.onFiles = (files, jointMap) => {
       if (clips.length === 0) return;
       setLibrary([...entries, ...clips.map((c) => ({ clip: c.clip, origin: c.file }))]);
       statusLine.textContent = `added ${clips.map((c) => c.clip.name).join(', ')} to the library`;
+      hits.clear();
+      updateUrl();
       if (session) session.setLibrary(library, scenarioOf(controls), scenarioKey(controls));
     })
     .finally(() => hook.importing--);
@@ -434,7 +473,7 @@ function pickDefault(name: string, fallbacks: RegExp): string {
 }
 
 async function start(): Promise<void> {
-  for (const p of fromUrl.problems) showError(p);
+  for (const p of [...fromUrl.problems, ...hitProblems]) showError(p);
   updateUrl();
   await renderClient.start();
   loading.advance('module');
@@ -507,7 +546,14 @@ async function start(): Promise<void> {
       setNotice('worker', text, 'warn', t.message, 15_000);
     });
     session = new ResponseSession(responder, {
-      result: onResult,
+      // a link's click hits are replayed on the strike first; only the last stage is shown
+      result: (key, r, ms) => {
+        const shownNow = hits.onResult(key, scenarioKey(controls), r);
+        if (shownNow) {
+          onResult(shownNow.key, shownNow.result, ms);
+          if (shownNow.key !== scenarioKey(controls)) afterHit(shownNow.result);
+        }
+      },
       background: (tag, r) => {
         const gen = rowGeneration;
         nextTask(() => {
@@ -521,6 +567,8 @@ async function start(): Promise<void> {
       },
       error: (message, kind) => {
         showError(kind === 'background' ? `Figure 2 row: ${message}` : message);
+        const back = kind === 'main' ? hits.failed() : null;
+        if (back) onResult(back.key, back.result, 0);
         if (kind === 'main') statusLine.textContent = 'the response failed (see the message on the left)';
       },
     });
@@ -549,6 +597,59 @@ async function start(): Promise<void> {
   // ready: the library is in and the view shows a picture
   await renderClient.firstPicture;
   hook.ready = true;
+}
+
+// --- click-to-hit: a click (not a drag) on a body of the recipient strikes it there ----------------
+let lastHit: { body: number; impulse: number } | null = null;
+
+/** The scene time the view shows now, seconds: the renderer's last clock, moved on by the time since. */
+function shownTime(): number {
+  const p = hook.playback;
+  if (!p.playing) return p.time;
+  const t = p.time + ((performance.now() - clockAt) / 1000) * p.speed;
+  return p.duration > 0 ? (controls.loop ? t % p.duration : Math.min(t, p.duration)) : 0;
+}
+
+function clickHit(x: number, y: number): void {
+  if (!shown?.result || !rig || !session) return;
+  if (session.busy || hits.pending) {
+    statusLine.textContent = 'still computing the last response: click again when it plays';
+    return;
+  }
+  const frame = Math.min(shown.frameCount - 1, Math.max(0, Math.round(shownTime() * shown.fps)));
+  const v = renderClient.viewSize;
+  const pick = picker.pick(rig.camera, x, y, v.width, v.height, shown.recipient, frame * BODY_FRAME_STRIDE);
+  if (!pick) return;
+  const hit = roundHit({ frame, body: pick.body, point: pick.point, impulse: clickImpulse(pick.direction, controls.hitImpulse) });
+  if (!hits.add(hit)) return;
+  lastHit = { body: hit.body, impulse: Math.hypot(...hit.impulse) };
+  // hold the struck frame while the response computes
+  playbackCommand({ op: 'seek', value: frame / shown.fps, pause: true });
+  statusLine.textContent = `hitting the ${BODY_NAMES[hit.body]} with ${lastHit.impulse.toFixed(0)} N s at ${(frame / shown.fps).toFixed(2)} s…`;
+  statusLine.title = '';
+}
+
+/** A click's response is shown: play it from a little before the hit. */
+function afterHit(r: ResponseResult): void {
+  updateUrl();
+  playbackCommand({ op: 'seek', value: Math.max(0, r.impactTime - 0.5) });
+  playbackCommand({ op: 'play' });
+}
+
+{
+  let down: { x: number; y: number; t: number } | null = null;
+  const view = $('viewport');
+  view.addEventListener('pointerdown', (e) => {
+    down = e.button === 0 ? { x: e.clientX, y: e.clientY, t: performance.now() } : null;
+  });
+  view.addEventListener('pointerup', (e) => {
+    const d = down;
+    down = null;
+    // a click, not the end of an orbit drag
+    if (!d || e.button !== 0 || Math.hypot(e.clientX - d.x, e.clientY - d.y) > 5 || performance.now() - d.t > 600) return;
+    const b = view.getBoundingClientRect();
+    clickHit(e.clientX - b.left, e.clientY - b.top);
+  });
 }
 
 // --- the orbit camera: the only per-frame work on the page, and it posts only when the camera moves

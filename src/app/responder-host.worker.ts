@@ -4,19 +4,22 @@
  * here) and even the pipeline's orchestration stays off the page's main thread. The page receives
  * finished results only.
  *
- * In:  { id, type: 'init', library } | { id, type: 'respond', scenario } | { id, type: 'library', library }
+ * In:  { id, type: 'init', library } | { id, type: 'respond', scenario } | { id, type: 'impulse', hit }
+ *      | { id, type: 'library', library }
  *      | { id, type: 'crash', worker }   (test hook: a crash of the physics or search worker)
  * Out: { id, ok: true, result?, crashed? } | { id, ok: false, message } | { type: 'worker-error', message }
  */
 import type { MotionLibrary } from '../core/motion/clip.ts';
 import type { Responder } from '../core/response/responder.ts';
-import type { ResponseResult, Scenario } from '../core/response/types.ts';
+import type { ImpulseScenario, ResponseResult, Scenario } from '../core/response/types.ts';
 import { createResponder } from '../index.ts';
 import { crashWorker, trackWorkers } from './worker-registry.ts';
 
 export type HostRequest =
   | { id: number; type: 'init'; library: MotionLibrary }
   | { id: number; type: 'respond'; scenario: Scenario }
+  /** A click's hit: respondToImpulse. */
+  | { id: number; type: 'impulse'; hit: ImpulseScenario }
   | { id: number; type: 'library'; library: MotionLibrary }
   | { id: number; type: 'crash'; worker: string };
 
@@ -45,6 +48,12 @@ addEventListener('message', (e: MessageEvent<HostRequest>) => {
           if (!responder) throw new Error('Burst.App: responder host: respond before init');
           const result = await responder.respond(m.scenario);
           reply({ id: m.id, ok: true, result }, [result.recipient.poses.buffer, result.attacker.poses.buffer]);
+          return;
+        }
+        case 'impulse': {
+          if (!responder) throw new Error('Burst.App: responder host: impulse before init');
+          const result = await responder.respondToImpulse(m.hit);
+          reply({ id: m.id, ok: true, result }, [result.recipient.poses.buffer]);
           return;
         }
         case 'library':

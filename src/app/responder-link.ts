@@ -9,7 +9,7 @@
  * onWorkerError is told, and the next request starts a new host with the current library.
  */
 import type { MotionLibrary } from '../core/motion/clip.ts';
-import type { ResponseResult, Scenario } from '../core/response/types.ts';
+import type { ImpulseScenario, ResponseResult, Scenario } from '../core/response/types.ts';
 import type { HostReply, HostRequest } from './responder-host.worker.ts';
 import type { PageResponder } from './session.ts';
 
@@ -90,6 +90,10 @@ class HostedResponder implements PageResponder {
 
   async respond(scenario: Scenario): Promise<ResponseResult> {
     return (await this.call({ type: 'respond', scenario })).result!;
+  }
+
+  async respondToImpulse(hit: ImpulseScenario): Promise<ResponseResult> {
+    return (await this.call({ type: 'impulse', hit })).result!;
   }
 
   async setLibrary(library: MotionLibrary): Promise<void> {

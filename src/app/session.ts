@@ -11,11 +11,13 @@
  * The main thread only posts messages and receives results here; all the work is in the workers.
  */
 import type { MotionLibrary } from '../core/motion/clip.ts';
-import type { ResponseResult, Scenario } from '../core/response/types.ts';
+import type { ImpulseScenario, ResponseResult, Scenario } from '../core/response/types.ts';
 
 /** What the page needs of the library's responder (src/index.ts, createResponder). */
 export interface PageResponder {
   respond(scenario: Scenario): Promise<ResponseResult>;
+  /** A click's hit (click-hit.ts): an impulse on one body of the recipient, no attacker. */
+  respondToImpulse(hit: ImpulseScenario): Promise<ResponseResult>;
   setLibrary(library: MotionLibrary): Promise<void>;
   free(): void;
 }
@@ -29,7 +31,8 @@ export interface BackgroundJob {
 }
 
 type Job =
-  | { kind: 'main'; gen: number; key: string; scenario: Scenario; tries: number }
+  /** `hit`: the job is a click's impulse (respondToImpulse) instead of the strike `scenario`. */
+  | { kind: 'main'; gen: number; key: string; scenario: Scenario; hit?: ImpulseScenario; tries: number }
   | { kind: 'library'; library: MotionLibrary }
   | { kind: 'background'; gen: number; job: BackgroundJob };
 
@@ -62,7 +65,7 @@ export class ResponseSession {
    * coalesce: one computation is in flight at a time and one waits (the latest; a newer request
    * replaces it), so a slider drag computes what it can keep up with, and the value it ends on.
    */
-  request(scenario: Scenario, key: string, debounceMs = 120): void {
+  request(scenario: Scenario, key: string, debounceMs = 120, hit?: ImpulseScenario): void {
     this.counts.requested++;
     this.lastRequest = performance.now();
     this.backgroundQueue.length = 0;
@@ -76,7 +79,7 @@ export class ResponseSession {
       return;
     }
     this.gen++;
-    const job = { kind: 'main' as const, gen: this.gen, key, scenario, tries: 0 };
+    const job = { kind: 'main' as const, gen: this.gen, key, scenario, hit, tries: 0 };
     this.debouncing = true;
     const fire = (): void => {
       this.debouncing = false;
@@ -158,7 +161,7 @@ export class ResponseSession {
         await this.responder.setLibrary(job.library);
       } else if (job.kind === 'main') {
         this.counts.started++;
-        const result = await this.responder.respond(job.scenario);
+        const result = job.hit ? await this.responder.respondToImpulse(job.hit) : await this.responder.respond(job.scenario);
         if (job.gen !== this.gen) {
           this.counts.stale++;
           return;

@@ -5,7 +5,7 @@
 import type { Page } from 'playwright-core';
 import type { BurstHook, ResultSummary } from '../../src/app/hook.ts';
 
-type HookView = Omit<BurstHook, 'setControl' | 'seek' | 'play' | 'pause' | 'pickCandidate' | 'exportJson' | 'exportBvh' | 'viewCheck' | 'lookAt' | 'bodyPose'>;
+type HookView = Omit<BurstHook, 'setControl' | 'seek' | 'play' | 'pause' | 'pickCandidate' | 'exportJson' | 'exportBvh' | 'viewCheck' | 'lookAt' | 'bodyPose' | 'screenOf'>;
 
 /** A JSON copy of the hook's figures. */
 export async function hookState(page: Page): Promise<HookView> {

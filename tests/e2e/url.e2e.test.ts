@@ -24,13 +24,13 @@ function params(url: string): Record<string, string> {
 test('the URL round-trips the controls, and a link reproduces the response exactly', async () => {
   const { page, context, errors } = session;
   const query = {
-    facing: '-45', delay: '0.2', friction: '0.8', distance: '0', strength: '1.2', speed: '0.5',
+    facing: '-45', delay: '0.2', friction: '0.8', distance: '0', strength: '1.2', impulse: '60', speed: '0.5',
     attacker: 'humanoid3d_punch', recipient: 'humanoid3d_walk', hold: '1', loop: '0', row: '0',
   };
   await page.goto(`${inject('burstUrl')}?${new URLSearchParams(query)}`, { waitUntil: 'load' });
   const s = await waitReady(page, { responder: true });
   expect(s.controls).toEqual({
-    facingDeg: -45, delay: 0.2, friction: 0.8, distance: 0, strength: 1.2, speed: 0.5,
+    facingDeg: -45, delay: 0.2, friction: 0.8, distance: 0, strength: 1.2, hitImpulse: 60, speed: 0.5,
     attackerClip: 'humanoid3d_punch', recipientClip: 'humanoid3d_walk', hold: true, loop: false, showRow: false,
   });
   // the widgets show the link's values

@@ -22,7 +22,8 @@ import type { BodyShape, CharacterDefinition } from '../../core/character/types.
 
 const geometries = new WeakMap<CharacterDefinition, THREE.BufferGeometry>();
 
-function shapeGeometry(shape: BodyShape): THREE.BufferGeometry {
+/** A body's shape as drawn, in its own body frame (metres). */
+export function shapeGeometry(shape: BodyShape): THREE.BufferGeometry {
   let g: THREE.BufferGeometry;
   if (shape.kind === 'capsule') {
     // three's capsule lies along +Y; turn it onto the shape's axis.
