@@ -123,3 +123,15 @@ export function blowSide(facingDeg: number): 'front' | 'back' | 'left' | 'right'
 
 /** The reaction a blow from that side should give: away from the attacker. */
 export const EXPECTED_SIDE = { front: 'backward', back: 'forward', left: 'right', right: 'left' } as const;
+
+/**
+ * The reaction sides a blow from this facing may give: away from the attacker, that is the
+ * EXPECTED_SIDE of every side within 45 degrees of the facing. A diagonal blow (45, 135, 225, 315)
+ * lies as much toward two sides, so a reaction along the blow is classed as either (kick at 225
+ * pushing forward-left, 10 degrees from the blow, reads as "left").
+ */
+export function expectedSides(facingDeg: number): string[] {
+  const f = ((facingDeg % 360) + 360) % 360;
+  const sides = [['front', 0], ['left', 90], ['back', 180], ['right', 270]] as const;
+  return sides.filter(([, a]) => Math.abs(((f - a + 540) % 360) - 180) <= 45 + 1e-9).map(([s]) => EXPECTED_SIDE[s]);
+}

@@ -11,7 +11,7 @@ import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
 import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
 import { computeResponse, type ResponseContext } from '../src/core/response/pipeline.ts';
 import type { SearchOptions, SearchQuery } from '../src/core/search/query.ts';
-import { blowSide, EXPECTED_SIDE, reactionGrid, reactionLibrary, readReaction, SHARED_MOCAP, sharedMocapFiles, type ReactionRow } from './reactions-audit.ts';
+import { blowSide, EXPECTED_SIDE, expectedSides, reactionGrid, reactionLibrary, readReaction, SHARED_MOCAP, sharedMocapFiles, type ReactionRow } from './reactions-audit.ts';
 
 const median = (xs: number[]) => {
   const s = [...xs].sort((a, b) => a - b);
@@ -56,10 +56,10 @@ export default async function reactionsBench(): Promise<object> {
   const bySide: Record<string, { responses: number; expected: string; expectedFallOrStagger: number; families: Record<string, number> }> = {};
   for (const r of hard) {
     const side = blowSide(r.facingDeg);
-    const e = (bySide[side] ??= { responses: 0, expected: EXPECTED_SIDE[side], expectedFallOrStagger: 0, families: {} });
+    const e = (bySide[side] ??= { responses: 0, expected: `${EXPECTED_SIDE[side]} (at a diagonal facing, or the side the blow leans to)`, expectedFallOrStagger: 0, families: {} });
     e.responses++;
     e.families[r.family] = (e.families[r.family] ?? 0) + 1;
-    if (r.family !== 'recover' && r.side === EXPECTED_SIDE[side]) e.expectedFallOrStagger++;
+    if (r.family !== 'recover' && expectedSides(r.facingDeg).includes(r.side)) e.expectedFallOrStagger++;
   }
   const db = search.database;
   return {

@@ -7,6 +7,7 @@
  *   npx tsx scripts/filmstrip.ts out.png '{"attackerClip":"humanoid3d_kick","recipientClip":"humanoid3d_walk","recipientHold":true,"facingDeg":0}' [panels] [stepSeconds] [libraryDir...]
  *
  * Library folders after the step (burst import's output) are added to the shipped clips.
+ * BURST_OPTIONS (JSON) sets response options, e.g. BURST_OPTIONS='{"minActiveTime":0.35}'.
  */
 import { writeFileSync } from 'node:fs';
 import { chromium } from 'playwright-core';
@@ -27,7 +28,7 @@ const extra = process.argv.slice(6);
 const library = extra.length === 0 ? await loadShippedLibrary() : mergeLibraries([await loadShippedLibrary(), ...extra.map((d) => readLibraryDir(d))], ['the shipped library', ...extra]);
 const physics = await LocalPhysics.load(HUMANOID);
 const search = new LocalSearch(library, HUMANOID);
-const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
+const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate, options: JSON.parse(process.env.BURST_OPTIONS ?? '{}') };
 const r = await computeResponse(ctx, scen);
 physics.free();
 const proxies = capsuleProxies(HUMANOID);

@@ -8,7 +8,7 @@ import { describe, expect, test } from 'vitest';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { LocalPhysics, LocalSearch } from '../../src/core/response/local.ts';
 import { computeResponse, type ResponseContext } from '../../src/core/response/pipeline.ts';
-import { blowSide, EXPECTED_SIDE, reactionGrid, reactionLibrary, readReaction, SHARED_MOCAP, sharedMocapFiles, type ReactionRow } from '../../bench/reactions-audit.ts';
+import { blowSide, expectedSides, reactionGrid, reactionLibrary, readReaction, SHARED_MOCAP, sharedMocapFiles, type ReactionRow } from '../../bench/reactions-audit.ts';
 
 const have = sharedMocapFiles().length > 0;
 
@@ -40,7 +40,7 @@ describe(`reactions found in the shared reaction mocap (needs ${SHARED_MOCAP}; s
     const hard = (await grid()).filter((r) => r.strength === 3);
     for (const side of [['front'], ['back'], ['left', 'right']] as const) {
       const of = hard.filter((r) => (side as readonly string[]).includes(blowSide(r.facingDeg)));
-      const away = of.filter((r) => r.family !== 'recover' && r.side === EXPECTED_SIDE[blowSide(r.facingDeg)]);
+      const away = of.filter((r) => r.family !== 'recover' && expectedSides(r.facingDeg).includes(r.side));
       expect(away.length, `${side.join(' and ')}:\n${table(of)}`).toBeGreaterThan(of.length / 2);
     }
   });

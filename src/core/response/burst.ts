@@ -3,7 +3,7 @@
  * to return to, simulation 2 with the controller tracking a slerp toward that clip after the
  * reaction delay, and the final blend of simulation 2 over the found clip.
  */
-import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, JOINT_COUNT, POSE_ROOT_ROT, POSE_STRIDE, SUPPORT_BODIES } from '../character/layout.ts';
+import { BODY_COUNT, BODY_FRAME_STRIDE, JOINT_COUNT, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Clip } from '../motion/clip.ts';
 import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
@@ -18,7 +18,7 @@ import { resolveClip, type ResponseContext, type ResponseOptions } from './optio
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
 import { headingOf, placePose, wrapAngle, type Placement } from './placement.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
-import { bodyLowestY, frameLowestY } from './quality.ts';
+import { frameLowestY } from './quality.ts';
 import { STRIKE_CONTACT_WINDOW, trackPose, trackPoses, type Track } from './scene.ts';
 import { strikingLimb } from './strike.ts';
 import { dcos, dsin } from '../motion/dmath.ts';
@@ -146,10 +146,10 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   });
   const tD = now();
 
-  // Final blend: the found clip placed on simulation 2's last frame (footPlacement).
+  // Final blend: the found clip placed on simulation 2's last frame (clipPlacement).
   const clipAt = new Float32Array(POSE_STRIDE);
   samplePose(mClip, m.clipTime, clipAt);
-  const placement = footPlacement(def, clipAt, rec2.recipientPoses, rec2.recipientBodies, K);
+  const placement = clipPlacement(def, clipAt, rec2.recipientPoses, rec2.recipientBodies, K);
   const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement);
 
   const warnings: string[] = [];
@@ -195,42 +195,26 @@ export const MAX_ROTATION_SPEED = 35;
 /** ... and no root moves faster than this, m/s (blend.ts limitRootSpeed). */
 export const MAX_ROOT_SPEED = 4.5;
 
-/** A foot counts as planted for the placement while its sole is this close to the ground, metres. */
-export const PLACEMENT_PLANT_HEIGHT = 0.04;
-
 /**
  * Where the found clip goes: its heading on the pelvis's at simulation 2's last frame (K), and its
- * support foot (the lower one at the match frame, if it stands on the ground) on simulation 2's
- * same foot, when that one stands on the ground too; otherwise its horizontal centre of mass on
- * simulation 2's. The planted foot then stays where the physics put it across the blend, instead
- * of sliding by the difference (a foot that simulation 2 dragged along the ground steps in the
- * blend instead: swing.ts stepFeet); the centre-of-mass fallback keeps the displacement the physics gave
- * the body when no foot is down (the clip's pelvis may sit several centimetres off its centre of mass).
+ * horizontal centre of mass at the match frame on simulation 2's at K. The blend spreads the root's
+ * error at K over the transition, so the body carries the momentum the physics gave it into the
+ * clip: placed by a support foot instead, a clip standing upright over its foot pulls a pushed,
+ * leaning body back by the lean (or throws it forward), and the spread turns that into a root
+ * velocity the hit never gave (measured on the quality grid: 24 of 48 strength pairs failed
+ * "stronger pushes farther" placed by the foot, 19 by the centre of mass; foot skate fails 27 and
+ * 22, attacker overlaps 6 and 3). A foot that must then move to the clip's stance steps
+ * (swing.ts stepFeet).
  */
-export function footPlacement(def: CharacterDefinition, clipAt: Float32Array, sim2: Float32Array, sim2Bodies: Float32Array, K: number): Placement {
+export function clipPlacement(def: CharacterDefinition, clipAt: Float32Array, sim2: Float32Array, sim2Bodies: Float32Array, K: number): Placement {
   const clipBodies = new Float32Array(BODY_FRAME_STRIDE);
   computeBodyTransforms(def, clipAt, 1, clipBodies);
   const yaw = wrapAngle(headingOf(sim2, K * POSE_STRIDE + POSE_ROOT_ROT) - headingOf(clipAt, POSE_ROOT_ROT));
-  const so = K * BODY_FRAME_STRIDE;
-  let foot = -1, low = Infinity;
-  for (const b of SUPPORT_BODIES) {
-    const lc = bodyLowestY(def, clipBodies, 0, b), ls = bodyLowestY(def, sim2Bodies, so, b);
-    if (lc < PLACEMENT_PLANT_HEIGHT && ls < PLACEMENT_PLANT_HEIGHT && lc < low) {
-      low = lc; foot = b;
-    }
-  }
-  let cx: number, cz: number, sx: number, sz: number;
-  if (foot >= 0) {
-    cx = clipBodies[foot * BODY_STRIDE]!; cz = clipBodies[foot * BODY_STRIDE + 2]!;
-    sx = sim2Bodies[so + foot * BODY_STRIDE]!; sz = sim2Bodies[so + foot * BODY_STRIDE + 2]!;
-  } else {
-    const cClip = [0, 0, 0], cSim = [0, 0, 0];
-    centreOfMass(def, clipBodies, cClip);
-    centreOfMass(def, sim2Bodies, cSim, so);
-    cx = cClip[0]!; cz = cClip[2]!; sx = cSim[0]!; sz = cSim[2]!;
-  }
+  const cClip = [0, 0, 0], cSim = [0, 0, 0];
+  centreOfMass(def, clipBodies, cClip);
+  centreOfMass(def, sim2Bodies, cSim, K * BODY_FRAME_STRIDE);
   const c = dcos(yaw), sn = dsin(yaw);
-  return { yaw, x: sx - (c * cx + sn * cz), z: sz - (-sn * cx + c * cz) };
+  return { yaw, x: cSim[0]! - (c * cClip[0]! + sn * cClip[2]!), z: cSim[2]! - (-sn * cClip[0]! + c * cClip[2]!) };
 }
 
 /**
