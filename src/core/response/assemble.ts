@@ -142,6 +142,8 @@ function moveClear(
   }
   const moved = new Float64Array(stride);
   const shortfallAt = (x: number, z: number) => (push ? Math.max(0, push.noHitDistance - Math.hypot(x - push.from[0], z - push.from[1])) : 0);
+  // Only an overlap beyond the allowance counts, so the overlap tests seek no shallower one
+  // (deepestOverlap's floor).
   /** How far a move of s metres leaves the after frames from the rules: overlap beyond the allowance plus the push's shortfall. */
   const afterMiss = (s: number): number => {
     let worst = -Infinity, shortfall = 0;
@@ -154,7 +156,7 @@ function moveClear(
         moved[e + 1] = afterSeg[i * stride + e + 1]!;
         moved[e + 2] = afterSeg[i * stride + e + 2]! + dz * s;
       }
-      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), moved).depth);
+      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), moved, 0xffff, o.maxCharacterOverlap).depth);
     }
     return Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
   };
@@ -167,7 +169,7 @@ function moveClear(
       if (!ap) continue;
       computeBodyTransforms(def, pose, 1, bodies);
       worldSegments(proxies, bodies, 0, rSeg);
-      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), rSeg).depth);
+      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), rSeg, 0xffff, o.maxCharacterOverlap).depth);
     }
     return Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
   };

@@ -81,7 +81,8 @@ export function sweptFirstContact(
   s.sample(a, b, t0);
   let free = t0;
   const test = (t: number): SweptContact | null => {
-    const o = deepestOverlap(s.proxies, s.segA, s.segB);
+    // Only a touch matters here (depth > 0): pairs that cannot touch are passed over.
+    const o = deepestOverlap(s.proxies, s.segA, s.segB, 0xffff, 0);
     if (o.depth <= 0) return null;
     const c = { time: t, freeTime: free, attackerBody: o.a, recipientBody: o.b, depth: o.depth };
     return accept(c, t) ? c : null;

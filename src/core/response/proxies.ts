@@ -100,20 +100,87 @@ function clamp01(v: number): number {
 }
 
 /**
+ * Bounding spheres of every body's proxy from its world segment: 4 floats a body into `out`, the
+ * segment's midpoint and radius (half its length plus the proxy's radius), metres. Every point of
+ * the capsule lies inside its sphere.
+ */
+export function segmentSpheres(proxies: Proxies, seg: Float64Array, out: Float64Array): void {
+  for (let i = 0; i < BODY_COUNT; i++) {
+    const o = 6 * i, q = 4 * i;
+    const ex = seg[o + 3]! - seg[o]!, ey = seg[o + 4]! - seg[o + 1]!, ez = seg[o + 5]! - seg[o + 2]!;
+    out[q] = seg[o]! + 0.5 * ex;
+    out[q + 1] = seg[o + 1]! + 0.5 * ey;
+    out[q + 2] = seg[o + 2]! + 0.5 * ez;
+    out[q + 3] = 0.5 * Math.sqrt(ex * ex + ey * ey + ez * ez) + proxies[7 * i + 6]!;
+  }
+}
+
+/**
+ * Slack of the sphere rejection, metres: a pair is passed over only when its spheres show it
+ * shallower than what it must beat by this much, far above the rounding of either test, so the
+ * rejection never turns down a pair that the exact test would have chosen.
+ */
+export const REJECT_SLACK = 1e-9;
+
+const _sphA = new Float64Array(4 * BODY_COUNT);
+const _sphB = new Float64Array(4 * BODY_COUNT);
+
+/**
  * The deepest overlap (metres, > 0 when touching) between any body of character A and any body of
- * character B, from their world segments; and which pair. `bodiesB` may be restricted by a mask.
+ * character B, from their world segments; and which pair (the first in A-major order at that
+ * depth). `maskB` restricts B's bodies. With a `floor` (metres), only overlaps deeper than it are
+ * sought: when the deepest is deeper, it and its pair are as without a floor; otherwise the depth
+ * returned is some value no deeper than the floor (-Infinity with pair -1, -1 when no pair could
+ * reach it). Pairs whose bounding spheres (segmentSpheres) show they cannot beat the floor or the
+ * deepest so far are passed over without the exact segment distance; the result is the same.
  */
 export function deepestOverlap(
   proxies: Proxies,
   segA: Float64Array,
   segB: Float64Array,
   maskB = 0xffff,
+  floor = -Infinity,
 ): { depth: number; a: number; b: number } {
+  segmentSpheres(proxies, segA, _sphA);
+  segmentSpheres(proxies, segB, _sphB);
+  if (floor > -Infinity) {
+    // Both characters' boxes around their spheres: no pair comes nearer than the boxes' gap.
+    let gx = 0, gy = 0, gz = 0;
+    for (let c = 0; c < 3; c++) {
+      let loA = Infinity, hiA = -Infinity, loB = Infinity, hiB = -Infinity;
+      for (let i = 0; i < BODY_COUNT; i++) {
+        const x = _sphA[4 * i + c]!, r = _sphA[4 * i + 3]!;
+        if (x - r < loA) loA = x - r;
+        if (x + r > hiA) hiA = x + r;
+        if (((maskB >> i) & 1) === 0) continue;
+        const y = _sphB[4 * i + c]!, q = _sphB[4 * i + 3]!;
+        if (y - q < loB) loB = y - q;
+        if (y + q > hiB) hiB = y + q;
+      }
+      const g = Math.max(0, loB - hiA, loA - hiB);
+      if (c === 0) gx = g;
+      else if (c === 1) gy = g;
+      else gz = g;
+    }
+    // Boxes apart by a gap put every pair at least that far apart (depth <= -gap); boxes that
+    // meet say nothing.
+    const gap = Math.sqrt(gx * gx + gy * gy + gz * gz);
+    if (gap > 0 && -gap <= floor - REJECT_SLACK) return { depth: -Infinity, a: -1, b: -1 };
+  }
   let best = -Infinity, ba = -1, bb = -1;
   for (let i = 0; i < BODY_COUNT; i++) {
     const ri = proxies[7 * i + 6]!;
+    const cx = _sphA[4 * i]!, cy = _sphA[4 * i + 1]!, cz = _sphA[4 * i + 2]!, ci = _sphA[4 * i + 3]!;
     for (let j = 0; j < BODY_COUNT; j++) {
       if (((maskB >> j) & 1) === 0) continue;
+      // The pair's depth is at most ci + cj - |centres|; it matters only above `beat`.
+      const beat = best > floor ? best : floor;
+      if (beat > -Infinity) {
+        const reach = ci + _sphB[4 * j + 3]! - beat + REJECT_SLACK;
+        if (reach <= 0) continue;
+        const x = _sphB[4 * j]! - cx, y = _sphB[4 * j + 1]! - cy, z = _sphB[4 * j + 2]! - cz;
+        if (x * x + y * y + z * z >= reach * reach) continue;
+      }
       const rr = ri + proxies[7 * j + 6]!;
       const d = rr - Math.sqrt(segmentDistanceSq(segA, 6 * i, segB, 6 * j));
       if (d > best) {
