@@ -39,6 +39,7 @@ import { inTasks, nextTask } from './tasks.ts';
 import { Timeline } from './timeline.ts';
 import { crashWorker, trackWorkers } from './worker-registry.ts';
 import { HitChain } from './hit-chain.ts';
+import { HelpPanel } from './help.ts';
 import { clickImpulse, HitPicker } from './hit-pick.ts';
 import { roundHit } from './click-hit.ts';
 
@@ -164,6 +165,10 @@ $('title').append(presetBar((p) => {
   recompute(0);
 }));
 $('side').append(libraryPanel.element);
+const help = new HelpPanel();
+$('title').prepend(help.button);
+$('title').after(help.element);
+help.onToggle = () => updateClear();
 let panel: ControlPanel | null = null;
 
 // --- drawing: all of it in the render worker; the page keeps the orbit camera ---------------------
@@ -478,6 +483,7 @@ async function start(): Promise<void> {
   await renderClient.start();
   loading.advance('module');
   rig = new CameraRig(renderClient.canvases.view);
+  help.showIfFirstVisit();
   updateClear();
   const panels = new ResizeObserver(() => updateClear());
   for (const el of [$('side'), statusLine]) panels.observe(el);
@@ -531,6 +537,7 @@ async function start(): Promise<void> {
   // small screens: the playback folder closed (the timeline has play and speed) and the library folded
   if (matchMedia('(max-width: 1100px), (max-height: 760px)').matches) {
     panel.closeFolder('playback');
+    panel.closeFolder('click a body to hit it');
     libraryPanel.setCollapsed(true);
   }
   updateClear();
