@@ -3,14 +3,15 @@
  * the trunk or head first, and a contact check that cannot step over a fast limb.
  */
 import { beforeAll, describe, expect, test } from 'vitest';
-import { BODY_FRAME_STRIDE, BODY_NAMES, MIRROR_BODY } from '../../src/core/character/layout.ts';
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_NAMES, MIRROR_BODY } from '../../src/core/character/layout.ts';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import type { MotionLibrary } from '../../src/core/motion/clip.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { sweptFirstContact, type BodySource } from '../../src/core/response/contact.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from '../../src/core/response/proxies.ts';
 import { isStrikeContact, placeSceneApart } from '../../src/core/response/scene.ts';
-import { findStrike } from '../../src/core/response/strike.ts';
+import { findStrike, strikeDepthAt, strikeDistance } from '../../src/core/response/strike.ts';
+import { rng } from './search.fixture.ts';
 
 let library: MotionLibrary;
 beforeAll(async () => {
@@ -81,5 +82,71 @@ describe('the swept contact check', () => {
     expect(depth(c!.time)).toBeGreaterThan(0);
     // ... and at the 30 fps frames alone nothing touches: a non-swept check would step over it.
     for (let k = 0; k <= 6; k++) expect(depth(k / 30), `frame ${k}`).toBeLessThanOrEqual(0);
+  });
+});
+
+describe('the strike distance', () => {
+  /** The full scan on the 1 cm grid: every distance measured. */
+  function fullScan(
+    proxies: Float64Array, body: number, strikeSeg: Float64Array[], targetSeg: Float64Array[], dx: number, dz: number, depth: number, minD: number, maxD: number,
+  ): { distance: number; depth: number; measured: number } {
+    let bestD = minD, bestDepth = -Infinity, measured = 0;
+    for (let d = maxD; d >= minD - 1e-9; d -= 0.01) {
+      const r = strikeDepthAt(proxies, body, strikeSeg, targetSeg, dx, dz, d);
+      measured++;
+      if (r >= depth) return { distance: d, depth: r, measured };
+      if (r > bestDepth) {
+        bestDepth = r; bestD = d;
+      }
+    }
+    return { distance: bestD, depth: bestDepth, measured };
+  }
+
+  test('is the full scan\'s, bit for bit, for goals it reaches and goals it does not', () => {
+    const proxies = capsuleProxies(HUMANOID);
+    const r = rng(5);
+    const segsOf = (name: string, from: number, frames: number, yaw: number): Float64Array[] => {
+      const c = clip(name), out: Float64Array[] = [], bodies = new Float64Array(BODY_FRAME_STRIDE);
+      const cs = Math.cos(yaw), sn = Math.sin(yaw);
+      for (let k = 0; k < frames; k++) {
+        const f = Math.min(c.frameCount - 1, from + k);
+        bodies.set(c.bodies.subarray(f * BODY_FRAME_STRIDE, (f + 1) * BODY_FRAME_STRIDE));
+        const seg = new Float64Array(6 * BODY_COUNT);
+        worldSegments(proxies, bodies, 0, seg);
+        // Turned about the clip's first root, on the ground.
+        const ox = c.bodies[0]!, oz = c.bodies[2]!;
+        for (let e = 0; e < seg.length; e += 3) {
+          const x = seg[e]! - ox, z = seg[e + 2]! - oz;
+          seg[e] = cs * x + sn * z;
+          seg[e + 2] = -sn * x + cs * z;
+        }
+        out.push(seg);
+      }
+      return out;
+    };
+    let reached = 0, missed = 0, fullMeasured = 0;
+    for (const name of ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick']) {
+      const s = findStrike(clip(name), 0);
+      const f0 = Math.max(0, Math.round(s.clipTime * clip(name).fps) - 3);
+      for (let n = 0; n < 24; n++) {
+        const strikeSeg = segsOf(name, f0, 7, 0);
+        const targetSeg = segsOf('humanoid3d_walk', Math.floor(r() * 20), 7, r() * 2 * Math.PI);
+        // Along the strike (from the pelvis toward the striking body at its moment), give or take 0.4 rad.
+        const m = strikeSeg[3]!, b6 = 6 * s.body;
+        const h = Math.atan2(m[b6]! + m[b6 + 3]! - m[0]! - m[3]!, m[b6 + 2]! + m[b6 + 5]! - m[2]! - m[5]!) + (r() - 0.5) * 0.8;
+        const dx = Math.sin(h), dz = Math.cos(h);
+        for (const goal of [-0.3, 0, 0.03, 0.06, 0.1, 0.2, 0.5]) {
+          const want = fullScan(proxies, s.body, strikeSeg, targetSeg, dx, dz, goal, 0.3, 2.5);
+          const got = strikeDistance(proxies, s.body, strikeSeg, targetSeg, dx, dz, goal, 0.3, 2.5);
+          expect(got).toEqual({ distance: want.distance, depth: want.depth });
+          if (want.depth >= goal) reached++;
+          else missed++;
+          fullMeasured += want.measured;
+        }
+      }
+    }
+    expect(reached).toBeGreaterThan(100);
+    expect(missed).toBeGreaterThan(100);
+    expect(fullMeasured).toBeGreaterThan(10000);
   });
 });

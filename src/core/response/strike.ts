@@ -90,21 +90,64 @@ export function strikeDepthAt(proxies: Proxies, body: number, strikeSeg: Float64
 }
 
 /**
+ * Slack of the scan's skipping, metres: above the rounding of the depth and the error of
+ * segmentDistanceSq's near-parallel fallback (at most 1e-6 m^2 over the longer segment's length:
+ * under 2e-5 m for proxies 6 cm long or more).
+ */
+export const SKIP_SLACK = 1e-4;
+
+const _grid: number[] = [];
+const _depth: number[] = [];
+
+/**
  * The distance along (dx, dz) at which the strike reaches `depth` into the target: the largest one
  * on a 1 cm grid from maxD down to minD (the depth is not monotonic near the attacker, so the scan
  * runs inward from far away). Where no distance reaches it, the distance of the deepest reach.
+ *
+ * The reach is measured at every grid distance that could be the answer and at no other: moving
+ * the target by x changes every segment distance, so the depth too, by at most |x| (1-Lipschitz),
+ * so a depth r at one distance rules out every distance within (goal - r) of it. The answer is the
+ * one the full scan gives.
  */
 export function strikeDistance(
   proxies: Proxies, body: number, strikeSeg: Float64Array[], targetSeg: Float64Array[], dx: number, dz: number,
   depth: number, minD: number, maxD: number,
 ): { distance: number; depth: number } {
-  let bestD = minD, bestDepth = -Infinity;
+  // The grid as the full scan steps it (the same rounding).
+  let n = 0;
   for (let d = maxD; d >= minD - 1e-9; d -= 0.01) {
-    const r = strikeDepthAt(proxies, body, strikeSeg, targetSeg, dx, dz, d);
-    if (r >= depth) return { distance: d, depth: r };
+    _grid[n] = d;
+    _depth[n++] = NaN;
+  }
+  const at = (i: number): number => {
+    let r = _depth[i]!;
+    if (Number.isNaN(r)) r = _depth[i] = strikeDepthAt(proxies, body, strikeSeg, targetSeg, dx, dz, _grid[i]!);
+    return r;
+  };
+  /** The next grid index after i whose depth could reach `goal`, given the depth r at i. */
+  const next = (i: number, r: number, goal: number): number => {
+    const reach = goal - r - SKIP_SLACK;
+    let j = i + 1;
+    while (j < n && _grid[i]! - _grid[j]! < reach) j++;
+    return j;
+  };
+  // The first distance that reaches the goal.
+  let most = -Infinity;
+  for (let i = 0; i < n; ) {
+    const r = at(i);
+    if (r >= depth) return { distance: _grid[i]!, depth: r };
+    if (r > most) most = r;
+    i = next(i, r, depth);
+  }
+  // None does: the first deepest. A distance that cannot reach the deepest measured cannot be it.
+  let bestD = minD, bestDepth = -Infinity;
+  for (let i = 0; i < n; ) {
+    const r = at(i);
     if (r > bestDepth) {
-      bestDepth = r; bestD = d;
+      bestDepth = r; bestD = _grid[i]!;
     }
+    if (r > most) most = r;
+    i = next(i, r, most);
   }
   return { distance: bestD, depth: bestDepth };
 }
