@@ -185,8 +185,27 @@ export interface KinematicContact {
   depth: number;
 }
 
-function sourceOf(def: CharacterDefinition, tr: Track): BodySource {
-  return (t, out) => trackBodies(def, tr, t, out);
+/**
+ * A track's body transforms as the contact check's source. A held track's are computed once; with
+ * a `memo` (times to transforms, for this track only), each time's are computed once, and a later
+ * check of the same track (another placement of the recipient) reads them back.
+ */
+function sourceOf(def: CharacterDefinition, tr: Track, memo?: Map<number, Float64Array>): BodySource {
+  if (tr.speed === 0) {
+    const held = new Float64Array(BODY_FRAME_STRIDE);
+    trackBodies(def, tr, 0, held);
+    return (_t, out) => out.set(held);
+  }
+  if (!memo) return (t, out) => trackBodies(def, tr, t, out);
+  return (t, out) => {
+    let bodies = memo.get(t);
+    if (!bodies) {
+      bodies = new Float64Array(BODY_FRAME_STRIDE);
+      trackBodies(def, tr, t, bodies);
+      memo.set(t, bodies);
+    }
+    out.set(bodies);
+  };
 }
 
 /**
@@ -197,13 +216,14 @@ function sourceOf(def: CharacterDefinition, tr: Track): BodySource {
  */
 export function firstContact(
   def: CharacterDefinition, scene: PlacedScene, until = Infinity, graze = 0, grazed?: { depth: number; contact: KinematicContact | null },
+  attackerMemo?: Map<number, Float64Array>,
 ): KinematicContact | null {
   const end = Math.min(until, trackDuration(scene.attacker));
   const kin = (c: SweptContact): KinematicContact => ({
     time: c.time, startTime: Math.max(0, Math.floor(c.freeTime * RECORD_RATE + 1e-6) / RECORD_RATE),
     attackerBody: c.attackerBody, recipientBody: c.recipientBody, depth: c.depth,
   });
-  const c = sweptFirstContact(def, sourceOf(def, scene.attacker), sourceOf(def, scene.recipient), 0, end, (h) => {
+  const c = sweptFirstContact(def, sourceOf(def, scene.attacker, attackerMemo), sourceOf(def, scene.recipient), 0, end, (h) => {
     if (graze <= 0 || h.depth > graze || isStrikeContact(scene, kin(h))) return true;
     if (grazed && h.depth > grazed.depth) {
       grazed.depth = h.depth;
@@ -243,6 +263,9 @@ export function placeSceneApart(
   const free = opts.distance === undefined && opts.lateral === undefined;
   const offsets = free ? LATERAL_OFFSETS : [opts.lateral ?? 0];
   const depths = free ? FALLBACK_DEPTHS : [DEFAULT_STRIKE_DEPTH];
+  // Every placement moves only the recipient: the attacker's bodies at each checked time (for
+  // each start the overlap pushes it to) are computed once.
+  const attackerMemo = new Map<number, Map<number, Float64Array>>();
   let first: ReturnType<typeof placeApartAt> | null = null;
   let grazing: ReturnType<typeof placeApartAt> | null = null;
   // The first placement where the strike is the first contact and nothing else touches before it;
@@ -252,7 +275,7 @@ export function placeSceneApart(
     for (const depth of depths) {
       // The first placement is checked to the end of the clip (a miss is a result); the others only
       // until just after the strike, which they must land.
-      const r = placeApartAt(def, attackerClip, recipientClip, { ...opts, lateral, depth }, free ? GRAZE_DEPTH : 0, first ? STRIKE_CONTACT_WINDOW + 0.1 : Infinity);
+      const r = placeApartAt(def, attackerClip, recipientClip, { ...opts, lateral, depth }, free ? GRAZE_DEPTH : 0, first ? STRIKE_CONTACT_WINDOW + 0.1 : Infinity, attackerMemo);
       if (first && r.contact === null) continue;
       first ??= r;
       const struck = r.contact === null || isStrikeContact(r.scene, r.contact);
@@ -285,13 +308,18 @@ function shallowWarning(scene: PlacedScene): string[] {
     : [];
 }
 
-function placeApartAt(def: CharacterDefinition, attackerClip: Clip, recipientClip: Clip, opts: SceneOptions, graze: number, afterStrike: number) {
+function placeApartAt(
+  def: CharacterDefinition, attackerClip: Clip, recipientClip: Clip, opts: SceneOptions, graze: number, afterStrike: number,
+  attackerMemo: Map<number, Map<number, Float64Array>>,
+) {
   let { attackerStart, recipientStart } = opts;
   const dt = 1 / CONTACT_CHECK_RATE;
   for (;;) {
     const scene = placeScene(def, attackerClip, recipientClip, { ...opts, attackerStart, recipientStart });
     const grazed = { depth: 0, contact: null as KinematicContact | null };
-    const contact = firstContact(def, scene, scene.strikeTime + afterStrike, graze, grazed);
+    let memo = attackerMemo.get(attackerStart);
+    if (!memo) attackerMemo.set(attackerStart, (memo = new Map()));
+    const contact = firstContact(def, scene, scene.strikeTime + afterStrike, graze, grazed, memo);
     if (contact === null || contact.time > 0 || scene.strikeTime <= dt) return { scene, contact, attackerStart, recipientStart, grazed };
     attackerStart += dt;
     if (!opts.recipientHold) recipientStart += dt;
