@@ -1,7 +1,10 @@
 /**
- * The search's top candidates beside the Figure 1 plot: clip, re-entry time, hand-over time and
- * window distance, with the picked candidate's cost broken down by body group (position and
- * orientation terms, drawn as bars). Picking a row calls onPick; the page shows its ghost.
+ * The search's top candidates beside the Figure 1 plot, in cost order (the search's window
+ * distance, least first): clip, re-entry time, hand-over time and cost, the chosen match marked,
+ * with the picked candidate's cost broken down by body group (position and orientation terms,
+ * drawn as bars). The chosen match is not always the cheapest: the response passes over a
+ * candidate that would walk into the attacker or come back against the blow (burst.ts
+ * chooseMatch), and its row says so. Picking a row calls onPick; the page shows its ghost.
  */
 import type { MatchCandidate } from '../core/response/types.ts';
 
@@ -11,6 +14,8 @@ export class CandidatesPanel {
   private readonly breakdown = document.createElement('div');
   private candidates: MatchCandidate[] = [];
   private picked = -1;
+  /** Index of the chosen match in the list shown, or -1. */
+  private chosen = -1;
   onPick: (c: MatchCandidate | null, index: number) => void = () => {};
 
   constructor() {
@@ -28,23 +33,36 @@ export class CandidatesPanel {
     });
   }
 
-  /** Shows the chosen match first, then its alternatives; clears any pick. */
-  setCandidates(list: MatchCandidate[], note = ''): void {
+  /**
+   * Shows the chosen match and its alternatives in cost order (a candidate listed twice, once),
+   * the chosen one marked; clears any pick. `byAttacker`: the constraints that passed over a
+   * cheaper candidate are the attacker's (a strike) rather than the blow's alone (a click's hit).
+   */
+  setCandidates(chosen: MatchCandidate | null, alternatives: MatchCandidate[], note = '', byAttacker = true): void {
+    const list = orderByCost(chosen, alternatives);
     this.candidates = list;
     this.picked = -1;
+    this.chosen = chosen ? list.indexOf(chosen) : -1;
+    const why = byAttacker ? 'clears the attacker' : 'moves with the blow';
+    const whyLong = byAttacker
+      ? 'the cheaper candidates would walk into the attacker after the hand-over, or carry the body back against the blow'
+      : 'the cheaper candidates would carry the body back against the blow';
     const rows: string[] = [
       '<tr><th>#</th><th>clip</th><th title="clip time where the motion re-enters motion capture, seconds">at s</th>' +
         '<th title="transition length after the impact, seconds">hand-over</th><th title="window distance D">cost</th></tr>',
     ];
     list.forEach((c, i) => {
+      const mark = i !== this.chosen ? '' : i === 0
+        ? '<span class="tag" title="the chosen match: the cheapest candidate">chosen</span>'
+        : `<span class="tag" title="the chosen match, though ${i} cost${i > 1 ? '' : 's'} less: ${esc(whyLong)}">chosen: ${esc(why)}</span>`;
       rows.push(
-        `<tr data-index="${i}" class="${i === 0 ? 'chosen' : ''}"><td>${i + 1}</td><td title="${esc(c.clip)}">${esc(shortClipName(c.clip))}</td>` +
+        `<tr data-index="${i}" class="${i === this.chosen ? 'chosen' : ''}"><td>${i + 1}</td><td title="${esc(c.clip)}">${esc(shortClipName(c.clip))}${mark}</td>` +
           `<td>${c.clipTime.toFixed(2)}</td><td>${c.handoverTime.toFixed(2)}</td><td>${fmt(c.distance)}</td></tr>`,
       );
     });
     if (list.length === 0) rows.push(`<tr><td colspan="5" class="muted">${esc(note || 'no match yet')}</td></tr>`);
     this.table.innerHTML = rows.join('');
-    this.showBreakdown(list[0] ?? null, list.length ? 'chosen match' : '');
+    this.showBreakdown(chosen, chosen ? 'chosen match' : '');
   }
 
   /** Picks candidate i (or none with -1) and reports it. */
@@ -54,7 +72,7 @@ export class CandidatesPanel {
       row.classList.toggle('picked', Number((row as HTMLElement).dataset.index) === this.picked);
     }
     const c = this.picked >= 0 ? this.candidates[this.picked]! : null;
-    this.showBreakdown(c ?? this.candidates[0] ?? null, c ? `candidate ${this.picked + 1} (ghost shown)` : 'chosen match');
+    this.showBreakdown(c ?? this.candidates[this.chosen] ?? null, c ? `candidate ${this.picked + 1} (ghost shown)` : 'chosen match');
     this.onPick(c, this.picked);
   }
 
@@ -82,6 +100,17 @@ export class CandidatesPanel {
       `<div class="muted">${esc(label)}: cost by group</div>` +
       `<div class="muted"><span class="key pos"></span>position <span class="key ori"></span>orientation</div>${bars}`;
   }
+}
+
+/**
+ * The chosen match and its alternatives, each once (the same clip, re-entry and hand-over is one
+ * candidate), least cost first; the chosen object itself is in the list. Ties keep the given order.
+ */
+export function orderByCost(chosen: MatchCandidate | null, alternatives: MatchCandidate[]): MatchCandidate[] {
+  const out: MatchCandidate[] = chosen ? [chosen] : [];
+  const same = (a: MatchCandidate, b: MatchCandidate) => a.clip === b.clip && a.clipTime === b.clipTime && a.handoverTime === b.handoverTime;
+  for (const c of alternatives) if (!out.some((o) => same(o, c))) out.push(c);
+  return out.map((c, i) => ({ c, i })).sort((a, b) => a.c.distance - b.c.distance || a.i - b.i).map((x) => x.c);
 }
 
 /** A clip name without the shipped library's common "humanoid3d_" prefix, for narrow columns. */

@@ -283,7 +283,7 @@ function showPreview(): void {
   const a = clipByName.get(controls.attackerClip), r = clipByName.get(controls.recipientClip);
   if (!a || !r) return;
   show(shownFromPreview(a, r, controls));
-  candidates.setCandidates([], hook.responder === 'failed' ? 'no responder: the clips play as captured' : 'computing\u2026');
+  candidates.setCandidates(null, [], hook.responder === 'failed' ? 'no responder: the clips play as captured' : 'computing\u2026');
 }
 
 
@@ -300,8 +300,7 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
       renderClient.post({ type: 'ghost', ghost: null });
     },
     () => {
-      const list = r.match ? [r.match, ...r.match.alternatives] : [];
-      candidates.setCandidates(list, r.contact ? 'no match' : 'the strike missed: the clips play through');
+      candidates.setCandidates(r.match, r.match?.alternatives ?? [], r.contact ? 'no match' : 'the strike missed: the clips play through', !byClick);
     },
     () => {
       const t = r.timings;
