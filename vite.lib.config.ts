@@ -1,7 +1,8 @@
 /**
- * The library build (`npm run build:lib`): src/index.ts, src/node.ts, src/shipped-library.ts,
- * src/three/index.ts (burst/three, with three.js left external) and the CLI (src/cli/main.ts, which
- * bin/burst.js runs from an installed package) as ES modules in dist/lib/, with the two Web Workers as entries of their own, the wasm module copied
+ * The library build (`npm run build:lib`): src/index.ts (burst), src/advanced.ts (burst/advanced),
+ * src/node.ts, src/shipped-library.ts, src/three/index.ts (burst/three, with three.js left
+ * external) and the CLI (src/cli/main.ts, which bin/burst.js runs from an installed package) as ES
+ * modules in dist/lib/, with the two Web Workers as entries of their own, the wasm module copied
  * next to them, and .d.ts types (tsc, tsconfig.lib.json).
  *
  * Everything lands flat in dist/lib/ so that every `new URL('./x', import.meta.url)` in the output
@@ -103,6 +104,7 @@ export default defineConfig({
     lib: {
       entry: {
         burst: 'src/index.ts',
+        advanced: 'src/advanced.ts',
         node: 'src/node.ts',
         'shipped-library': 'src/shipped-library.ts',
         three: 'src/three/index.ts',

@@ -2,9 +2,16 @@
  * Burst: physically based hit reactions for motion-capture characters (Zordan, Majkowska, Chiu and
  * Fast, "Dynamic Response for Motion Capture Animation", SIGGRAPH 2005), for games and tools.
  *
+ * This entry is what a game needs: the responder and its results, the layout that reads a result's
+ * frames, the motion library (fetch, parse, merge, import BVH) and writing a result out. The rest
+ * (the physics module itself, forward kinematics helpers, quaternion arithmetic, BVH and DeepMimic
+ * import internals, the library file's format constants) is in 'burst/advanced' (advanced.ts);
+ * Node-only helpers (reading library files) are in 'burst/node' (node.ts). tests/unit/public-api.test.ts
+ * holds the list of this entry's names: a change to it is deliberate.
+ *
  * Units: metres, seconds, radians (degrees only in Scenario.facingDeg). Frames: Y up,
  * right-handed, as three.js. Poses, velocities and body transforms use the layouts of
- * core/character/layout.ts. Node-only helpers (reading library files) are in node.ts.
+ * core/character/layout.ts.
  */
 import type { PhysicsSource } from './core/physics/index.ts';
 import { createLocalResponder } from './core/response/local.ts';
@@ -14,23 +21,39 @@ import { createWorkerResponder } from './workers/responder.ts';
 import { asBurstError } from './core/errors.ts';
 import { checkProportions } from './core/response/proportions.ts';
 
-export * from './core/character/layout.ts';
-export type { BodyDefinition, BodyShape, CharacterDefinition, Vec3 } from './core/character/types.ts';
-export { HUMANOID, HUMANOID_STANDING_ROOT_HEIGHT } from './core/character/humanoid.ts';
-export type { Clip, MotionLibrary } from './core/motion/clip.ts';
-export * from './core/motion/index.ts';
+// The responder and its results.
+export { Responder, type ResponderConfig, type RespondOptions } from './core/response/responder.ts';
 export type {
   CostBreakdown, HandBack, ImpulseScenario, MatchCandidate, Quality, ResponseResult, Scenario, Segment, SpliceQuality, Timings, Track,
 } from './core/response/types.ts';
+export { SEGMENT } from './core/response/types.ts';
 export type { MatchFilter } from './core/response/clip-filter.ts';
 export type { SearchOptions } from './core/search/query.ts';
-export { BurstError, asBurstError, type BurstErrorCode } from './core/errors.ts';
-export { SEGMENT, FELL_PELVIS_HEIGHT } from './core/response/types.ts';
 export { DEFAULT_RESPONSE_OPTIONS, type ResponseOptions } from './core/response/pipeline.ts';
-export { Responder, type ResponderConfig, type RespondOptions } from './core/response/responder.ts';
+export { BurstError, asBurstError, type BurstErrorCode } from './core/errors.ts';
+export type { PhysicsSource } from './core/physics/index.ts';
+
+// The character and the layout of a result's frames.
+export { HUMANOID } from './core/character/humanoid.ts';
+export type { BodyDefinition, BodyShape, CharacterDefinition, Vec3 } from './core/character/types.ts';
+export {
+  BODY_NAMES, JOINT_NAMES, POSE_STRIDE, POSE_ROOT_POS, POSE_ROOT_ROT, POSE_JOINT_ROT, VEL_STRIDE, BODY_STRIDE, BODY_FRAME_STRIDE,
+  type BodyName, type JointName,
+} from './core/character/layout.ts';
+export { computeBodyTransforms } from './core/motion/fk.ts';
+export { samplePose } from './core/motion/sample.ts';
+
+// The motion library: fetch, parse, merge; your own BVH clips.
+export type { Clip, MotionLibrary } from './core/motion/clip.ts';
+export { fetchLibrary } from './core/motion/shipped.ts';
+export { parseLibrary, mergeLibraries, type ParseOptions } from './core/motion/library-file.ts';
+export { parseBvh, type Bvh, type BvhJoint } from './core/motion/bvh-parse.ts';
+export { retargetBvh, type BvhUnits, type RetargetOptions } from './core/motion/bvh-retarget.ts';
+export type { BvhMap } from './core/motion/bvh-maps.ts';
+
+// A result, out.
 export { summarizeResult } from './core/response/summary.ts';
 export { writeResultBvh } from './core/response/export.ts';
-export { loadPhysics, Physics, World, Character } from './core/physics/index.ts';
 
 // Written inline so that a bundler ships the module next to the library.
 const WASM_URL = new URL('../wasm/dist/burst_physics.wasm', import.meta.url);

@@ -1,21 +1,78 @@
 /**
- * The package's public face: the layout strides as literal types equal to the sums they stand
- * for, the types a game needs exported, errors typed with a code and their messages unchanged,
- * and package.json's entries (burst/three with three as an optional peer, sideEffects, the
- * licence files).
+ * The package's public face: the main entry's exact list of names (what a game needs) and
+ * burst/advanced holding every other name the entry once had, the layout strides as literal types
+ * equal to the sums they stand for, the types a game needs exported, errors typed with a code and
+ * their messages unchanged, and package.json's entries (burst/advanced and burst/three built and
+ * typed, three an optional peer, sideEffects, the licence files).
  */
 import { readFileSync } from 'node:fs';
 import { Group } from 'three';
 import { describe, expect, it } from 'vitest';
+import * as main from '../../src/index.ts';
 import {
-  BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, BurstError, createResponder, JOINT_COUNT, POSE_JOINT_ROT, POSE_STRIDE, VEL_JOINT, VEL_STRIDE,
+  BODY_FRAME_STRIDE, BODY_STRIDE, BurstError, createResponder, POSE_JOINT_ROT, POSE_STRIDE, VEL_STRIDE,
   type CostBreakdown, type HandBack, type MatchFilter, type SearchOptions, type Segment, type SpliceQuality, type Track,
 } from '../../src/index.ts';
+import * as advanced from '../../src/advanced.ts';
+import { BODY_COUNT, JOINT_COUNT, VEL_JOINT } from '../../src/advanced.ts';
+import libConfig from '../../vite.lib.config.ts';
 import { BurstRig } from '../../src/three/index.ts';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import type { CharacterDefinition, Vec3 } from '../../src/core/character/types.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { libraryGroundOffset } from '../../src/core/response/proportions.ts';
+
+/** The main entry's runtime names: what a game needs. Change this list on purpose only. */
+const MAIN_NAMES = [
+  // the responder and its results
+  'createResponder', 'Responder', 'SEGMENT', 'DEFAULT_RESPONSE_OPTIONS', 'BurstError', 'asBurstError',
+  // the character and the layout of a result's frames
+  'HUMANOID', 'BODY_NAMES', 'JOINT_NAMES', 'POSE_STRIDE', 'POSE_ROOT_POS', 'POSE_ROOT_ROT', 'POSE_JOINT_ROT', 'VEL_STRIDE',
+  'BODY_STRIDE', 'BODY_FRAME_STRIDE', 'computeBodyTransforms', 'samplePose',
+  // the motion library and your own BVH
+  'fetchLibrary', 'parseLibrary', 'mergeLibraries', 'parseBvh', 'retargetBvh',
+  // a result, out
+  'summarizeResult', 'writeResultBvh',
+];
+
+/** The names the main entry had before burst/advanced (87 with MAIN_NAMES): every one is in burst/advanced. */
+const MOVED_NAMES = [
+  'BODY_COUNT', 'BODY_PARENT', 'JOINT_COUNT', 'MIRROR_BODY', 'SUPPORT_BODIES', 'VEL_ROOT_LIN', 'VEL_ROOT_ANG', 'VEL_JOINT',
+  'HUMANOID_STANDING_ROOT_HEIGHT', 'FELL_PELVIS_HEIGHT',
+  'centreOfMass', 'bodyTransformsOf', 'clipDuration', 'interpolatePoses', 'samplePoseVelocity', 'poseVelocity',
+  'makeClip', 'mirrorClip', 'resampleClip', 'MIRRORED_SUFFIX', 'MIRROR_JOINT',
+  'quatAngleBetween', 'quatConjugate', 'quatFromAxisAngle', 'quatFromBasis', 'quatFromUnitVectors', 'quatMul', 'quatMulConjA',
+  'quatMulConjB', 'quatNormalize', 'quatRotate', 'quatSlerp', 'quatSlerpArc', 'quatToRotationVector',
+  'serializeLibrary', 'findClip', 'LIBRARY_MAGIC', 'LIBRARY_VERSION', 'LIBRARY_EXTENSION',
+  'SHIPPED_LIBRARY_FILE', 'SHIPPED_LIBRARY_PUBLIC_PATH', 'SHIPPED_LIBRARY_URL',
+  'CHANNEL_NAMES', 'BVH_PRESETS', 'chooseBvhMap', 'parseBvhMap', 'resolveBvhMap', 'REQUIRED_BODIES',
+  'bvhToClip', 'detectBvhUnits', 'bvhRestPositions', 'bvhRestAlignment', 'BVH_UNITS', 'writeBvh',
+  'convertDeepMimicFrame', 'deepMimicToBurst', 'parseDeepMimic', 'DEEPMIMIC_FRAME_LENGTH',
+  'loadPhysics', 'Physics', 'World', 'Character',
+];
+
+describe('entries', () => {
+  it('the main entry exports exactly the game API', () => {
+    expect(Object.keys(main).sort()).toEqual([...MAIN_NAMES].sort());
+    expect(MAIN_NAMES.length).toBe(25);
+  });
+
+  it('burst/advanced has every name the main entry gave up, and none that the main entry has', () => {
+    expect(MOVED_NAMES.length + MAIN_NAMES.length).toBe(87);
+    for (const name of MOVED_NAMES) expect(advanced, name).toHaveProperty(name);
+    expect(Object.keys(advanced).filter((k) => k in main)).toEqual([]);
+    expect(Object.keys(advanced).sort()).toEqual([...MOVED_NAMES].sort());
+  });
+
+  it('burst/advanced is built, typed and exported by the package', () => {
+    const pkg = JSON.parse(readFileSync(new URL('../../package.json', import.meta.url), 'utf8')) as { exports: Record<string, unknown> };
+    expect(pkg.exports['./advanced']).toEqual({ types: './dist/lib/advanced.d.ts', default: './dist/lib/advanced.js' });
+    const lib = (libConfig as { build: { lib: { entry: Record<string, string> } } }).build.lib;
+    expect(lib.entry.advanced).toBe('src/advanced.ts');
+    const tsLib = JSON.parse(readFileSync(new URL('../../tsconfig.lib.json', import.meta.url), 'utf8')) as { files: string[] };
+    expect(tsLib.files).toContain('src/advanced.ts');
+  });
+});
 
 describe('layout strides', () => {
   it('are literal types, equal to the sums they stand for', () => {
