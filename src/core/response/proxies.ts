@@ -143,27 +143,31 @@ export function deepestOverlap(
 ): { depth: number; a: number; b: number } {
   segmentSpheres(proxies, segA, _sphA);
   segmentSpheres(proxies, segB, _sphB);
+  // The box around B's spheres (and A's, for the gap between the two).
+  let loAx = Infinity, loAy = Infinity, loAz = Infinity, hiAx = -Infinity, hiAy = -Infinity, hiAz = -Infinity;
+  let loBx = Infinity, loBy = Infinity, loBz = Infinity, hiBx = -Infinity, hiBy = -Infinity, hiBz = -Infinity;
+  for (let i = 0; i < BODY_COUNT; i++) {
+    const q = 4 * i;
+    const x = _sphA[q]!, y = _sphA[q + 1]!, z = _sphA[q + 2]!, r = _sphA[q + 3]!;
+    if (x - r < loAx) loAx = x - r;
+    if (x + r > hiAx) hiAx = x + r;
+    if (y - r < loAy) loAy = y - r;
+    if (y + r > hiAy) hiAy = y + r;
+    if (z - r < loAz) loAz = z - r;
+    if (z + r > hiAz) hiAz = z + r;
+    if (((maskB >> i) & 1) === 0) continue;
+    const u = _sphB[q]!, v = _sphB[q + 1]!, w = _sphB[q + 2]!, t = _sphB[q + 3]!;
+    if (u - t < loBx) loBx = u - t;
+    if (u + t > hiBx) hiBx = u + t;
+    if (v - t < loBy) loBy = v - t;
+    if (v + t > hiBy) hiBy = v + t;
+    if (w - t < loBz) loBz = w - t;
+    if (w + t > hiBz) hiBz = w + t;
+  }
   if (floor > -Infinity) {
-    // Both characters' boxes around their spheres: no pair comes nearer than the boxes' gap.
-    let gx = 0, gy = 0, gz = 0;
-    for (let c = 0; c < 3; c++) {
-      let loA = Infinity, hiA = -Infinity, loB = Infinity, hiB = -Infinity;
-      for (let i = 0; i < BODY_COUNT; i++) {
-        const x = _sphA[4 * i + c]!, r = _sphA[4 * i + 3]!;
-        if (x - r < loA) loA = x - r;
-        if (x + r > hiA) hiA = x + r;
-        if (((maskB >> i) & 1) === 0) continue;
-        const y = _sphB[4 * i + c]!, q = _sphB[4 * i + 3]!;
-        if (y - q < loB) loB = y - q;
-        if (y + q > hiB) hiB = y + q;
-      }
-      const g = Math.max(0, loB - hiA, loA - hiB);
-      if (c === 0) gx = g;
-      else if (c === 1) gy = g;
-      else gz = g;
-    }
     // Boxes apart by a gap put every pair at least that far apart (depth <= -gap); boxes that
     // meet say nothing.
+    const gx = Math.max(0, loBx - hiAx, loAx - hiBx), gy = Math.max(0, loBy - hiAy, loAy - hiBy), gz = Math.max(0, loBz - hiAz, loAz - hiBz);
     const gap = Math.sqrt(gx * gx + gy * gy + gz * gz);
     if (gap > 0 && -gap <= floor - REJECT_SLACK) return { depth: -Infinity, a: -1, b: -1 };
   }
@@ -171,6 +175,14 @@ export function deepestOverlap(
   for (let i = 0; i < BODY_COUNT; i++) {
     const ri = proxies[7 * i + 6]!;
     const cx = _sphA[4 * i]!, cy = _sphA[4 * i + 1]!, cz = _sphA[4 * i + 2]!, ci = _sphA[4 * i + 3]!;
+    const rowBeat = best > floor ? best : floor;
+    if (rowBeat > -Infinity) {
+      // A centre outside B's box lies outside every sphere of B, so each pair of the row is at
+      // most ci - (the centre's distance to the box) deep.
+      const x = Math.max(0, loBx - cx, cx - hiBx), y = Math.max(0, loBy - cy, cy - hiBy), z = Math.max(0, loBz - cz, cz - hiBz);
+      const out = Math.sqrt(x * x + y * y + z * z);
+      if (out > 0 && ci - out <= rowBeat - REJECT_SLACK) continue;
+    }
     for (let j = 0; j < BODY_COUNT; j++) {
       if (((maskB >> j) & 1) === 0) continue;
       // The pair's depth is at most ci + cj - |centres|; it matters only above `beat`.
