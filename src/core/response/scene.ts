@@ -71,6 +71,18 @@ function trackBodies(def: CharacterDefinition, tr: Track, t: number, out: Float6
   computeBodyTransforms(def, _pose, 1, out);
 }
 
+/** trackBodies through a memo of this track's transforms by time: each time's are computed once. */
+function memoBodies(def: CharacterDefinition, tr: Track, t: number, out: Float64Array, memo: Map<number, Float64Array> | undefined): void {
+  if (!memo) return trackBodies(def, tr, t, out);
+  let bodies = memo.get(t);
+  if (!bodies) {
+    bodies = new Float64Array(BODY_FRAME_STRIDE);
+    trackBodies(def, tr, t, bodies);
+    memo.set(t, bodies);
+  }
+  out.set(bodies);
+}
+
 /** A scenario placed in the world: both tracks, the strike and its scene time. */
 export interface PlacedScene {
   attacker: Track;
@@ -106,8 +118,12 @@ export interface SceneOptions {
  * shows its left side). Without a distance, the largest at which the striking body reaches
  * DEFAULT_STRIKE_DEPTH into the trunk or head within DEPTH_WINDOW of the strike's moment; where
  * no distance reaches that deep (a punch at neck height), the one at 80% of the deepest reach.
+ * `attackerMemo` keeps the attacker's body transforms by scene time across calls with the same
+ * attacker clip and start (placeSceneApart's placements), so each is computed once.
  */
-export function placeScene(def: CharacterDefinition, attackerClip: Clip, recipientClip: Clip, opts: SceneOptions): PlacedScene {
+export function placeScene(
+  def: CharacterDefinition, attackerClip: Clip, recipientClip: Clip, opts: SceneOptions, attackerMemo?: Map<number, Float64Array>,
+): PlacedScene {
   samplePose(attackerClip, opts.attackerStart, _pose);
   const a0: Placement = placementFor(_pose[0]!, _pose[2]!, headingOf(_pose, POSE_ROOT_ROT), 0, 0, 0);
   const attacker: Track = { clip: attackerClip, start: opts.attackerStart, speed: 1, placement: a0 };
@@ -146,12 +162,14 @@ export function placeScene(def: CharacterDefinition, attackerClip: Clip, recipie
   const near = recipientAt(0);
   const strikeSeg: Float64Array[] = [], targetSeg: Float64Array[] = [];
   const samples = Math.round(2 * DEPTH_WINDOW * 120);
+  // A held recipient stands the same at every sample.
+  if (near.speed === 0) trackBodies(def, near, 0, _bodiesB);
   for (let i = 0; i <= samples; i++) {
     const t = Math.max(0, strikeTime - DEPTH_WINDOW + i / 120);
     const sa = new Float64Array(6 * BODY_COUNT), sb = new Float64Array(6 * BODY_COUNT);
-    trackBodies(def, attacker, t, _bodiesA);
+    memoBodies(def, attacker, t, _bodiesA, attackerMemo);
     worldSegments(proxies, _bodiesA, 0, sa);
-    trackBodies(def, near, t, _bodiesB);
+    if (near.speed !== 0) trackBodies(def, near, t, _bodiesB);
     worldSegments(proxies, _bodiesB, 0, sb);
     strikeSeg.push(sa);
     targetSeg.push(sb);
@@ -196,16 +214,7 @@ function sourceOf(def: CharacterDefinition, tr: Track, memo?: Map<number, Float6
     trackBodies(def, tr, 0, held);
     return (_t, out) => out.set(held);
   }
-  if (!memo) return (t, out) => trackBodies(def, tr, t, out);
-  return (t, out) => {
-    let bodies = memo.get(t);
-    if (!bodies) {
-      bodies = new Float64Array(BODY_FRAME_STRIDE);
-      trackBodies(def, tr, t, bodies);
-      memo.set(t, bodies);
-    }
-    out.set(bodies);
-  };
+  return (t, out) => memoBodies(def, tr, t, out, memo);
 }
 
 /**
@@ -263,8 +272,8 @@ export function placeSceneApart(
   const free = opts.distance === undefined && opts.lateral === undefined;
   const offsets = free ? LATERAL_OFFSETS : [opts.lateral ?? 0];
   const depths = free ? FALLBACK_DEPTHS : [DEFAULT_STRIKE_DEPTH];
-  // Every placement moves only the recipient: the attacker's bodies at each checked time (for
-  // each start the overlap pushes it to) are computed once.
+  // Every placement moves only the recipient: the attacker's bodies at each time the strike's
+  // depth or the contact check looks at (for each start the overlap pushes it to) are computed once.
   const attackerMemo = new Map<number, Map<number, Float64Array>>();
   let first: ReturnType<typeof placeApartAt> | null = null;
   let grazing: ReturnType<typeof placeApartAt> | null = null;
@@ -315,10 +324,10 @@ function placeApartAt(
   let { attackerStart, recipientStart } = opts;
   const dt = 1 / CONTACT_CHECK_RATE;
   for (;;) {
-    const scene = placeScene(def, attackerClip, recipientClip, { ...opts, attackerStart, recipientStart });
-    const grazed = { depth: 0, contact: null as KinematicContact | null };
     let memo = attackerMemo.get(attackerStart);
     if (!memo) attackerMemo.set(attackerStart, (memo = new Map()));
+    const scene = placeScene(def, attackerClip, recipientClip, { ...opts, attackerStart, recipientStart }, memo);
+    const grazed = { depth: 0, contact: null as KinematicContact | null };
     const contact = firstContact(def, scene, scene.strikeTime + afterStrike, graze, grazed, memo);
     if (contact === null || contact.time > 0 || scene.strikeTime <= dt) return { scene, contact, attackerStart, recipientStart, grazed };
     attackerStart += dt;
