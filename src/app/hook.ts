@@ -56,8 +56,11 @@ export interface BurstHook {
   errors: string[];
   /** Worker deaths and restarts the page reported. */
   workerEvents: string[];
-  /** The Figure 2 row: results in so far, slots, and each result's recipient hash by facing (degrees). */
-  facingRow: { filled: number; size: number; hashes: Record<string, string> };
+  /**
+   * The Figure 2 row: results in so far, slots, each result's recipient hash by facing (degrees),
+   * and how many times the renderer has drawn the strip (as of its last clock report).
+   */
+  facingRow: { filled: number; size: number; hashes: Record<string, string>; renders: number };
   /** The renderer's figures: frames drawn, pixel ratio, mean render() time and frame cost (ms), and where it draws. */
   render: { frames: number; pixelRatio: number; frameMs: number; intervalMs: number; mode: 'worker' | 'page' } | null;
   /**

@@ -84,7 +84,7 @@ const hook: BurstHook = {
   library: [],
   errors: [],
   workerEvents: [],
-  facingRow: { filled: 0, size: ROW_FACINGS_DEG.length, hashes: {} },
+  facingRow: { filled: 0, size: ROW_FACINGS_DEG.length, hashes: {}, renders: 0 },
   render: null,
   importing: 0,
   playback: { time: 0, duration: 0, playing: true, speed: 1, played: 0, renderFps: 0, drawnTime: -1, sent: 0, drawnCommands: 0 },
@@ -231,6 +231,7 @@ renderClient.onMessage = (m) => {
     hook.playback.drawnTime = m.drawnTime;
     hook.playback.drawnCommands = m.drawnCommands;
     clockAt = performance.now();
+    hook.facingRow.renders = m.stripRenders;
     if (hook.render) hook.render.frames = m.frames;
     timeline.setClock(m.time, m.duration, m.playing, m.renderFps);
   }

@@ -78,3 +78,37 @@ test('the strip shows all eight facings out of the main scene, and a click takes
   expect(await page.locator('#strip .cells button.current').getAttribute('data-facing')).toBe('90');
   expect(errors).toEqual([]);
 });
+
+test('the strip is drawn again when its results or the view direction change, never just because the fight plays', async () => {
+  const { page, errors } = session;
+  await page.setViewportSize({ width: 1280, height: 800 });
+  await page.goto(`${inject('burstUrl')}?row=1&facing=0`, { waitUntil: 'load' });
+  await waitReady(page, { responder: true });
+  await page.waitForFunction(() => window.__burst!.facingRow.filled === 8, null, { timeout: 150_000 });
+  // the last result's still drawn (within the strip's 150 ms limit, reported by the clock within
+  // 100 ms) and the camera settled: the count stays the same for a second and a half
+  const renders = async () => (await hookState(page)).facingRow.renders;
+  let filled = await renders();
+  for (let quiet = 0; quiet < 1500; ) {
+    await page.waitForTimeout(300);
+    const now = await renders();
+    quiet = now === filled ? quiet + 300 : 0;
+    filled = now;
+  }
+  expect(filled).toBeGreaterThan(0);
+  // two seconds of playback with the camera still: the fight moves, the strip is not drawn
+  const played = (await hookState(page)).playback.played;
+  await page.evaluate(() => window.__burst!.play());
+  await page.waitForTimeout(2500);
+  const h = await hookState(page);
+  expect(h.playback.played - played).toBeGreaterThan(0.5);
+  expect(h.render!.frames).toBeGreaterThan(0);
+  expect(h.facingRow.renders).toBe(filled);
+  // the view turns: the cells follow its direction
+  await page.evaluate(() => {
+    const p = window.__burst!.bodyPose('recipient', 0, 0)!.position as [number, number, number];
+    window.__burst!.lookAt([p[0] - 4, 1.6, p[2] + 1], [p[0], 0.9, p[2]]);
+  });
+  await page.waitForFunction((n) => window.__burst!.facingRow.renders > n, filled, { timeout: 10_000 });
+  expect(errors).toEqual([]);
+});

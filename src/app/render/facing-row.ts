@@ -1,14 +1,17 @@
 /**
  * The paper's Figure 2 as a strip of eight small views, out of the main scene: one pair of clips,
- * the recipient's facing every 45 degrees, each response drawn in its own cell (the recipient
- * coloured by segment, the attacker faint) in step with the main playhead. The results are
- * computed in the background after the main one.
+ * the recipient's facing every 45 degrees, each response drawn in its own cell as a still of three
+ * moments over each other: the impact (faint, with the faint attacker), the end of the transition
+ * (faint) and a little after it (solid), each coloured by its segment. The results are computed
+ * in the background after the main one.
  *
  * The cells are drawn by the main renderer side by side into one small render target, read back
  * in one go and put into the strip's 2D canvas (a transferred OffscreenCanvas beside the timeline),
- * so the strip needs no second WebGL context and never clutters the fight; it is redrawn at most
- * every STRIP_MS (a read-back stalls a software rasteriser, which the page's thread would feel). Each cell looks at its fight from the main
- * camera's direction. DOM-free; allocates nothing per frame after the first.
+ * so the strip needs no second WebGL context and never clutters the fight. Being stills, they are
+ * drawn again only when a result, the strip's size or outline, or the view direction changes (each
+ * cell looks at its fight from the main camera's direction), at most every STRIP_MS: never just
+ * because the playhead moved, so playback costs the strip nothing (a read-back stalls a software
+ * rasteriser). DOM-free; allocates nothing per frame after the first.
  */
 import * as THREE from 'three';
 import { BODY_FRAME_STRIDE } from '../../core/character/layout.ts';
@@ -20,11 +23,18 @@ import type { AnyCanvas } from './canvas.ts';
 import { CharacterView } from './character-view.ts';
 import type { FramesMessage } from './protocol.ts';
 
+/** A cell's moments: the impact, the end of the transition, and STILL_AFTER seconds after it. */
+const MOMENTS = 3;
+
 interface Slot {
   facingDeg: number;
-  recipient: CharacterView;
+  /** The recipient at each moment (the first two faint, the last solid), and the attacker at the impact. */
+  recipients: CharacterView[];
   attacker: CharacterView;
   shown: FramesMessage | null;
+  /** The fight's centre on the ground (x, z) and the half-size of what the cell must hold, metres. */
+  centre: [number, number];
+  radius: number;
 }
 
 type Ctx2D = CanvasRenderingContext2D | OffscreenCanvasRenderingContext2D;
@@ -38,6 +48,8 @@ for (let i = 0; i < 256; i++) {
 
 /** Least wall time between two redraws of the strip, ms. */
 const STRIP_MS = 150;
+/** The solid figure's moment after the transition's end, seconds. */
+const STILL_AFTER = 0.6;
 
 export class FacingRow {
   readonly scene = new THREE.Scene();
@@ -52,8 +64,10 @@ export class FacingRow {
   private height = 1;
   visible = true;
   private drawnAt = -Infinity;
-  private drawnTime = NaN;
+  private readonly drawnView = new THREE.Quaternion(NaN, NaN, NaN, NaN);
   private dirty = true;
+  /** Times the strip was drawn (a test reads it: playback alone must not draw it). */
+  renders = 0;
   /** The facing the main response has (its cell is outlined), degrees. */
   current = 0;
 
@@ -68,11 +82,14 @@ export class FacingRow {
     ground.rotation.x = -Math.PI / 2;
     this.scene.add(ground);
     this.slots = ROW_FACINGS_DEG.map((facingDeg) => {
-      const recipient = new CharacterView(def, { colour: SEGMENT_COLOURS[0]!, castShadow: false });
+      const recipients = Array.from({ length: MOMENTS }, (_, k) =>
+        new CharacterView(def, { colour: SEGMENT_COLOURS[0]!, castShadow: false, opacity: k === MOMENTS - 1 ? 1 : 0.38 }));
       const attacker = new CharacterView(def, { colour: ATTACKER_COLOUR, opacity: 0.45 });
-      recipient.visible = attacker.visible = false;
-      this.scene.add(recipient.group, attacker.group);
-      return { facingDeg, recipient, attacker, shown: null };
+      for (const v of [...recipients, attacker]) {
+        v.visible = false;
+        this.scene.add(v.group);
+      }
+      return { facingDeg, recipients, attacker, shown: null, centre: [0, 0], radius: 1 };
     });
   }
 
@@ -107,23 +124,49 @@ export class FacingRow {
     return this.slots.length;
   }
 
+  /** A facing's response: its cell's still is posed now, once (the moments, the colours, the framing). */
   setResult(facingDeg: number, shown: FramesMessage): void {
     const s = this.slots.find((q) => q.facingDeg === facingDeg);
     if (!s) return;
     s.shown = shown;
-    // each fight re-centred on its cell's origin
-    s.recipient.group.position.set(-shown.focus.x, 0, -shown.focus.z);
-    s.attacker.group.position.set(-shown.focus.x, 0, -shown.focus.z);
+    const times = momentsOf(shown);
+    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+    const grow = (f: Float32Array): void => {
+      for (let o = 0; o < BODY_FRAME_STRIDE; o += 7) {
+        x0 = Math.min(x0, f[o]!); x1 = Math.max(x1, f[o]!);
+        z0 = Math.min(z0, f[o + 2]!); z1 = Math.max(z1, f[o + 2]!);
+      }
+    };
+    for (let k = 0; k < MOMENTS; k++) {
+      const t = times[k]!;
+      sampleBodies(shown.recipient, shown.frameCount, shown.fps, t, this.frame);
+      s.recipients[k]!.setBodyFrame(this.frame);
+      grow(this.frame);
+      const seg = shown.segment ? shown.segment[Math.min(shown.frameCount - 1, Math.round(t * shown.fps))]! : 0;
+      s.recipients[k]!.setColour(SEGMENT_COLOURS[seg] ?? SEGMENT_COLOURS[0]!);
+    }
+    sampleBodies(shown.attacker, shown.frameCount, shown.fps, times[0]!, this.frame);
+    s.attacker.setBodyFrame(this.frame);
+    grow(this.frame);
+    // each fight re-centred on its cell's origin, framed to hold every moment
+    s.centre = [(x0 + x1) / 2, (z0 + z1) / 2];
+    s.radius = Math.max(x1 - x0, z1 - z0) / 2 + 0.35;
+    for (const v of [...s.recipients, s.attacker]) v.group.position.set(-s.centre[0], 0, -s.centre[1]);
     this.dirty = true;
   }
 
-  /** Draws every cell at scene time `time` (seconds, clamped to each result), seen along `view` (the main camera's rotation). */
-  draw(renderer: THREE.WebGLRenderer, time: number, view: THREE.Quaternion, now: number): void {
+  /**
+   * Draws every cell's still seen along `view` (the main camera's rotation), if anything it shows
+   * changed since the last time and STRIP_MS have passed since; otherwise does nothing.
+   */
+  draw(renderer: THREE.WebGLRenderer, view: THREE.Quaternion, now: number): void {
     if (!this.visible) return;
-    if (!this.dirty && (time === this.drawnTime || now - this.drawnAt < STRIP_MS)) return;
+    if (!this.dirty && this.drawnView.equals(view)) return;
+    if (now - this.drawnAt < STRIP_MS) return;
     this.dirty = false;
     this.drawnAt = now;
-    this.drawnTime = time;
+    this.drawnView.copy(view);
+    this.renders++;
     const n = this.slots.length;
     const cw = Math.floor(this.width / n), ch = this.height;
     if (cw < 4) return;
@@ -152,17 +195,10 @@ export class FacingRow {
         ctx.fillRect(x0 + 1, 0, cw - 2, ch);
         continue;
       }
-      for (const o of this.slots) o.recipient.visible = o.attacker.visible = o === s;
-      const t = Math.min(time, sh.duration);
-      sampleBodies(sh.recipient, sh.frameCount, sh.fps, t, this.frame);
-      s.recipient.setBodyFrame(this.frame);
-      sampleBodies(sh.attacker, sh.frameCount, sh.fps, t, this.frame);
-      s.attacker.setBodyFrame(this.frame);
-      const seg = sh.segment ? sh.segment[Math.min(sh.frameCount - 1, Math.round(t * sh.fps))]! : 0;
-      s.recipient.setColour(SEGMENT_COLOURS[seg] ?? SEGMENT_COLOURS[0]!);
+      for (const o of this.slots) setVisible(o, o === s);
       // far enough to hold a standing figure's height and the fight's width, looking at its middle
       const tv = Math.tan((this.camera.fov * Math.PI) / 360);
-      const d = Math.max(1.1 / tv, (0.75 * sh.focus.radius) / (tv * this.camera.aspect));
+      const d = Math.max(1.1 / tv, s.radius / (tv * this.camera.aspect));
       this.camera.position.set(back.x * d, 0.9 + back.y * d, back.z * d);
       // a render target's viewport and scissor are in its own pixels (no pixel ratio)
       this.target.viewport.set(x0, 0, cw, ch);
@@ -200,8 +236,30 @@ export class FacingRow {
     this.target.viewport.set(0, 0, n * cw, ch);
     this.target.scissor.set(0, 0, n * cw, ch);
     renderer.setRenderTarget(previous);
-    for (const o of this.slots) o.recipient.visible = o.attacker.visible = false;
+    for (const o of this.slots) setVisible(o, false);
   }
+}
+
+function setVisible(s: Slot, v: boolean): void {
+  for (const r of s.recipients) r.visible = v;
+  s.attacker.visible = v;
+}
+
+/**
+ * A response's three moments, seconds: the impact (the first frame off the "before" segment),
+ * the transition's end (the first "after" frame) and STILL_AFTER past it, within the response;
+ * without a transition, its middle three quarters.
+ */
+function momentsOf(m: FramesMessage): [number, number, number] {
+  const seg = m.segment, n = m.frameCount, end = m.duration;
+  let a = -1, b = -1;
+  for (let i = 0; seg && i < n; i++) {
+    if (a < 0 && seg[i] !== 0) a = i;
+    if (seg[i] === 2) { b = i; break; }
+  }
+  if (a < 0) return [0.125 * end, 0.5 * end, 0.875 * end];
+  const ta = a / m.fps, tb = b >= 0 ? b / m.fps : Math.min(end, ta + 0.3);
+  return [ta, tb, Math.min(end, tb + STILL_AFTER)];
 }
 
 const _f = new THREE.Vector3();

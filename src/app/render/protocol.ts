@@ -107,9 +107,11 @@ export type FromRender =
    * speed (a multiple of real time) and the scene seconds played so far over every loop; 3D frames
    * drawn per second of wall time (renderFps) and so far, the scene time of the last one (-1
    * before the first), and how many playback commands had been received when it was drawn (so
-   * the page knows a frame shows them).
+   * the page knows a frame shows them), and how often the Figure 2 strip has been drawn.
    */
   | {
     type: 'clock'; time: number; duration: number; fps: number; playing: boolean; speed: number; played: number;
     renderFps: number; frames: number; drawnTime: number; drawnCommands: number;
+    /** Times the Figure 2 strip was drawn so far (render/facing-row.ts). */
+    stripRenders: number;
   };

@@ -176,6 +176,7 @@ export class RenderScene {
     this.post({
       type: 'clock', time: p.time, duration: p.duration, fps: p.fps, playing: p.playing, speed: p.speed, played: p.played,
       renderFps: this.renderFps, frames: this.frames, drawnTime: this.drawnTime, drawnCommands: this.drawnCommands,
+      stripRenders: this.row?.renders ?? 0,
     });
   }
 
@@ -222,6 +223,8 @@ export class RenderScene {
       this.reportClock();
     }
     if (this.dirty && now >= this.notBefore) this.draw3d(t, now);
+    // the Figure 2 strip's stills: drawn only when a result or the view direction changed
+    this.row!.draw(this.stage!.renderer, this.stage!.camera.quaternion, now);
   }
 
   private draw3d(t: number, now: number): void {
@@ -244,7 +247,6 @@ export class RenderScene {
     }
     const t0 = performance.now();
     stage.render();
-    this.row!.draw(stage.renderer, t, stage.camera.quaternion, now);
     this.frames++;
     this.fpsFrames++;
     this.presenting = true;
