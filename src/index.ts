@@ -23,6 +23,7 @@ import { checkProportions } from './core/response/proportions.ts';
 
 // The responder and its results.
 export { Responder, type ResponderConfig, type RespondOptions } from './core/response/responder.ts';
+export type { FramesChunk, FramesListener } from './core/response/stream.ts';
 export type {
   CostBreakdown, HandBack, ImpulseScenario, MatchCandidate, Quality, ResponseResult, Scenario, Segment, SpliceQuality, Timings, Track,
 } from './core/response/types.ts';

@@ -60,8 +60,19 @@ interface LaterBurst {
   frame: number;
 }
 
-/** Computes the response to a scenario. */
-export async function computeResponse(ctx: ResponseContext, scenario: Scenario): Promise<ResponseResult> {
+/**
+ * The recipient's and the attacker's frames before the impact (frames 0 to the burst's start, at
+ * `fps`), as they are before the tracks are assembled: computeResponse's `onBefore` gets them
+ * before simulation 1 starts (the responder's streaming, stream.ts). Read them; do not keep them.
+ */
+export interface BeforeFrames {
+  fps: number;
+  recipient: Float32Array;
+  attacker: Float32Array;
+}
+
+/** Computes the response to a scenario; `onBefore`, if given, hears the frames before the impact first. */
+export async function computeResponse(ctx: ResponseContext, scenario: Scenario, onBefore?: (frames: BeforeFrames) => void): Promise<ResponseResult> {
   const t0 = now();
   validateResponseOptions(ctx.options);
   const o: ResponseOptions = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options, search: { ...DEFAULT_RESPONSE_OPTIONS.search, ...ctx.options?.search } };
@@ -111,6 +122,9 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   const aState = stateOf(scene.attacker, ts);
   const strikeAt = Math.max(0, scene.strikeTime - ts);
   const strike = { strikeBody: scene.strike.body, strength: s.strength };
+  const nBefore = Math.round(ts * fps);
+  const before = trackPoses(scene.recipient, 0, fps, nBefore);
+  onBefore?.({ fps, recipient: before, attacker: trackPoses(scene.attacker, 0, fps, nBefore) });
   const b = await runBurst(ctx, o, {
     constraints: pushConstraints(def, scene.attacker, ts, aState.pose, 0, scene.recipient, ts),
     recipient: rState,
@@ -123,8 +137,6 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario):
   const { K, T, m, rec2, found } = b;
 
   // Assemble both tracks at the display rate: before, transition, after.
-  const nBefore = Math.round(ts * fps);
-  const before = trackPoses(scene.recipient, 0, fps, nBefore);
   let ap = trackPoses(scene.attacker, 0, fps, nBefore + K + 1 + afterFramesOf(o, b));
   blendAttackerInto(o, ap, rec2, nBefore, K, Math.round(strikeAt * fps));
   Object.assign(b, moveClearOfAttacker(def, o, b, ap, nBefore, afterFramesOf(o, b), b.constraints));

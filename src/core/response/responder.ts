@@ -14,12 +14,23 @@ import { warmUpScenario, warmUpStrike } from './warm.ts';
 import { filterLibrary, type MatchFilter } from './clip-filter.ts';
 import { asBurstError } from '../errors.ts';
 import { checkPlacement, placeResult } from './world.ts';
+import { FrameStream, type FramesListener } from './stream.ts';
 
 const E = 'Burst.Respond';
 
-/** Per-call options of respond and respondToImpulse: a clip filter (clip-filter.ts) and an AbortSignal. */
+/** Per-call options of respond and respondToImpulse: a clip filter (clip-filter.ts), an AbortSignal, a frames listener. */
 export interface RespondOptions extends MatchFilter {
   signal?: AbortSignal;
+  /**
+   * Hears the response's frames as they become final (stream.ts), so that a game can start
+   * playing before the result is done: a strike's frames before the impact (all but the last
+   * GROUND_TENT, 8) as soon as the scene is placed, before simulation 1; the rest when the response
+   * is done, just before the call's Promise resolves (chunk.last). A game's own hit
+   * (respondToImpulse) starts at the impact: one delivery, the whole response. The chunks
+   * concatenated are the result's tracks bit for bit. Nothing is delivered once `signal` is
+   * aborted; an error thrown by the listener rejects the call.
+   */
+  onFrames?: FramesListener;
   /**
    * respond only: where Burst's scene frame (the attacker starting at the origin facing +Z) lies
    * in the game's world: turned by `yaw` about +Y (radians), then moved by (x, z) metres
@@ -44,6 +55,14 @@ function checkLibrary(where: string, lib: unknown): asserts lib is MotionLibrary
 
 function checkScenario(where: string, s: unknown, expected: string): void {
   if (typeof s !== 'object' || s === null || Array.isArray(s)) throw new Error(`${E}: ${where}: expected ${expected}, got ${kindOf(s)}`);
+}
+
+/** The call's frame stream, if it asked for one (RespondOptions.onFrames). */
+function streamOf(options: RespondOptions | undefined): FrameStream | null {
+  const f = options?.onFrames;
+  if (f === undefined) return null;
+  if (typeof f !== 'function') throw new Error(`${E}: onFrames: expected a function (chunk) => void, got ${kindOf(f)}`);
+  return new FrameStream(f, options?.signal);
 }
 
 /** What a responder runs on: the physics and the search, in-process or in workers. */
@@ -185,13 +204,16 @@ export class Responder {
    * Computes the response to a strike between two mocap characters. `options` restricts the clips
    * the recipient may end in (clip-filter.ts: names or a test, and `mirrored: false`) and may carry
    * an AbortSignal: aborted, the call rejects with the signal's reason at once (while it waits its
-   * turn, nothing is computed for it).
+   * turn, nothing is computed for it). `options.onFrames` hears the frames as they become final:
+   * those before the impact before simulation 1 starts, the rest when the response is done.
    */
   respond(scenario: Scenario, options?: RespondOptions): Promise<ResponseResult> {
     const place = options?.place;
+    let stream: FrameStream | null;
     try {
       checkScenario('respond', scenario, 'a Scenario ({ attackerClip, recipientClip, facingDeg, ... })');
       if (place !== undefined) checkPlacement(place);
+      stream = streamOf(options);
     } catch (e) {
       return Promise.reject(asBurstError(e));
     }
@@ -199,25 +221,31 @@ export class Responder {
       const r = await computeResponse(
         { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, options), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
+        stream ? (frames) => stream.before(this.character, frames, place) : undefined,
       );
-      return place ? placeResult(r, place) : r;
+      const placed = place ? placeResult(r, place) : r;
+      stream?.finish(placed);
+      return placed;
     }, options?.signal);
   }
 
   /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. `options` as for respond. */
   respondToImpulse(scenario: ImpulseScenario, options?: RespondOptions): Promise<ResponseResult> {
+    let stream: FrameStream | null;
     try {
       checkScenario('respondToImpulse', scenario, 'an ImpulseScenario ({ pose, velocity, recipientClip, recipientTime, body, point, impulse })');
+      stream = streamOf(options);
     } catch (e) {
       return Promise.reject(asBurstError(e));
     }
-    return this.#serial(async (s) =>
-      computeImpulseResponse(
+    return this.#serial(async (s) => {
+      const r = await computeImpulseResponse(
         { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, options), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
-      ),
-      options?.signal,
-    );
+      );
+      stream?.finish(r);
+      return r;
+    }, options?.signal);
   }
 
   /** Replaces the library (the search database is rebuilt); the old one stays in use until it is ready. */
