@@ -65,6 +65,8 @@ export class HelpPanel {
 
   set(open: boolean): void {
     this.element.hidden = !open;
+    // the side column lets the library shrink first while the help is open (style.css)
+    this.element.parentElement?.classList.toggle('help-open', open);
     this.button.classList.toggle('on', open);
     this.button.setAttribute('aria-expanded', String(open));
     this.onToggle();

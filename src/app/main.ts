@@ -417,6 +417,7 @@ function onControl(name: keyof Controls, responseChanged: boolean): void {
   if (name === 'showRow') {
     renderClient.post({ type: 'row-visible', visible: controls.showRow });
     $('app').classList.toggle('row-on', controls.showRow);
+    document.documentElement.classList.toggle('row-on', controls.showRow);
     if (controls.showRow && rowFilled === 0 && shown?.result) queueRow();
     if (!controls.showRow) session?.clearBackground();
   }
@@ -543,6 +544,7 @@ async function start(): Promise<void> {
   updateClear();
   renderClient.post({ type: 'row-visible', visible: controls.showRow });
   $('app').classList.toggle('row-on', controls.showRow);
+  document.documentElement.classList.toggle('row-on', controls.showRow);
   showPreview();
 
   try {
