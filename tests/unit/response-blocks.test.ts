@@ -46,6 +46,36 @@ describe('final blend', () => {
     }
   });
 
+  test('holds the simulation for its first `hold` frames, then spreads the blend over the rest, and still ends exactly on the clip', () => {
+    const r = rng(11);
+    const frames = 13, hold = 4;
+    const sim = new Float32Array(frames * POSE_STRIDE);
+    const clip = new Float32Array(frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) {
+      randomPose(r, sim, k * POSE_STRIDE);
+      randomPose(r, clip, k * POSE_STRIDE);
+    }
+    const out = new Float32Array(frames * POSE_STRIDE), plain = new Float32Array(frames * POSE_STRIDE);
+    blendTransition(HUMANOID, sim, clip, frames, out, hold);
+    blendTransition(HUMANOID, sim, clip, frames, plain);
+    // Frames 0..hold are the simulation's (rotations and horizontal root; the height is the
+    // simulation's too, as the posture is); the unheld blend has already moved by frame 1.
+    for (let k = 0; k <= hold; k++) {
+      const o = k * POSE_STRIDE;
+      expect(poseErrorDeg(out, o, sim, o)).toBeLessThan(1e-3);
+      for (const a of [0, 1, 2]) expect(Math.abs(out[o + a]! - sim[o + a]!)).toBeLessThan(1e-5);
+    }
+    expect(poseErrorDeg(plain, POSE_STRIDE, sim, POSE_STRIDE)).toBeGreaterThan(1);
+    // Then the horizontal root error is spread over frames hold..K: halfway, half of it.
+    const K = frames - 1, last = K * POSE_STRIDE, mid = ((hold + K) / 2) * POSE_STRIDE;
+    for (const a of [0, 2]) expect(out[mid + a]).toBeCloseTo(sim[mid + a]! + 0.5 * (clip[last + a]! - sim[last + a]!), 5);
+    expect(Array.from(out.subarray(last))).toEqual(Array.from(clip.subarray(last)));
+    // A hold of 0 is the plain blend, bit for bit.
+    const zero = new Float32Array(frames * POSE_STRIDE);
+    blendTransition(HUMANOID, sim, clip, frames, zero, 0);
+    expect(Array.from(zero)).toEqual(Array.from(plain));
+  });
+
   test('follows one arc: no frame-to-frame jump where the simulation and the clip differ by about pi, whatever the signs', () => {
     // A joint that the simulation holds at +100 degrees about x and the clip at -75 degrees: 175
     // degrees apart, with each track's quaternion signs flipping from frame to frame. A per-frame

@@ -189,7 +189,7 @@ function moveClear(
   s = sLeast;
   for (; bestMiss > 0 && s <= o.maxMove + 1e-9; s += 0.02) {
     const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
-    const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl);
+    const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl, b.blendHold);
     const miss = afterMiss(s) + transitionMiss(f.transition);
     if (miss < bestMiss) {
       bestMiss = miss;

@@ -68,9 +68,10 @@ export function poseLowestY(def: CharacterDefinition, poses: Float32Array, o: nu
 /**
  * Writes K + 1 blended poses into `out` (frame-major). `sim` and `clip` hold K + 1 poses each:
  * simulation 2 from the impact to the hand-over, and the found clip (already placed in the world)
- * over the same times, ending at its match frame. Neither input is modified.
+ * over the same times, ending at its match frame. The first `hold` frames (at most K - 1) are the
+ * simulation's, and the weight runs from 0 at frame `hold` to 1 at K. Neither input is modified.
  */
-export function blendTransition(def: CharacterDefinition, sim: Float32Array, clip: Float32Array, frames: number, out: Float32Array): void {
+export function blendTransition(def: CharacterDefinition, sim: Float32Array, clip: Float32Array, frames: number, out: Float32Array, hold = 0): void {
   if (frames < 2) throw new Error(`Burst.Blend: a transition needs at least 2 frames, got ${frames}`);
   const K = frames - 1;
   const last = K * POSE_STRIDE;
@@ -82,8 +83,9 @@ export function blendTransition(def: CharacterDefinition, sim: Float32Array, cli
   alignSigns(s, c, frames, (k) => k / K);
   const ex = c[last + POSE_ROOT_POS]! - s[last + POSE_ROOT_POS]!;
   const ez = c[last + POSE_ROOT_POS + 2]! - s[last + POSE_ROOT_POS + 2]!;
+  const h = Math.max(0, Math.min(K - 1, Math.floor(hold)));
   for (let k = 0; k <= K; k++) {
-    const w = k / K;
+    const w = k <= h ? 0 : (k - h) / (K - h);
     const o = k * POSE_STRIDE;
     for (const q of POSE_QUATS) quatSlerpArc(s, o + q, c, o + q, w, out, o + q);
     out[o + POSE_ROOT_POS] = s[o + POSE_ROOT_POS]! + w * ex;

@@ -150,12 +150,14 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const clipAt = new Float32Array(POSE_STRIDE);
   samplePose(mClip, m.clipTime, clipAt);
   const placement = clipPlacement(def, clipAt, rec2.recipientPoses, rec2.recipientBodies, K);
-  const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement);
+  // The blend starts when the blow is over (options.contactHold).
+  const blendHold = Math.min(Math.ceil(rec2.contactEnd * fps - 1e-9), Math.floor(K * o.contactHold));
+  const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement, blendHold);
 
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
-  return { K, T, m, mClip, placement, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD } };
+  return { K, T, m, mClip, placement, blendHold, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD } };
 }
 
 /**
@@ -219,10 +221,11 @@ export function clipPlacement(def: CharacterDefinition, clipAt: Float32Array, si
 
 /**
  * The final blend of simulation 2's K + 1 frames over the found clip placed by `placement`, its
- * last frame at clipTime: the placed clip frames and the blended transition, with its planted
- * feet held by two-bone IK (feet.ts; the first and last frames untouched).
+ * last frame at clipTime: the placed clip frames and the blended transition (simulation 2's alone
+ * for its first `hold` frames: blendTransition), with its planted feet held by two-bone IK
+ * (feet.ts; the first and last frames untouched).
  */
-export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Clip, clipTime: number, K: number, placement: Placement) {
+export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Clip, clipTime: number, K: number, placement: Placement, hold = 0) {
   const fps = RECORD_RATE;
   const T = K / fps;
   const clipFrames = new Float32Array((K + 1) * POSE_STRIDE);
@@ -231,7 +234,7 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
     placePose(placement, clipFrames, k * POSE_STRIDE);
   }
   const transition = new Float32Array((K + 1) * POSE_STRIDE);
-  blendTransition(def, sim2, clipFrames, K + 1, transition);
+  blendTransition(def, sim2, clipFrames, K + 1, transition, hold);
   // The blend drags feet the clip lifts along the ground, and slides the ones it plants (the root
   // error is spread over the transition): lift the first to the clip's swing, hold the others.
   liftSwingFeet(def, transition, clipFrames, K + 1);

@@ -86,6 +86,16 @@ export interface ResponseOptions {
    * better passed over: see burst.ts chooseMatch).
    */
   maxMove: number;
+  /**
+   * The final blend starts once simulation 2's contact between the characters is over, but no
+   * later than this fraction of the transition (0: at the impact, the paper's plain interpolation).
+   * While the blow lands the viewer sees the physics alone: blended toward the found clip from the
+   * impact on, the body was pulled into the striking limb that the simulation had just pushed it
+   * off (quality grid: attacker overlaps above 2 cm 3 -> 0, the largest 5.0 -> 1.7 cm) and the
+   * blow's push was diluted (push away at 0.5 s, median, strength 1 -> 2: 32 -> 33 cm with it
+   * from the impact, 25 -> 35 cm held; strength fails 19 -> 17).
+   */
+  contactHold: number;
   /** At most this many bursts in one response: later hits each start a new one (1: the paper's single burst). */
   maxBursts: number;
   /** A new contact counts as another hit only this long after the last burst's contact ended, seconds. */
@@ -120,6 +130,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   maxCharacterOverlap: 0.01,
   pushMargin: 0.03,
   maxMove: 1,
+  contactHold: 0.5,
   maxBursts: 4,
   nextHitGap: 0.1,
   nextHitSpeed: 1.5,

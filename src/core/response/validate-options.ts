@@ -31,6 +31,7 @@
  * | maxCharacterOverlap        | 0 to 0.5 m            | 0.01    |
  * | pushMargin                 | 0 to 5 m              | 0.03    |
  * | maxMove                    | 0 to 2 m              | 1       |
+ * | contactHold                | 0 to 1                | 0.5     |
  * | maxBursts                  | whole number 1 to 8   | 4       |
  * | nextHitGap                 | 0 to 5 s              | 0.1     |
  * | nextHitSpeed               | 0 to 100 m/s          | 1.5     |
@@ -94,6 +95,7 @@ export const RESPONSE_OPTION_RANGES: Readonly<Record<Exclude<keyof ResponseOptio
   maxCharacterOverlap: r(0, 0.5, 'm'),
   pushMargin: r(0, 5, 'm'),
   maxMove: r(0, 2, 'm'),
+  contactHold: r(0, 1, ''),
   maxBursts: r(1, 8, '', { integer: true }),
   nextHitGap: r(0, 5, 's'),
   nextHitSpeed: r(0, 100, 'm/s'),
