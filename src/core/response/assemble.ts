@@ -144,8 +144,11 @@ function moveClear(
   const shortfallAt = (x: number, z: number) => (push ? Math.max(0, push.noHitDistance - Math.hypot(x - push.from[0], z - push.from[1])) : 0);
   // Only an overlap beyond the allowance counts, so the overlap tests seek no shallower one
   // (deepestOverlap's floor).
+  // A miss is needed exactly only when it could be the least so far: given a `cap`, a sum stops as
+  // soon as `base` plus the part summed reaches it (both terms only grow, and so does the sum when
+  // rounded), and returns that part, which is enough to tell the caller it is no better.
   /** How far a move of s metres leaves the after frames from the rules: overlap beyond the allowance plus the push's shortfall. */
-  const afterMiss = (s: number): number => {
+  const afterMiss = (s: number, cap = Infinity): number => {
     let worst = -Infinity, shortfall = 0;
     for (let i = 0; i < after; i++) {
       const k = K + 1 + i;
@@ -157,11 +160,13 @@ function moveClear(
         moved[e + 2] = afterSeg[i * stride + e + 2]! + dz * s;
       }
       worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), moved, 0xffff, o.maxCharacterOverlap).depth);
+      const part = Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
+      if (part >= cap) return part;
     }
     return Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
   };
   /** The same for the transition's frames, which a move re-blends. */
-  const transitionMiss = (transition: Float32Array): number => {
+  const transitionMiss = (transition: Float32Array, base = 0, cap = Infinity): number => {
     let worst = -Infinity, shortfall = 0;
     for (let k = 0; k <= K && k < n; k++) {
       pose.set(transition.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
@@ -170,6 +175,8 @@ function moveClear(
       computeBodyTransforms(def, pose, 1, bodies);
       worldSegments(proxies, bodies, 0, rSeg);
       worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), rSeg, 0xffff, o.maxCharacterOverlap).depth);
+      const part = Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
+      if (base + part >= cap) return part;
     }
     return Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
   };
@@ -180,7 +187,7 @@ function moveClear(
   // transition still misses.
   let s = 0.02, leastAfter = Infinity, sLeast = 0.02;
   for (let t = 0.02; t <= o.maxMove + 1e-9; t += 0.02) {
-    const miss = afterMiss(t);
+    const miss = afterMiss(t, leastAfter);
     if (miss < leastAfter) {
       leastAfter = miss; sLeast = t;
     }
@@ -188,9 +195,11 @@ function moveClear(
   }
   s = sLeast;
   for (; bestMiss > 0 && s <= o.maxMove + 1e-9; s += 0.02) {
+    const afterPart = afterMiss(s, bestMiss);
+    if (afterPart >= bestMiss) continue; // no better, whatever the blend
     const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
     const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl, b.blendHold);
-    const miss = afterMiss(s) + transitionMiss(f.transition);
+    const miss = afterPart + transitionMiss(f.transition, afterPart, bestMiss);
     if (miss < bestMiss) {
       bestMiss = miss;
       best = { placement: pl, ...f, moved: s };
