@@ -70,11 +70,11 @@ describe('issue 10 on the 24-strike grid, from the frames', () => {
     expect(failing(grid, 'groundPenetration')).toEqual([]);
   });
 
-  test.skipIf(!strict)(`out of the attacker: the two characters interpenetrate by at most ${RULES.maxCharacterPenetrationCm} cm, anywhere in the result`, () => {
+  test(`out of the attacker: the two characters interpenetrate by at most ${RULES.maxCharacterPenetrationCm} cm, anywhere in the result`, () => {
     expect(failing(grid, 'characterPenetration')).toEqual([]);
   });
 
-  test.skipIf(!strict)(`feet that stay planted: the median foot skate over the grid is at most ${RULES.maxFootSkateMedianCm} cm`, () => {
+  test(`feet that stay planted: the median foot skate over the grid is at most ${RULES.maxFootSkateMedianCm} cm`, () => {
     const skates = grid.map((a) => a.footSkateCm);
     expect(median(skates), `foot skate per response, cm: ${skates.map((v) => v.toFixed(1)).join(' ')}`).toBeLessThanOrEqual(RULES.maxFootSkateMedianCm);
   });
