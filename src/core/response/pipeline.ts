@@ -71,8 +71,19 @@ export interface BeforeFrames {
   attacker: Float32Array;
 }
 
-/** Computes the response to a scenario; `onBefore`, if given, hears the frames before the impact first. */
-export async function computeResponse(ctx: ResponseContext, scenario: Scenario, onBefore?: (frames: BeforeFrames) => void): Promise<ResponseResult> {
+/** What a caller asks computeResponse to add to the result (none of it changes the response). */
+export interface ResponseExtras {
+  /** Add ResponseResult.simulations: the recipient's poses in the first burst's simulations 1 and 2. */
+  simulations?: boolean;
+}
+
+/**
+ * Computes the response to a scenario; `onBefore`, if given, hears the frames before the impact
+ * first; `extras` asks for more in the result (ResponseExtras).
+ */
+export async function computeResponse(
+  ctx: ResponseContext, scenario: Scenario, onBefore?: (frames: BeforeFrames) => void, extras?: ResponseExtras,
+): Promise<ResponseResult> {
   const t0 = now();
   validateResponseOptions(ctx.options);
   const o: ResponseOptions = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options, search: { ...DEFAULT_RESPONSE_OPTIONS.search, ...ctx.options?.search } };
@@ -113,6 +124,7 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario, 
       laterHits: [],
       warnings: [...placed.warnings],
       handBack: null,
+      ...(extras?.simulations ? { simulations: null } : {}),
     };
   }
 
@@ -228,5 +240,12 @@ export async function computeResponse(ctx: ResponseContext, scenario: Scenario, 
     })),
     warnings,
     handBack: later.length ? handBackOf(later[later.length - 1]!.burst, later[later.length - 1]!.frame, rp, fps) : handBackOf(b, nBefore, rp, fps),
+    // copies: the passes' own arrays stay the burst's, and a placed result moves its frames in place
+    ...(extras?.simulations ? {
+      simulations: {
+        sim1: { fromFrame: nBefore, frameCount: b.frames1, poses: b.rec1.recipientPoses.slice(0, b.frames1 * POSE_STRIDE) },
+        sim2: { fromFrame: nBefore, frameCount: K + 1, poses: rec2.recipientPoses.slice(0, (K + 1) * POSE_STRIDE) },
+      },
+    } : {}),
   };
 }

@@ -14,6 +14,8 @@ import { warmUpScenario, warmUpStrike } from './warm.ts';
 import { filterLibrary, type MatchFilter } from './clip-filter.ts';
 import { asBurstError } from '../errors.ts';
 import { checkPlacement, placeResult } from './world.ts';
+import { placePose, type Placement } from './placement.ts';
+import { POSE_STRIDE } from '../character/layout.ts';
 import { FrameStream, type FramesListener } from './stream.ts';
 
 const E = 'Burst.Respond';
@@ -37,6 +39,13 @@ export interface RespondOptions extends MatchFilter {
    * (world.ts). Default: the scene frame is the world.
    */
   place?: { x: number; z: number; yaw: number };
+  /**
+   * respond only: true adds result.simulations, the recipient's poses in the first burst's
+   * simulation 1 (the naive pass the search compares) and simulation 2 (the active pass), each
+   * with the result frame it starts at (the impact) and placed by `place` like the tracks; to
+   * show the paper's Figure 1 in a scene. The response itself is the same with or without it.
+   */
+  simulations?: boolean;
 }
 
 const kindOf = (v: unknown) => (v === null ? 'null' : Array.isArray(v) ? 'an array' : typeof v === 'object' ? 'an object' : `${typeof v} ${String(v).slice(0, 40)}`);
@@ -55,6 +64,21 @@ function checkLibrary(where: string, lib: unknown): asserts lib is MotionLibrary
 
 function checkScenario(where: string, s: unknown, expected: string): void {
   if (typeof s !== 'object' || s === null || Array.isArray(s)) throw new Error(`${E}: ${where}: expected ${expected}, got ${kindOf(s)}`);
+}
+
+/** Whether the call asks for the simulations (RespondOptions.simulations); throws unless absent or a boolean. */
+function simulationsOf(options: RespondOptions | undefined): boolean {
+  const v = options?.simulations;
+  if (v !== undefined && typeof v !== 'boolean') throw new Error(`${E}: simulations: expected true or false, got ${kindOf(v)}`);
+  return v === true;
+}
+
+/** The result's simulation passes placed by `pl`, in place (placeResult moves the tracks, not these). */
+function placeSimulations(r: ResponseResult, pl: Placement): void {
+  if (!r.simulations) return;
+  for (const { poses } of [r.simulations.sim1, r.simulations.sim2]) {
+    for (let o = 0; o < poses.length; o += POSE_STRIDE) placePose(pl, poses, o);
+  }
 }
 
 /** The call's frame stream, if it asked for one (RespondOptions.onFrames). */
@@ -210,10 +234,12 @@ export class Responder {
   respond(scenario: Scenario, options?: RespondOptions): Promise<ResponseResult> {
     const place = options?.place;
     let stream: FrameStream | null;
+    let simulations: boolean;
     try {
       checkScenario('respond', scenario, 'a Scenario ({ attackerClip, recipientClip, facingDeg, ... })');
       if (place !== undefined) checkPlacement(place);
       stream = streamOf(options);
+      simulations = simulationsOf(options);
     } catch (e) {
       return Promise.reject(asBurstError(e));
     }
@@ -222,8 +248,10 @@ export class Responder {
         { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, options), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
         stream ? (frames) => stream.before(this.character, frames, place) : undefined,
+        simulations ? { simulations } : undefined,
       );
       const placed = place ? placeResult(r, place) : r;
+      if (place) placeSimulations(placed, place);
       stream?.finish(placed);
       return placed;
     }, options?.signal);

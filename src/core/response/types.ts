@@ -178,6 +178,22 @@ export interface HandBack {
   clipTimes: Float32Array;
 }
 
+/**
+ * One physics pass of a response's first burst, the recipient as simulated (paper Figure 1):
+ * simulation 1, the naive response the search compares with the library, or simulation 2, the
+ * active response the final blend starts from. Frame 0 is the burst's start (the impact), at the
+ * result's fps (RECORD_RATE): the result's frame fromFrame, but for the root's height, which the
+ * result's track may have lifted out of the ground afterwards (by millimetres; assemble.ts
+ * keepAboveGround), while a pass is as simulated.
+ */
+export interface SimulationPass {
+  /** The frame of the result's tracks its frame 0 coincides with (the impact frame). */
+  fromFrame: number;
+  frameCount: number;
+  /** frameCount * POSE_STRIDE floats (layout.ts), world frame (placed by `place` like the tracks). Owned by the result. */
+  poses: Float32Array;
+}
+
 export interface ResponseResult {
   /** Whether any contact happened; if not, the clips simply play through and match/transition are null. */
   contact: boolean;
@@ -228,6 +244,13 @@ export interface ResponseResult {
   warnings: string[];
   /** Where the response leaves the recipient (the last burst's found clip); null without contact. */
   handBack: HandBack | null;
+  /**
+   * Only when asked for (respond(scenario, { simulations: true })): the recipient's poses in the
+   * first burst's two physics passes. Simulation 1 runs as long as the search needs (the latest
+   * hand-over plus a search window), simulation 2 for the transition (its K + 1 frames). Null
+   * without contact. Absent unless asked for.
+   */
+  simulations?: { sim1: SimulationPass; sim2: SimulationPass } | null;
 }
 
 /** Pelvis height below which a result counts as a fall, metres (standing is about 0.9 m). */
