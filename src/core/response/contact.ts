@@ -22,6 +22,11 @@ const MAX_SUBSAMPLES = 36;
 
 /** Writes the body transforms (BODY_FRAME_STRIDE floats) of a character at time t into out. */
 export type BodySource = (t: number, out: Float64Array) => void;
+/**
+ * A character for the sweep: its body transforms, or straight its proxies' world segments (6
+ * floats a body, proxies.ts worldSegments) at time t into out, for a caller that keeps them.
+ */
+export type ContactSource = BodySource | { segments: (t: number, out: Float64Array) => void };
 
 /** A first contact: the first sample with an overlap, and the last sample before it. */
 export interface SweptContact {
@@ -46,11 +51,14 @@ class Sweep {
   constructor(def: CharacterDefinition) {
     this.proxies = capsuleProxies(def);
   }
-  sample(a: BodySource, b: BodySource, t: number): void {
-    a(t, this.bodies);
-    worldSegments(this.proxies, this.bodies, 0, this.segA);
-    b(t, this.bodies);
-    worldSegments(this.proxies, this.bodies, 0, this.segB);
+  sample(a: ContactSource, b: ContactSource, t: number): void {
+    this.segments(a, t, this.segA);
+    this.segments(b, t, this.segB);
+  }
+  private segments(src: ContactSource, t: number, out: Float64Array): void {
+    if (typeof src !== 'function') return src.segments(t, out);
+    src(t, this.bodies);
+    worldSegments(this.proxies, this.bodies, 0, out);
   }
 }
 
@@ -69,8 +77,8 @@ const sweeps = new WeakMap<CharacterDefinition, Sweep>();
  */
 export function sweptFirstContact(
   def: CharacterDefinition,
-  a: BodySource,
-  b: BodySource,
+  a: ContactSource,
+  b: ContactSource,
   t0: number,
   t1: number,
   accept: (c: SweptContact, t: number) => boolean = () => true,

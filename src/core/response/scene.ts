@@ -10,10 +10,10 @@ import type { CharacterDefinition } from '../character/types.ts';
 import type { Clip } from '../motion/clip.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose, samplePoseVelocity } from '../motion/sample.ts';
-import { CONTACT_CHECK_RATE, sweptFirstContact, type BodySource, type SweptContact } from './contact.ts';
+import { CONTACT_CHECK_RATE, sweptFirstContact, type ContactSource, type SweptContact } from './contact.ts';
 import { RECORD_RATE } from './passes.ts';
 import { headingOf, placementFor, placePose, placeVelocity, type Placement } from './placement.ts';
-import { capsuleProxies, worldSegments } from './proxies.ts';
+import { capsuleProxies, worldSegments, type Proxies } from './proxies.ts';
 import { DEFAULT_STRIKE_DEPTH, DEPTH_WINDOW, findStrike, strikeDistance, strikingLimb, TARGET_MASK, type Strike } from './strike.ts';
 import { datan2, dcos, dsin } from '../motion/dmath.ts';
 
@@ -65,22 +65,29 @@ export function trackPoses(tr: Track, t0: number, rate: number, frames: number, 
 const _pose = new Float64Array(POSE_STRIDE);
 const _bodiesA = new Float64Array(BODY_FRAME_STRIDE);
 const _bodiesB = new Float64Array(BODY_FRAME_STRIDE);
+const _bodiesS = new Float64Array(BODY_FRAME_STRIDE);
 
 function trackBodies(def: CharacterDefinition, tr: Track, t: number, out: Float64Array): void {
   trackPose(tr, t, _pose);
   computeBodyTransforms(def, _pose, 1, out);
 }
 
-/** trackBodies through a memo of this track's transforms by time: each time's are computed once. */
-function memoBodies(def: CharacterDefinition, tr: Track, t: number, out: Float64Array, memo: Map<number, Float64Array> | undefined): void {
-  if (!memo) return trackBodies(def, tr, t, out);
-  let bodies = memo.get(t);
-  if (!bodies) {
-    bodies = new Float64Array(BODY_FRAME_STRIDE);
-    trackBodies(def, tr, t, bodies);
-    memo.set(t, bodies);
+/** The world segments of a track's proxies at time t (proxies.ts worldSegments), into out. */
+function trackSegments(def: CharacterDefinition, proxies: Proxies, tr: Track, t: number, out: Float64Array): void {
+  trackBodies(def, tr, t, _bodiesS);
+  worldSegments(proxies, _bodiesS, 0, out);
+}
+
+/** trackSegments through a memo of this track's segments by time: each time's are computed once. */
+function memoSegments(def: CharacterDefinition, proxies: Proxies, tr: Track, t: number, out: Float64Array, memo: Map<number, Float64Array> | undefined): void {
+  if (!memo) return trackSegments(def, proxies, tr, t, out);
+  let seg = memo.get(t);
+  if (!seg) {
+    seg = new Float64Array(6 * BODY_COUNT);
+    trackSegments(def, proxies, tr, t, seg);
+    memo.set(t, seg);
   }
-  out.set(bodies);
+  out.set(seg);
 }
 
 /** A scenario placed in the world: both tracks, the strike and its scene time. */
@@ -118,7 +125,7 @@ export interface SceneOptions {
  * shows its left side). Without a distance, the largest at which the striking body reaches
  * DEFAULT_STRIKE_DEPTH into the trunk or head within DEPTH_WINDOW of the strike's moment; where
  * no distance reaches that deep (a punch at neck height), the one at 80% of the deepest reach.
- * `attackerMemo` keeps the attacker's body transforms by scene time across calls with the same
+ * `attackerMemo` keeps the attacker's proxies' world segments by scene time across calls with the same
  * attacker clip and start (placeSceneApart's placements), so each is computed once.
  */
 export function placeScene(
@@ -167,8 +174,7 @@ export function placeScene(
   for (let i = 0; i <= samples; i++) {
     const t = Math.max(0, strikeTime - DEPTH_WINDOW + i / 120);
     const sa = new Float64Array(6 * BODY_COUNT), sb = new Float64Array(6 * BODY_COUNT);
-    memoBodies(def, attacker, t, _bodiesA, attackerMemo);
-    worldSegments(proxies, _bodiesA, 0, sa);
+    memoSegments(def, proxies, attacker, t, sa, attackerMemo);
     if (near.speed !== 0) trackBodies(def, near, t, _bodiesB);
     worldSegments(proxies, _bodiesB, 0, sb);
     strikeSeg.push(sa);
@@ -204,17 +210,18 @@ export interface KinematicContact {
 }
 
 /**
- * A track's body transforms as the contact check's source. A held track's are computed once; with
- * a `memo` (times to transforms, for this track only), each time's are computed once, and a later
- * check of the same track (another placement of the recipient) reads them back.
+ * A track as the contact check's source, by its proxies' world segments. A held track's are
+ * computed once; with a `memo` (times to segments, for this track only), each time's are computed
+ * once, and a later check of the same track (another placement of the recipient) reads them back.
  */
-function sourceOf(def: CharacterDefinition, tr: Track, memo?: Map<number, Float64Array>): BodySource {
+function sourceOf(def: CharacterDefinition, tr: Track, memo?: Map<number, Float64Array>): ContactSource {
+  const proxies = capsuleProxies(def);
   if (tr.speed === 0) {
-    const held = new Float64Array(BODY_FRAME_STRIDE);
-    trackBodies(def, tr, 0, held);
-    return (_t, out) => out.set(held);
+    const held = new Float64Array(6 * BODY_COUNT);
+    trackSegments(def, proxies, tr, 0, held);
+    return { segments: (_t, out) => out.set(held) };
   }
-  return (t, out) => memoBodies(def, tr, t, out, memo);
+  return { segments: (t, out) => memoSegments(def, proxies, tr, t, out, memo) };
 }
 
 /**
@@ -272,7 +279,7 @@ export function placeSceneApart(
   const free = opts.distance === undefined && opts.lateral === undefined;
   const offsets = free ? LATERAL_OFFSETS : [opts.lateral ?? 0];
   const depths = free ? FALLBACK_DEPTHS : [DEFAULT_STRIKE_DEPTH];
-  // Every placement moves only the recipient: the attacker's bodies at each time the strike's
+  // Every placement moves only the recipient: the attacker's segments at each time the strike's
   // depth or the contact check looks at (for each start the overlap pushes it to) are computed once.
   const attackerMemo = new Map<number, Map<number, Float64Array>>();
   let first: ReturnType<typeof placeApartAt> | null = null;
