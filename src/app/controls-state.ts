@@ -27,6 +27,9 @@ export interface Controls {
   loop: boolean;
   /** Show the Figure 2 row (and compute it in the background); display only. */
   showRow: boolean;
+  /** Ghosts of the recipient as simulation 1 (the naive pass) and simulation 2 (the active pass) moved it, from the impact to the end of each pass; display only. */
+  showSim1: boolean;
+  showSim2: boolean;
 }
 
 /** Numeric controls: URL key, range, step and unit (the unit is shown beside each slider). */
@@ -54,6 +57,8 @@ export const DEFAULT_CONTROLS: Controls = {
   speed: 1,
   loop: true,
   showRow: true,
+  showSim1: false,
+  showSim2: false,
 };
 
 /** The controls that change the response (the others only change playback). */
@@ -90,6 +95,8 @@ export function controlsToQuery(c: Controls): string {
   q.set('hold', c.hold ? '1' : '0');
   q.set('loop', c.loop ? '1' : '0');
   q.set('row', c.showRow ? '1' : '0');
+  q.set('sim1', c.showSim1 ? '1' : '0');
+  q.set('sim2', c.showSim2 ? '1' : '0');
   return q.toString();
 }
 
@@ -122,7 +129,12 @@ export function controlsFromQuery(search: string, base: Controls): { controls: C
   if (hold !== null) c.hold = hold !== '0' && hold !== 'false';
   const loop = q.get('loop');
   if (loop !== null) c.loop = loop !== '0' && loop !== 'false';
-  const row = q.get('row');
-  if (row !== null) c.showRow = row !== '0' && row !== 'false';
+  const flag = (key: string): boolean | null => {
+    const v = q.get(key);
+    return v === null ? null : v !== '0' && v !== 'false';
+  };
+  c.showRow = flag('row') ?? c.showRow;
+  c.showSim1 = flag('sim1') ?? c.showSim1;
+  c.showSim2 = flag('sim2') ?? c.showSim2;
   return { controls: c, problems };
 }

@@ -61,9 +61,17 @@ export class ControlPanel {
     const row = views.add(controls, 'showRow').name('Figure 2 strip (every 45\u00B0)').onChange(() => actions.changed('showRow', false));
     row.domElement.dataset.control = 'showRow';
     this.controllers.set('showRow', row);
+    // the paper's Figure 1 in the scene: the recipient as each physics pass moved it
+    for (const [name, label, title] of [
+      ['showSim1', 'show simulation 1', 'a ghost of the naive pass (the ragdoll the search compares), from the impact to the end of the pass'],
+      ['showSim2', 'show simulation 2', 'a ghost of the active pass (the controller steering to the found clip), over the transition'],
+    ] as const) {
+      const c = views.add(controls, name).name(label).onChange(() => actions.changed(name, false));
+      c.domElement.dataset.control = name;
+      c.domElement.title = title;
+      this.controllers.set(name, c);
+    }
     views.add({ f: () => actions.frameFight() }, 'f').name('frame the fight');
-
-    views.close();
     const exp = gui.addFolder('export current result');
     exp.add({ f: () => actions.exportBvh() }, 'f').name('download BVH (both characters)');
     exp.add({ f: () => actions.exportJson() }, 'f').name('download JSON');

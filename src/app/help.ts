@@ -5,7 +5,7 @@
  * It sits in the side column under the title, whose space the camera leaves clear (main.ts
  * clearRect), so it never hides the fight.
  */
-import { ATTACKER_COLOUR, cssColour, GHOST_COLOUR, SEGMENT_COLOURS } from './colours.ts';
+import { ATTACKER_COLOUR, cssColour, GHOST_COLOUR, SEGMENT_COLOURS, SIM1_COLOUR, SIM2_COLOUR } from './colours.ts';
 
 /** The localStorage key that says the help was shown once. */
 export const HELP_SEEN_KEY = 'burst.help.seen';
@@ -19,8 +19,12 @@ simulation, which reacts and then steers back into a motion-capture clip that a 
 (Zordan et al. 2005). Drag to turn the view, scroll to zoom, space plays and pauses.</p>
 <p><b>Colours.</b> ${sw(SEGMENT_COLOURS[0]!)}motion capture before the impact, ${sw(SEGMENT_COLOURS[1]!)}the simulated transition,
 ${sw(SEGMENT_COLOURS[2]!)}the found clip after it, ${sw(ATTACKER_COLOUR)}the attacker, ${sw(GHOST_COLOUR)}a picked candidate's ghost.
-In the plot below (the paper's Figure 1), the waist's height: ${sw('#f0a640')}simulation 1 (the naive ragdoll),
-${sw('#c77dff')}simulation 2 (the active response) and ${sw('#5fd7e8')}the final blend.</p>
+In the plot below (the paper's Figure 1), the waist's height: ${sw(SIM1_COLOUR)}simulation 1 (the naive ragdoll),
+${sw(SIM2_COLOUR)}simulation 2 (the active response) and ${sw('#5fd7e8')}the final blend.</p>
+<p><b>Ghosts</b> (views: show simulation 1, show simulation 2): see-through figures of the recipient
+as each physics pass moved it, from the impact on: ${sw(SIM1_COLOUR)}simulation 1, the naive ragdoll
+the search compares with the library, until that pass ends; ${sw(SIM2_COLOUR)}simulation 2, the active
+response, over the transition. The recipient you see is simulation 2 blended into the found clip.</p>
 <p><b>Controls</b> (each recomputes the response):</p>
 <ul>
 <li><b>facing</b>: how the recipient stands to the attacker (0\u00B0 faces it, 90\u00B0 shows its left side, 180\u00B0 its back).</li>

@@ -32,6 +32,8 @@ export interface ResultSummary {
   /** Request-to-result wall time on the page, milliseconds, and the responder's own total. */
   pageMs: number;
   totalMs: number;
+  /** The first burst's simulation passes (ResponseResult.simulations): the frame each starts at and its length in frames; null without them. */
+  simulations: { fromFrame: number; sim1Frames: number; sim2Frames: number } | null;
 }
 
 export interface BurstHook {
@@ -108,6 +110,12 @@ export interface BurstHook {
   exportBvh(): string | null;
   /** Click hits on the current strike (click-hit.ts), shown or computing. */
   clickHits: number;
+  /**
+   * The simulation ghosts (controls showSim1, showSim2) in the last 3D frame drawn (at
+   * playback.drawnTime): each one's pelvis position (world, metres), null where it was hidden
+   * (toggled off, or the frame outside its pass).
+   */
+  simGhosts: { sim1: number[] | null; sim2: number[] | null };
   /** Test hook: where a world point (metres) is on the page, CSS pixels from its top left; null before the camera. */
   screenOf(p: [number, number, number]): [number, number] | null;
 }
@@ -153,5 +161,6 @@ export function summariseResult(key: string, r: ResponseResult, pageMs: number):
     warnings: r.warnings ?? [],
     pageMs,
     totalMs: r.timings.totalMs,
+    simulations: r.simulations ? { fromFrame: r.simulations.sim1.fromFrame, sim1Frames: r.simulations.sim1.frameCount, sim2Frames: r.simulations.sim2.frameCount } : null,
   };
 }

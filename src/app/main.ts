@@ -113,6 +113,7 @@ const hook: BurstHook = {
   exportJson: () => (shown?.result ? resultToJson(shown.result, controls, location.href) : null),
   exportBvh: () => (shown?.result ? resultToBvh(shown.result) : null),
   clickHits: 0,
+  simGhosts: { sim1: null, sim2: null },
   screenOf: (p) => {
     if (!rig) return null;
     const v = new THREE.Vector3(p[0], p[1], p[2]).project(rig.camera);
@@ -232,6 +233,7 @@ renderClient.onMessage = (m) => {
     hook.playback.drawnCommands = m.drawnCommands;
     clockAt = performance.now();
     hook.facingRow.renders = m.stripRenders;
+    hook.simGhosts = m.simsDrawn;
     if (hook.render) hook.render.frames = m.frames;
     timeline.setClock(m.time, m.duration, m.playing, m.renderFps);
   }
@@ -258,6 +260,11 @@ candidates.onPick = (c) => {
   });
 };
 
+/** Tells the renderer which simulation ghosts to draw. */
+function postSimsVisible(): void {
+  renderClient.post({ type: 'sims-visible', sim1: controls.showSim1, sim2: controls.showSim2 });
+}
+
 function updateUrl(): void {
   hook.query = controlsToQuery(controls) + hits.query();
   history.replaceState(null, '', `?${hook.query}`);
@@ -270,6 +277,7 @@ function show(next: Shown): void {
     frames: framesOf(next),
     marks: { duration: next.duration, fps: next.fps, segment: next.segment, impactTime: next.impactTime, transition: next.transition, later: next.later },
     plot: next.plot,
+    sims: next.sims,
   });
   renderClient.post({ type: 'row-facing', facingDeg: controls.facingDeg });
   strip.setCurrent(controls.facingDeg);
@@ -414,6 +422,7 @@ function onControl(name: keyof Controls, responseChanged: boolean): void {
     timeline.setSpeed(controls.speed);
   }
   if (name === 'loop') playbackCommand({ op: 'loop', value: controls.loop });
+  if (name === 'showSim1' || name === 'showSim2') postSimsVisible();
   if (name === 'showRow') {
     renderClient.post({ type: 'row-visible', visible: controls.showRow });
     $('app').classList.toggle('row-on', controls.showRow);
@@ -539,10 +548,12 @@ async function start(): Promise<void> {
   if (matchMedia('(max-width: 1100px), (max-height: 760px)').matches) {
     panel.closeFolder('playback');
     panel.closeFolder('click a body to hit it');
+    panel.closeFolder('views');
     libraryPanel.setCollapsed(true);
   }
   updateClear();
   renderClient.post({ type: 'row-visible', visible: controls.showRow });
+  postSimsVisible();
   $('app').classList.toggle('row-on', controls.showRow);
   document.documentElement.classList.toggle('row-on', controls.showRow);
   showPreview();

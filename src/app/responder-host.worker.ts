@@ -2,7 +2,8 @@
  * The responder host: runs the library's createResponder (src/index.ts) in a worker of its own,
  * in its 'workers' mode, so the physics and the search still run in two workers (started from
  * here) and even the pipeline's orchestration stays off the page's main thread. The page receives
- * finished results only.
+ * finished results only; a strike's carry its simulation passes (RespondOptions.simulations) for
+ * the page's ghosts of simulations 1 and 2.
  *
  * In:  { id, type: 'init', library } | { id, type: 'respond', scenario } | { id, type: 'impulse', hit }
  *      | { id, type: 'library', library }
@@ -46,8 +47,10 @@ addEventListener('message', (e: MessageEvent<HostRequest>) => {
           return;
         case 'respond': {
           if (!responder) throw new Error('Burst.App: responder host: respond before init');
-          const result = await responder.respond(m.scenario);
-          reply({ id: m.id, ok: true, result }, [result.recipient.poses.buffer, result.attacker.poses.buffer]);
+          // with the simulations' poses, for the ghosts of simulations 1 and 2 (the response is the same)
+          const result = await responder.respond(m.scenario, { simulations: true });
+          const sims = result.simulations ? [result.simulations.sim1.poses.buffer, result.simulations.sim2.poses.buffer] : [];
+          reply({ id: m.id, ok: true, result }, [result.recipient.poses.buffer, result.attacker.poses.buffer, ...sims]);
           return;
         }
         case 'impulse': {

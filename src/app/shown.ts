@@ -13,6 +13,7 @@ import type { ResponseResult } from '../core/response/types.ts';
 import type { FightView } from './camera-rig.ts';
 import type { Controls } from './controls-state.ts';
 import type { PlotCurve, PlotData } from './render/figure1-painter.ts';
+import type { SimulationGhost, SimulationGhosts } from './render/protocol.ts';
 import { headingOf } from './sampling.ts';
 
 /** The waist is the joint that carries the abdomen: body 1's frame origin. */
@@ -37,6 +38,8 @@ export interface Shown {
   focus: { x: number; z: number; radius: number };
   /** What the camera frames: every body of both characters over the whole response, and the line between them. */
   view: FightView;
+  /** The recipient in the first burst's simulations 1 and 2 (body frames from the impact), for their ghosts; null each without them. */
+  sims: SimulationGhosts;
 }
 
 /** The box around every body origin of both characters in every frame, and the horizontal line from the attacker to the recipient at `frame`. */
@@ -80,6 +83,11 @@ function curve(times: Float32Array, y: Float32Array, impactTime: number): PlotCu
   return { times: t, y: y.subarray(0, n) };
 }
 
+/** A simulation pass of a result as its ghost draws it: body frames from the pass's first frame, on scene time. */
+function ghostOf(def: CharacterDefinition, r: ResponseResult, pass: NonNullable<ResponseResult['simulations']>['sim1']): SimulationGhost {
+  return { bodies: bodyTransformsOf(def, pass.poses, pass.frameCount), frameCount: pass.frameCount, fps: r.fps, from: pass.fromFrame / r.fps };
+}
+
 export function shownFromResult(def: CharacterDefinition, r: ResponseResult): Shown {
   const n = r.frameCount;
   const recipient = bodyTransformsOf(def, r.recipient.poses, n);
@@ -115,6 +123,7 @@ export function shownFromResult(def: CharacterDefinition, r: ResponseResult): Sh
     result: r,
     focus: focusOf(recipient, attacker, impactFrame),
     view: fightView(attacker, recipient, impactFrame),
+    sims: r.simulations ? { sim1: ghostOf(def, r, r.simulations.sim1), sim2: ghostOf(def, r, r.simulations.sim2) } : { sim1: null, sim2: null },
   };
 }
 
@@ -179,5 +188,6 @@ export function shownFromPreview(attackerClip: Clip, recipientClip: Clip, c: Con
     kind: 'preview', fps, frameCount: n, duration: plot.duration, recipient, attacker, segment,
     impactTime: -1, transition: null, later: [], plot, result: null, focus: focusOf(recipient, attacker, 0),
     view: fightView(attacker, recipient, 0),
+    sims: { sim1: null, sim2: null },
   };
 }

@@ -25,13 +25,14 @@ test('the URL round-trips the controls, and a link reproduces the response exact
   const { page, context, errors } = session;
   const query = {
     facing: '-45', delay: '0.2', friction: '0.8', distance: '0', strength: '1.2', impulse: '60', speed: '0.5',
-    attacker: 'humanoid3d_punch', recipient: 'humanoid3d_walk', hold: '1', loop: '0', row: '0',
+    attacker: 'humanoid3d_punch', recipient: 'humanoid3d_walk', hold: '1', loop: '0', row: '0', sim1: '1', sim2: '0',
   };
   await page.goto(`${inject('burstUrl')}?${new URLSearchParams(query)}`, { waitUntil: 'load' });
   const s = await waitReady(page, { responder: true });
   expect(s.controls).toEqual({
     facingDeg: -45, delay: 0.2, friction: 0.8, distance: 0, strength: 1.2, hitImpulse: 60, speed: 0.5,
     attackerClip: 'humanoid3d_punch', recipientClip: 'humanoid3d_walk', hold: true, loop: false, showRow: false,
+    showSim1: true, showSim2: false,
   });
   // the widgets show the link's values
   expect(Number(await page.inputValue('[data-control="facingDeg"] input'))).toBe(-45);

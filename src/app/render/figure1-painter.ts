@@ -4,7 +4,7 @@
  * simulation 2 and the final blend of the transition, the impact and the playhead. Painted in the
  * render worker on a transferred 2D canvas, from a cached background; DOM-free.
  */
-import { cssColour as css, SEGMENT_COLOURS } from '../colours.ts';
+import { cssColour as css, SEGMENT_COLOURS, SIM1_COLOUR, SIM2_COLOUR } from '../colours.ts';
 import { makeCanvas, type AnyCanvas } from './canvas.ts';
 
 export interface PlotCurve {
@@ -30,8 +30,8 @@ export interface PlotData {
 }
 
 const STYLE = {
-  sim1: { colour: '#f0a640', dash: [5, 4], label: 'simulation 1' },
-  sim2: { colour: '#c77dff', dash: [2, 3], label: 'simulation 2' },
+  sim1: { colour: css(SIM1_COLOUR), dash: [5, 4], label: 'simulation 1' },
+  sim2: { colour: css(SIM2_COLOUR), dash: [2, 3], label: 'simulation 2' },
   // cyan, not white: a thin white line over the red transition reads as pink
   blend: { colour: '#5fd7e8', dash: [] as number[], label: 'final blend' },
 };

@@ -42,6 +42,24 @@ export interface GhostMessage {
   z: number;
 }
 
+/**
+ * The recipient as the first burst's physics passes moved it (ResponseResult.simulations), drawn
+ * as ghosts from the impact to the end of each pass: world body frames, frameCount *
+ * BODY_FRAME_STRIDE floats at fps, frame 0 at scene time `from` (s, the impact).
+ */
+export interface SimulationGhost {
+  bodies: Float32Array;
+  frameCount: number;
+  fps: number;
+  from: number;
+}
+
+/** Simulation 1's and simulation 2's ghosts of a result (null: none, e.g. a miss or a click's hit). */
+export interface SimulationGhosts {
+  sim1: SimulationGhost | null;
+  sim2: SimulationGhost | null;
+}
+
 export interface CameraMessage {
   position: [number, number, number];
   quaternion: [number, number, number, number];
@@ -80,7 +98,9 @@ export type ToRender =
   | { type: 'init'; canvas: OffscreenCanvas; plot: OffscreenCanvas; timeline: OffscreenCanvas; strip: OffscreenCanvas; sizes: Sizes; pixelRatio: number }
   | { type: 'resize'; sizes: Sizes; pixelRatio: number }
   /** A new result (or preview): the 3D frames, the timeline marks and the plot's curves. */
-  | { type: 'shown'; frames: FramesMessage; marks: TimelineMarks; plot: PlotData }
+  | { type: 'shown'; frames: FramesMessage; marks: TimelineMarks; plot: PlotData; sims: SimulationGhosts }
+  /** Which simulation ghosts the user wants drawn (each only while its pass lasts). */
+  | { type: 'sims-visible'; sim1: boolean; sim2: boolean }
   | { type: 'row-clear' }
   | { type: 'row-result'; facingDeg: number; frames: FramesMessage }
   | { type: 'row-visible'; visible: boolean }
@@ -114,4 +134,6 @@ export type FromRender =
     renderFps: number; frames: number; drawnTime: number; drawnCommands: number;
     /** Times the Figure 2 strip was drawn so far (render/facing-row.ts). */
     stripRenders: number;
+    /** The simulation ghosts in the last 3D frame drawn (at drawnTime): each one's pelvis position (world, metres), null where it was hidden. */
+    simsDrawn: { sim1: [number, number, number] | null; sim2: [number, number, number] | null };
   };

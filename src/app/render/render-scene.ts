@@ -1,7 +1,7 @@
 /**
  * Everything that moves on the page, driven by ToRender messages and run off the main thread: the
  * playback clock, the 3D view (the recipient coloured by segment, the attacker, the ghost of a
- * picked candidate, the Figure 2 row), the timeline bar and the Figure 1 plot. DOM-free: it runs in
+ * picked candidate, the ghosts of simulations 1 and 2, the Figure 2 row), the timeline bar and the Figure 1 plot. DOM-free: it runs in
  * the render worker, or on the page when OffscreenCanvas is missing. Allocates nothing per frame.
  *
  * Pacing: a renderer slower than the display (a software rasteriser, a weak GPU) would otherwise
@@ -10,13 +10,13 @@
  */
 import { HUMANOID } from '../../core/character/humanoid.ts';
 import { BODY_FRAME_STRIDE } from '../../core/character/layout.ts';
-import { ATTACKER_COLOUR, GHOST_COLOUR, SEGMENT_COLOURS } from '../colours.ts';
+import { ATTACKER_COLOUR, GHOST_COLOUR, SEGMENT_COLOURS, SIM1_COLOUR, SIM2_COLOUR } from '../colours.ts';
 import { Playback } from '../playback.ts';
 import { sampleBodies } from '../sampling.ts';
 import { CharacterView } from './character-view.ts';
 import { FacingRow } from './facing-row.ts';
 import { Figure1Painter } from './figure1-painter.ts';
-import type { FramesMessage, FromRender, GhostMessage, PlaybackCommand, Sizes, ToRender } from './protocol.ts';
+import type { FramesMessage, FromRender, GhostMessage, PlaybackCommand, SimulationGhost, SimulationGhosts, Sizes, ToRender } from './protocol.ts';
 import { Stage } from './stage.ts';
 import { TimelinePainter } from './timeline-painter.ts';
 
@@ -40,6 +40,13 @@ export class RenderScene {
   private timeline: TimelinePainter | null = null;
   private shown: FramesMessage | null = null;
   private ghost: GhostMessage | null = null;
+  /** Simulation 1's and 2's ghosts: their views, the shown result's passes, whether each is wanted, and each one's pelvis as last drawn (null: hidden). */
+  private simViews: [CharacterView, CharacterView] | null = null;
+  private sims: SimulationGhosts = { sim1: null, sim2: null };
+  private simsWanted: [boolean, boolean] = [false, false];
+  /** Pelvis x y z of each ghost, and whether it was shown: in the frame being presented, and in the last one on screen (reported with the clock). */
+  private readonly simsPresenting = { on: [false, false], at: [new Float64Array(3), new Float64Array(3)] };
+  private readonly simsDrawn = { on: [false, false], at: [new Float64Array(3), new Float64Array(3)] };
   private readonly playback = new Playback();
   private readonly scratch = new Float32Array(BODY_FRAME_STRIDE);
   private running = false;
@@ -92,7 +99,13 @@ export class RenderScene {
       this.ghostView = new CharacterView(HUMANOID, { colour: GHOST_COLOUR, opacity: 0.4 });
       this.ghostView.visible = false;
       this.row = new FacingRow(HUMANOID, m.strip);
-      stage.scene.add(this.recipient.group, this.attacker.group, this.ghostView.group);
+      // translucent, no shadows: they show where each pass took the body without hiding the response
+      this.simViews = [
+        new CharacterView(HUMANOID, { colour: SIM1_COLOUR, opacity: 0.45 }),
+        new CharacterView(HUMANOID, { colour: SIM2_COLOUR, opacity: 0.45 }),
+      ];
+      for (const v of this.simViews) v.visible = false;
+      stage.scene.add(this.recipient.group, this.attacker.group, this.ghostView.group, this.simViews[0].group, this.simViews[1].group);
       this.stage = stage;
       this.plot = new Figure1Painter(m.plot);
       this.timeline = new TimelinePainter(m.timeline);
@@ -112,6 +125,7 @@ export class RenderScene {
         this.playback.setDuration(m.frames.duration, m.frames.fps);
         this.timeline!.setMarks(m.marks);
         this.plot!.setData(m.plot);
+        this.sims = m.sims;
         stage.followShadow(m.frames.focus.x, m.frames.focus.z, m.frames.focus.radius);
         this.reportClock();
         break;
@@ -136,6 +150,9 @@ export class RenderScene {
           this.ghostView!.group.rotation.y = m.ghost.yaw;
           this.ghostView!.group.position.set(m.ghost.x, 0, m.ghost.z);
         }
+        break;
+      case 'sims-visible':
+        this.simsWanted = [m.sim1, m.sim2];
         break;
       case 'playback':
         this.commands++;
@@ -177,6 +194,7 @@ export class RenderScene {
       type: 'clock', time: p.time, duration: p.duration, fps: p.fps, playing: p.playing, speed: p.speed, played: p.played,
       renderFps: this.renderFps, frames: this.frames, drawnTime: this.drawnTime, drawnCommands: this.drawnCommands,
       stripRenders: this.row?.renders ?? 0,
+      simsDrawn: { sim1: this.drawnPelvis(0), sim2: this.drawnPelvis(1) },
     });
   }
 
@@ -196,6 +214,10 @@ export class RenderScene {
     if (this.presenting) {
       this.drawnTime = this.presentingTime;
       this.drawnCommands = this.presentingCommands;
+      for (let i = 0; i < 2; i++) {
+        this.simsDrawn.on[i] = this.simsPresenting.on[i]!;
+        this.simsDrawn.at[i]!.set(this.simsPresenting.at[i]!);
+      }
       this.presenting = false;
     }
     // real time: the wall time since the last tick, however long a frame took (Playback caps a gap)
@@ -227,6 +249,28 @@ export class RenderScene {
     this.row!.draw(this.stage!.renderer, this.stage!.camera.quaternion, now);
   }
 
+  /**
+   * Shows a simulation's ghost at scene time t if it is wanted and t lies within its pass (from
+   * the impact to its last frame), hides it otherwise (ghost i: 0 simulation 1, 1 simulation 2).
+   */
+  private poseSim(i: number, sim: SimulationGhost | null, t: number): void {
+    const view = this.simViews![i]!;
+    const local = sim ? t - sim.from : -1;
+    const on = this.simsWanted[i]! && sim !== null && local >= -1e-6 && local <= (sim.frameCount - 1) / sim.fps + 1e-6;
+    view.visible = on;
+    this.simsPresenting.on[i] = on;
+    if (!on) return;
+    const out = this.scratch;
+    sampleBodies(sim!.bodies, sim!.frameCount, sim!.fps, Math.max(0, local), out);
+    view.setBodyFrame(out);
+    this.simsPresenting.at[i]!.set(out.subarray(0, 3));
+  }
+
+  private drawnPelvis(i: number): [number, number, number] | null {
+    const a = this.simsDrawn.at[i]!;
+    return this.simsDrawn.on[i] ? [a[0]!, a[1]!, a[2]!] : null;
+  }
+
   private draw3d(t: number, now: number): void {
     this.dirty = false;
     const stage = this.stage!;
@@ -245,6 +289,7 @@ export class RenderScene {
       sampleBodies(g.bodies, g.frameCount, g.fps, g.clipTime + (t - g.sceneTime), out);
       this.ghostView!.setBodyFrame(out);
     }
+    for (let i = 0; i < 2; i++) this.poseSim(i, i === 0 ? this.sims.sim1 : this.sims.sim2, t);
     const t0 = performance.now();
     stage.render();
     this.frames++;
