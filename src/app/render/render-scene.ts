@@ -1,8 +1,9 @@
 /**
  * Everything that moves on the page, driven by ToRender messages and run off the main thread: the
  * playback clock, the 3D view (the recipient coloured by segment, the attacker, the ghost of a
- * picked candidate, the ghosts of simulations 1 and 2, the Figure 2 row), the timeline bar and the Figure 1 plot. DOM-free: it runs in
- * the render worker, or on the page when OffscreenCanvas is missing. Allocates nothing per frame.
+ * picked candidate, the ghosts of simulations 1 and 2, the Figure 2 row), the timeline bar and the
+ * Figure 1 plot. DOM-free: it runs in the render worker, or on the page when OffscreenCanvas is
+ * missing. Allocates nothing per frame.
  *
  * Pacing: a renderer slower than the display (a software rasteriser, a weak GPU) would otherwise
  * take every core it can get; the 3D view then rests for half its frame cost between frames, while
