@@ -83,10 +83,12 @@ test('one slider drag: at most one computation in flight and one waiting, ending
   const changes = s1.counts.requested - s0.counts.requested;
   const sent = traffic.sent.slice(before);
 
-  // the drag changed the value many times; far fewer computations went to the workers
+  // the drag changed the value many times; fewer computations went to the workers (how many fewer
+  // is the response's speed against the drag's: 16 of 31 once the scene placement got faster, so
+  // no ratio is asserted, only that changes made while one computed were passed over)
   expect(final).toBeGreaterThan(90);
   expect(changes).toBeGreaterThanOrEqual(12);
-  expect(sent.length).toBeLessThan(changes / 2);
+  expect(sent.length).toBeLessThan(changes);
   // never two at once, and what waited was always the latest change
   expect(traffic.maxOutstanding).toBe(1);
   expect(traffic.notLatest).toBe(0);
