@@ -96,9 +96,12 @@ test('one slider drag: at most one computation in flight and one waiting, ending
   expect(traffic.sent.length - atUp).toBeLessThanOrEqual(1);
   expect(sent[sent.length - 1]).toBe(final);
   expect(JSON.parse(r.key)[0]).toBe(final);
-  // every computation that started was answered; only the last one is shown, the others were stale
+  // every computation that started was answered, and each was shown or dropped as stale
   expect(traffic.answered).toBe(traffic.sent.length);
-  expect(s1.counts.shown - s0.counts.shown).toBe(1);
-  expect(s1.counts.stale - s0.counts.stale).toBe(sent.length - 1);
+  // (a response that comes back while the slider still shows its value is shown, not stale: with
+  // a fast responder and a slow drag that happens mid-drag, 3 of them in one CI run)
+  const shown = s1.counts.shown - s0.counts.shown;
+  expect(shown).toBeGreaterThanOrEqual(1);
+  expect(shown + s1.counts.stale - s0.counts.stale).toBe(sent.length);
   expect(errors).toEqual([]);
 });
