@@ -6,10 +6,10 @@
  * the burst's start) depend on the scenario alone: they are known once the scene is placed, before
  * simulation 1 starts. The last GROUND_TENT of them are not final yet: keepAboveGround (assemble.ts)
  * lifts every frame within its tent of a frame that sinks, and the transition's frames come within
- * it. Every frame from the impact on depends on the search's match: the final blend slerps toward
- * the found clip from the transition's second frame (weight k / K), the feet locks and steps and
- * the move out of the attacker change frames from the first, so the reaction delay's frames are no
- * more final before the search than the rest. They come, with the rest, in the second and last
+ * it. Every frame from the impact on depends on the search's match: simulation 2 tracks the found
+ * clip after the delay, the final blend slerps toward it once the blow is over (contactHold), and
+ * the feet locks and steps and the move out of the attacker change frames from the first, so the
+ * reaction delay's frames are no more final before the search than the rest. They come, with the rest, in the second and last
  * delivery, when the response is done (just before its Promise resolves).
  *
  * So a strike delivers twice (once when it has fewer than GROUND_TENT frames before the impact or
