@@ -33,6 +33,8 @@ export const RULES = {
   maxCharacterPenetrationCm: 2,
   /** Median over the grid of the planted-foot slide in the transition, cm. */
   maxFootSkateMedianCm: 5,
+  /** The output's centre of mass leaves simulation 2's by no more over the transition, cm. */
+  maxDepartureCm: 15,
   /** Delay 0.1 vs 0.3 and friction 0.2 vs 1.0 differ by more than this in displacement or foot slip, cm. */
   minVariantDifferenceCm: 5,
 } as const;
@@ -77,6 +79,14 @@ export interface FrameAudit {
   characterPenetrationFrame: number;
   /** Largest slide of a planted recipient foot over frames [t0, t1], cm (planted as quality.ts defines it). */
   footSkateCm: number;
+  /**
+   * How far the output's horizontal centre of mass leaves simulation 2's over the transition, the
+   * largest over its frames, cm (a slide the physics never made: NaN without the result's
+   * simulations, respond(s, { simulations: true })).
+   */
+  departureCm: number;
+  /** How far the attacker's root comes from where its own clip puts it, after the impact, horizontally, the largest over the frames, cm. */
+  attackerShiftCm: number;
   /**
    * Largest difference between the result's frames before the impact and the counterfactual's, in
    * any float but the root height: 0 when they agree (the push away then compares like with like).
@@ -258,6 +268,31 @@ function liftRange(a: Float32Array, b: Float32Array, frames: number): [number, n
 /** Horizontal distance from (x, z) to the point at offset o of a frame-major array, metres. */
 const hDist = (x: number, z: number, a: ArrayLike<number>, o: number) => Math.hypot(a[o]! - x, a[o + 2]! - z);
 
+/** The largest horizontal distance between two tracks' roots over frames from..n-1, metres. */
+function rootShift(a: Float32Array, b: Float32Array, from: number, n: number): number {
+  let worst = 0;
+  for (let k = Math.max(0, from); k < n; k++) worst = Math.max(worst, Math.hypot(a[k * POSE_STRIDE]! - b[k * POSE_STRIDE]!, a[k * POSE_STRIDE + 2]! - b[k * POSE_STRIDE + 2]!));
+  return worst;
+}
+
+/** The largest horizontal distance between the output's centre of mass and simulation 2's over the transition frames t0..t1, metres (NaN without simulations). */
+function departure(def: CharacterDefinition, rb: Float32Array, r: ResponseResult, t0: number, t1: number): number {
+  const sim2 = r.simulations?.sim2;
+  if (!sim2) return NaN;
+  const sb = new Float32Array(BODY_FRAME_STRIDE);
+  const a = [0, 0, 0], b = [0, 0, 0];
+  let worst = 0;
+  for (let k = t0; k <= t1 && k - sim2.fromFrame < sim2.frameCount; k++) {
+    const j = k - sim2.fromFrame;
+    if (j < 0) continue;
+    computeBodyTransforms(def, sim2.poses.subarray(j * POSE_STRIDE, (j + 1) * POSE_STRIDE), 1, sb);
+    centreOfMass(def, sb, a);
+    centreOfMass(def, rb, b, k * BODY_FRAME_STRIDE);
+    worst = Math.max(worst, Math.hypot(a[0]! - b[0]!, a[2]! - b[2]!));
+  }
+  return worst;
+}
+
 /** Audits one result from its frames (and the no-hit counterfactual rebuilt from its resolved scenario). */
 export function auditResponse(def: CharacterDefinition, library: MotionLibrary, r: ResponseResult): FrameAudit {
   const n = r.frameCount, fps = r.fps;
@@ -293,7 +328,7 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     return {
       ...common, t0: -1, t1: -1, transitionTime: 0, activeTime: 0, pushAwayRoot: NaN, pushAwayCom: NaN, pushSpeedCom: NaN,
       rootAtPush: [NaN, NaN], comAtPush: [NaN, NaN], peakJointSpeed: 0, peakJoint: 'none', peakRootSpeed: 0,
-      clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSkateCm: 0,
+      clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSkateCm: 0, departureCm: NaN, attackerShiftCm: 0,
       beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, n), attacker: maxAbsDiff(ap, cf.attacker, n) },
       beforeLift: { recipient: liftRange(rp, cf.recipient, n), attacker: liftRange(ap, cf.attacker, n) },
     };
@@ -344,6 +379,8 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     clipPeakJointSpeed: own.joint,
     clipPeakRootSpeed: own.root,
     footSkateCm: plantedSlide(def, rb, t0, t1, fps) * 100,
+    departureCm: departure(def, rb, r, t0, t1) * 100,
+    attackerShiftCm: rootShift(ap, cf.attacker, t0, n) * 100,
     beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, nBefore), attacker: maxAbsDiff(ap, cf.attacker, t0) },
     beforeLift: { recipient: liftRange(rp, cf.recipient, nBefore), attacker: liftRange(ap, cf.attacker, t0) },
   };
@@ -407,7 +444,7 @@ export function variantDifferenceCm(a: FrameAudit, b: FrameAudit): { displacemen
 /** Computes and audits every scenario in turn (check each with assertBeforeMatches or beforeMatches before trusting its push away). */
 export async function auditGrid(ctx: ResponseContext, scenarios: Scenario[]): Promise<FrameAudit[]> {
   const out: FrameAudit[] = [];
-  for (const s of scenarios) out.push(auditResponse(ctx.character, ctx.library, await computeResponse(ctx, s)));
+  for (const s of scenarios) out.push(auditResponse(ctx.character, ctx.library, await computeResponse(ctx, s, undefined, { simulations: true })));
   return out;
 }
 

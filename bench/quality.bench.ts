@@ -34,7 +34,8 @@ export default async function qualityBench(): Promise<object> {
   const library = await loadShippedLibrary();
   const physics = await LocalPhysics.load(HUMANOID);
   const search = new LocalSearch(library, HUMANOID);
-  const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
+  // BURST_OPTIONS (JSON): response options to measure, as scripts/filmstrip.ts takes them
+  const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate, options: JSON.parse(process.env.BURST_OPTIONS ?? '{}') };
   const t0 = performance.now();
   try {
     // The 48 strength-1 scenarios (standing then walking), and the same at strength 2.
@@ -106,6 +107,15 @@ export default async function qualityBench(): Promise<object> {
           ...stats(skates),
           medianHolds: median(skates) <= RULES.maxFootSkateMedianCm,
           ...failCount(contact, (a) => a.footSkateCm > RULES.maxFootSkateMedianCm),
+        },
+        departure: {
+          rule: `the output's centre of mass stays within ${RULES.maxDepartureCm} cm of simulation 2's over the transition (cm; larger is a slide the physics never made)`,
+          ...stats(contact.map((a) => a.departureCm)),
+          ...failCount(contact, (a) => a.departureCm > RULES.maxDepartureCm),
+        },
+        attackerShift: {
+          rule: "no rule: how far the attacker's root comes from where its own clip puts it after the impact (its simulation, and the push back out of the recipient), cm",
+          ...stats(contact.map((a) => a.attackerShiftCm)),
         },
         strength: {
           rule: 'strength 2 gives a faster centre-of-mass speed away (first 0.25 s) and a larger push away than strength 1 (a miss fails)',

@@ -74,6 +74,11 @@ describe('issue 10 on the 24-strike grid, from the frames', () => {
     expect(failing(grid, 'characterPenetration')).toEqual([]);
   });
 
+  test(`no slide the physics never made: the output's centre of mass stays within ${RULES.maxDepartureCm} cm of simulation 2's over the transition`, () => {
+    const far = grid.filter((a) => !(a.departureCm <= RULES.maxDepartureCm)).map((a) => `${describeScenario(a.scenario)}: ${a.departureCm.toFixed(1)} cm`);
+    expect(far).toEqual([]);
+  });
+
   test(`feet that stay planted: the median foot skate over the grid is at most ${RULES.maxFootSkateMedianCm} cm`, () => {
     const skates = grid.map((a) => a.footSkateCm);
     expect(median(skates), `foot skate per response, cm: ${skates.map((v) => v.toFixed(1)).join(' ')}`).toBeLessThanOrEqual(RULES.maxFootSkateMedianCm);

@@ -267,8 +267,14 @@ test('every strike against a walking and a running recipient, at every facing, g
         const where = `${attackerClip} on ${recipientClip} at ${facingDeg} deg`;
         expect(r.recipient.poses.every(Number.isFinite), where).toBe(true);
         expect(r.attacker.poses.every(Number.isFinite), where).toBe(true);
-        if (r.contact) expect(landsOnClip(r, r.match!, Math.round(r.transition!.end * r.fps)), where).toBeLessThan(1e-3);
-        for (const h of r.laterHits) expect(landsOnClip(r, h.match, Math.round(h.transition.end * r.fps)), where).toBeLessThan(1e-3);
+        // Each burst lands on its clip, unless the next hit comes before its hand-over (the spin kick
+        // on a runner at 180 degrees: the next burst starts 0.4 s before, from where the first is).
+        const bursts = r.contact ? [{ match: r.match!, transition: r.transition! }, ...r.laterHits] : [];
+        bursts.forEach((b, i) => {
+          const next = r.laterHits[i];
+          if (next && next.impactTime < b.transition.end) return;
+          expect(landsOnClip(r, b.match, Math.round(b.transition.end * r.fps)), where).toBeLessThan(1e-3);
+        });
         if (r.warnings.some((w) => w.includes('diverged'))) diverged++;
       }
     }

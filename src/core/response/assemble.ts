@@ -1,11 +1,11 @@
 /**
  * Assembling a response's tracks from its bursts: the recipient's before, transition and after
- * parts; the attacker's return to its clip; the found clip moved out of the attacker where its
- * placement would walk through it; both tracks kept out of the ground; and the later hits' search.
+ * parts; the attacker's return to its clip; the found clip moved away for the push; the attacker
+ * pushed back out of the recipient; both tracks kept out of the ground; and the later hits' search.
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
-import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
+import { computeBodyTransforms } from '../motion/fk.ts';
 import { quatSlerp } from '../motion/quat.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import { blendAttacker } from './blend.ts';
@@ -72,20 +72,23 @@ export function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Floa
 }
 
 /**
- * The found clip moved out of the attacker: when the recipient's transition and after frames
- * (from `placement`) come into the attacker's frames `ap` (from frame `at`) by more than
- * maxCharacterOverlap, or when PUSH_CHECK_TIME after the impact its centre of mass is nearer the
- * attacker than the no-hit motion's (`push`), the placement is moved away from the attacker, 2 cm
- * at a time up to maxMove, until neither holds; the blend spreads the move over the transition.
+ * The found clip moved away from the attacker for the push: when PUSH_CHECK_TIME after the impact
+ * the response's centre of mass is nearer the attacker than the no-hit motion's by more than
+ * `push` allows, the placement is moved away from the attacker (from its root at the hand-over, or
+ * the push's origin without one, toward the found clip's root), 2 cm at a time up to maxMove,
+ * until it is not; the blend spreads the move over the transition. It no longer moves for the
+ * attacker's frames: a found clip that comes into them is charged in the choice of the match
+ * (burst.ts chooseMatch), and what overlap is left pushes the attacker back (pushAttackerClear),
+ * as moving the found clip 66 cm for a 4 cm overlap slid the body at 4 m/s.
  * Returns the placement used and the frames (clip frames and transition) for it.
  */
-export function moveClearOfAttacker(
-  def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array | null, at: number, afterFrames: number,
+export function moveAwayForPush(
+  def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array | null, at: number,
   push?: { from: [number, number]; noHitDistance: number },
 ): Pick<Burst, 'placement' | 'clipFrames' | 'transition' | 'feet'> & { moved: number } {
   const t0 = performance.now();
   try {
-    return moveClear(def, o, b, ap, at, afterFrames, push);
+    return moveForPush(def, o, b, ap, at, push);
   } finally {
     clearanceClock.ms += performance.now() - t0;
     clearanceClock.calls++;
@@ -93,119 +96,62 @@ export function moveClearOfAttacker(
 }
 
 /**
- * Wall time spent in moveClearOfAttacker since the module loaded, ms, and its calls: the respond
- * bench's stage breakdown reads it (the pipeline's own Timings count it in blendMs).
+ * Wall time spent keeping the characters apart since the module loaded (moveAwayForPush and
+ * pushAttackerClear), ms, and its calls: the respond bench's stage breakdown reads it (the
+ * pipeline's own Timings count it in blendMs).
  */
 export const clearanceClock = { ms: 0, calls: 0 };
 
-function moveClear(
-  def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array | null, at: number, afterFrames: number,
+function moveForPush(
+  def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array | null, at: number,
   push?: { from: [number, number]; noHitDistance: number },
 ): Pick<Burst, 'placement' | 'clipFrames' | 'transition' | 'feet'> & { moved: number } {
   const { K, m, mClip, rec2 } = b;
+  const best = { placement: b.placement, clipFrames: b.clipFrames, transition: b.transition, feet: b.feet, moved: 0 };
+  if (!push) return best;
   const fps = RECORD_RATE;
-  const proxies = capsuleProxies(def);
-  const n = ap ? Math.min(ap.length / POSE_STRIDE - at, K + 1 + afterFrames) : Math.min(K + 1 + afterFrames, Math.round(PUSH_CHECK_TIME * fps) + 1);
-  const aSeg = new Float64Array(n * 6 * BODY_COUNT);
-  const bodies = new Float32Array(BODY_FRAME_STRIDE);
-  for (let k = 0; ap && k < n; k++) {
-    computeBodyTransforms(def, ap.subarray((at + k) * POSE_STRIDE, (at + k + 1) * POSE_STRIDE), 1, bodies);
-    worldSegments(proxies, bodies, 0, aSeg.subarray(k * 6 * BODY_COUNT));
-  }
-  const rSeg = new Float64Array(6 * BODY_COUNT);
+  const pushFrame = Math.round(PUSH_CHECK_TIME * fps);
   const pose = new Float32Array(POSE_STRIDE);
   // Away: from the attacker's root at the hand-over (or the push's origin) toward the found clip's root.
-  const ak = Math.min(n - 1, K) * POSE_STRIDE + at * POSE_STRIDE;
   samplePose(mClip, m.clipTime, pose);
   placePose(b.placement, pose);
-  const ox = ap ? ap[ak]! : push?.from[0] ?? pose[0]!, oz = ap ? ap[ak + 2]! : push?.from[1] ?? pose[2]!;
+  const ak = (at + K) * POSE_STRIDE;
+  const ox = ap && ak < ap.length ? ap[ak]! : push.from[0], oz = ap && ak < ap.length ? ap[ak + 2]! : push.from[1];
   let dx = pose[0]! - ox, dz = pose[2]! - oz;
   const len = Math.hypot(dx, dz) || 1;
   dx /= len;
   dz /= len;
-  const pushFrame = Math.round(PUSH_CHECK_TIME * fps);
-  const stride = 6 * BODY_COUNT;
-  // The after frames move with the placement as a whole: their proxies and centres of mass are
-  // computed once, and a move only offsets them.
-  const after = Math.max(0, n - (K + 1));
-  const afterSeg = new Float64Array(after * stride);
-  const afterCom = new Float64Array(after * 2);
-  const c = [0, 0, 0];
-  for (let i = 0; i < after; i++) {
-    samplePose(mClip, m.clipTime + (i + 1) / fps, pose);
+  const shortfall = (p: Float32Array) => Math.max(0, push.noHitDistance - comDistance(def, p, push.from[0], push.from[1]));
+  if (pushFrame > K) {
+    // The push is measured on a frame of the found clip, which a move shifts as a whole.
+    samplePose(mClip, Math.min(clipDuration(mClip), m.clipTime + (pushFrame - K) / fps), pose);
     placePose(b.placement, pose);
-    computeBodyTransforms(def, pose, 1, bodies);
-    worldSegments(proxies, bodies, 0, afterSeg.subarray(i * stride));
-    centreOfMass(def, bodies, c);
-    afterCom[2 * i] = c[0]!;
-    afterCom[2 * i + 1] = c[2]!;
+    let s = 0;
+    while (s + 0.02 <= o.maxMove + 1e-9 && shortfall(pose) > 0) {
+      s += 0.02;
+      pose[0]! += dx * 0.02;
+      pose[2]! += dz * 0.02;
+    }
+    if (s === 0) return best;
+    const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
+    return { placement: pl, ...blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl, b.blendHold), moved: s };
   }
-  const moved = new Float64Array(stride);
-  const shortfallAt = (x: number, z: number) => (push ? Math.max(0, push.noHitDistance - Math.hypot(x - push.from[0], z - push.from[1])) : 0);
-  // Only an overlap beyond the allowance counts, so the overlap tests seek no shallower one
-  // (deepestOverlap's floor).
-  // A miss is needed exactly only when it could be the least so far: given a `cap`, a sum stops as
-  // soon as `base` plus the part summed reaches it (both terms only grow, and so does the sum when
-  // rounded), and returns that part, which is enough to tell the caller it is no better.
-  /** How far a move of s metres leaves the after frames from the rules: overlap beyond the allowance plus the push's shortfall. */
-  const afterMiss = (s: number, cap = Infinity): number => {
-    let worst = -Infinity, shortfall = 0;
-    for (let i = 0; i < after; i++) {
-      const k = K + 1 + i;
-      if (k === pushFrame) shortfall = shortfallAt(afterCom[2 * i]! + dx * s, afterCom[2 * i + 1]! + dz * s);
-      if (!ap) continue;
-      for (let e = 0; e < stride; e += 3) {
-        moved[e] = afterSeg[i * stride + e]! + dx * s;
-        moved[e + 1] = afterSeg[i * stride + e + 1]!;
-        moved[e + 2] = afterSeg[i * stride + e + 2]! + dz * s;
-      }
-      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), moved, 0xffff, o.maxCharacterOverlap).depth);
-      const part = Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
-      if (part >= cap) return part;
-    }
-    return Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
-  };
-  /** The same for the transition's frames, which a move re-blends. */
-  const transitionMiss = (transition: Float32Array, base = 0, cap = Infinity): number => {
-    let worst = -Infinity, shortfall = 0;
-    for (let k = 0; k <= K && k < n; k++) {
-      pose.set(transition.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
-      if (push && k === pushFrame) shortfall = Math.max(0, push.noHitDistance - comDistance(def, pose, push.from[0], push.from[1]));
-      if (!ap) continue;
-      computeBodyTransforms(def, pose, 1, bodies);
-      worldSegments(proxies, bodies, 0, rSeg);
-      worst = Math.max(worst, deepestOverlap(proxies, aSeg.subarray(k * stride, (k + 1) * stride), rSeg, 0xffff, o.maxCharacterOverlap).depth);
-      const part = Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
-      if (base + part >= cap) return part;
-    }
-    return Math.max(0, worst - o.maxCharacterOverlap) + shortfall;
-  };
-  let best = { placement: b.placement, clipFrames: b.clipFrames, transition: b.transition, feet: b.feet, moved: 0 };
-  let bestMiss = afterMiss(0) + transitionMiss(b.transition);
-  if (bestMiss === 0) return best;
-  // The smallest move that clears the after frames (cheap), then onward while the re-blended
-  // transition still misses.
-  let s = 0.02, leastAfter = Infinity, sLeast = 0.02;
-  for (let t = 0.02; t <= o.maxMove + 1e-9; t += 0.02) {
-    const miss = afterMiss(t, leastAfter);
-    if (miss < leastAfter) {
-      leastAfter = miss; sLeast = t;
-    }
-    if (miss === 0) break;
-  }
-  s = sLeast;
-  for (; bestMiss > 0 && s <= o.maxMove + 1e-9; s += 0.02) {
-    const afterPart = afterMiss(s, bestMiss);
-    if (afterPart >= bestMiss) continue; // no better, whatever the blend
+  // The push is measured inside the transition: each move is blended again.
+  pose.set(b.transition.subarray(pushFrame * POSE_STRIDE, (pushFrame + 1) * POSE_STRIDE));
+  let least = shortfall(pose);
+  if (least === 0) return best;
+  let out = best;
+  for (let s = 0.02; s <= o.maxMove + 1e-9 && least > 0; s += 0.02) {
     const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
     const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl, b.blendHold);
-    const miss = afterPart + transitionMiss(f.transition, afterPart, bestMiss);
-    if (miss < bestMiss) {
-      bestMiss = miss;
-      best = { placement: pl, ...f, moved: s };
+    pose.set(f.transition.subarray(pushFrame * POSE_STRIDE, (pushFrame + 1) * POSE_STRIDE));
+    const miss = shortfall(pose);
+    if (miss < least) {
+      least = miss;
+      out = { placement: pl, ...f, moved: s };
     }
   }
-  return best;
+  return out;
 }
 
 /**
@@ -253,6 +199,103 @@ export function yieldToAttacker(def: CharacterDefinition, o: ResponseOptions, b:
     moved++;
   }
   return moved;
+}
+
+/** pushAttackerClear's tent, frames either side, and its largest push, metres. */
+export const ATTACKER_PUSH_TENT = 12;
+export const MAX_ATTACKER_PUSH = 0.5;
+
+/**
+ * The attacker stopped by the body it hit: after a strike the attacker's clip plays on as captured
+ * (a punch's lunge carries its arm half a metre past where the struck body stood), so from frame
+ * `from` on, wherever the attacker's frame comes into the recipient's by more than
+ * maxCharacterOverlap, the attacker's root is pushed horizontally away from the recipient's root by
+ * the least amount that clears it (bisection, at most MAX_ATTACKER_PUSH), and every frame moves by
+ * the largest such push carried by a tent of ATTACKER_PUSH_TENT frames either side (none before
+ * `from`: the frames up to it are as captured). A push can bring another part of the attacker into
+ * the recipient at a neighbouring frame, so this runs a few rounds, each on the frames as the last
+ * left them. The recipient keeps the motion the physics and the found clip gave it. Run on the
+ * final tracks (after keepAboveGround, whose lifts move bodies too). In place; returns how many
+ * frames needed a push in the first round.
+ */
+export function pushAttackerClear(def: CharacterDefinition, o: ResponseOptions, ap: Float32Array, rp: Float32Array, from: number): number {
+  const t0 = performance.now();
+  try {
+    return pushAttacker(def, o, ap, rp, from);
+  } finally {
+    clearanceClock.ms += performance.now() - t0;
+    clearanceClock.calls++;
+  }
+}
+
+function pushAttacker(def: CharacterDefinition, o: ResponseOptions, ap: Float32Array, rp: Float32Array, from: number): number {
+  const n = Math.min(ap.length, rp.length) / POSE_STRIDE;
+  if (from >= n) return 0;
+  const proxies = capsuleProxies(def);
+  const bodies = new Float32Array(BODY_FRAME_STRIDE);
+  const aSeg = new Float64Array(6 * BODY_COUNT), rSeg = new Float64Array(6 * BODY_COUNT);
+  const pose = new Float32Array(POSE_STRIDE);
+  const need = new Float64Array(n), dirX = new Float64Array(n), dirZ = new Float64Array(n);
+  const push = new Float64Array(2 * n);
+  const overlapAt = (k: number, dx: number, dz: number, s: number) => {
+    pose.set(ap.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
+    pose[0]! += dx * s;
+    pose[2]! += dz * s;
+    computeBodyTransforms(def, pose, 1, bodies);
+    worldSegments(proxies, bodies, 0, aSeg);
+    return deepestOverlap(proxies, aSeg, rSeg, 0xffff, o.maxCharacterOverlap).depth;
+  };
+  const R = ATTACKER_PUSH_TENT;
+  let first = 0;
+  for (let round = 0; round < 4; round++) {
+    need.fill(0);
+    let count = 0;
+    for (let k = from; k < n; k++) {
+      const ko = k * POSE_STRIDE;
+      computeBodyTransforms(def, rp.subarray(ko, ko + POSE_STRIDE), 1, bodies);
+      worldSegments(proxies, bodies, 0, rSeg);
+      let dx = ap[ko]! - rp[ko]!, dz = ap[ko + 2]! - rp[ko + 2]!;
+      const len = Math.hypot(dx, dz) || 1;
+      dx /= len;
+      dz /= len;
+      if (overlapAt(k, dx, dz, 0) <= o.maxCharacterOverlap) continue;
+      let lo = 0, hi = MAX_ATTACKER_PUSH;
+      if (overlapAt(k, dx, dz, hi) > o.maxCharacterOverlap) lo = hi;
+      else {
+        for (let i = 0; i < 10; i++) {
+          const u = (lo + hi) / 2;
+          if (overlapAt(k, dx, dz, u) <= o.maxCharacterOverlap) hi = u;
+          else lo = u;
+        }
+      }
+      need[k] = lo === MAX_ATTACKER_PUSH ? lo : hi;
+      dirX[k] = dx;
+      dirZ[k] = dz;
+      count++;
+    }
+    if (count === 0) break;
+    if (round === 0) first = count;
+    push.fill(0);
+    for (let k = from; k < n; k++) {
+      let best = 0;
+      for (let j = Math.max(from, k - R); j <= Math.min(n - 1, k + R); j++) {
+        if (need[j] === 0) continue;
+        // the rising side starts no earlier than `from`
+        const side = k < j ? Math.min(R, j - from + 1) : R;
+        const w = 1 - Math.abs(k - j) / side;
+        if (w > 0 && need[j]! * w > best) {
+          best = need[j]! * w;
+          push[2 * k] = dirX[j]! * best;
+          push[2 * k + 1] = dirZ[j]! * best;
+        }
+      }
+    }
+    for (let k = from; k < n; k++) {
+      ap[k * POSE_STRIDE]! += push[2 * k]!;
+      ap[k * POSE_STRIDE + 2]! += push[2 * k + 1]!;
+    }
+  }
+  return first;
 }
 
 /**

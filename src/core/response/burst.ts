@@ -122,7 +122,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   // pushMargin farther from the attacker than the no-hit motion's. (Not simulation 1's: a held
   // pose in a narrow stance topples on its own within a second, hit or not.)
   const constraints = args.constraints ? { ...args.constraints, noHitDistance: args.constraints.noHitDistance + o.pushMargin } : undefined;
-  const m = constraints ? chooseMatch(def, ctx, [found.best, ...found.alternatives], constraints, o) : found.best;
+  const m = constraints ? chooseMatch(def, ctx, [found.best, ...found.alternatives], constraints, o, { poses: rec1.recipientPoses, bodies: rec1.recipientBodies, frames: frames1 }) : found.best;
   const mClip = resolveClip(ctx.library, m.clipName, 'match');
   const K = Math.max(1, Math.round(m.handoverTime * fps));
   const T = K / fps;
@@ -255,6 +255,7 @@ const _ba = new Float32Array(BODY_FRAME_STRIDE);
 const _bb = new Float32Array(BODY_FRAME_STRIDE);
 const _sa = new Float64Array(6 * BODY_COUNT);
 const _sb = new Float64Array(6 * BODY_COUNT);
+const _sm = new Float64Array(6 * BODY_COUNT);
 const _c = [0, 0, 0];
 
 /** The blow (ResponseResult.blow) is the contacts' impulse up to this long after the strike's moment, seconds. */
@@ -286,37 +287,72 @@ export const MISS_COST = 20;
 
 /**
  * Of the search's best match and its alternatives, the one of least search distance plus
- * MISS_COST per metre of its miss, placed by the search's alignment: (1) how far it comes into the
- * attacker's clip after the hand-over beyond maxCharacterOverlap (deepest proxy overlap, checked
- * at 30 Hz over afterTime) plus (2) how far short its centre of mass falls, PUSH_CHECK_TIME after
- * the impact, of the distance from the attacker it must keep (noHitDistance). A match that walks
- * through the attacker, or into the blow, pays for it; a small miss that moveClearOfAttacker
- * mends by moving the placement may still be the best choice.
+ * MISS_COST per metre of its miss, each placed where the final blend will put it: its centre of
+ * mass on simulation 1's at its hand-over (clipPlacement; simulation 2 follows simulation 1's
+ * centre of mass closely over a transition). The miss is (1) how far the placement would have
+ * to move away from the attacker for the match's frames after the hand-over (checked at 30 Hz
+ * over afterTime) to come into the attacker's by at most maxCharacterOverlap, plus what overlap
+ * is left beyond maxMove, plus (2) how far short its centre of mass then falls, PUSH_CHECK_TIME
+ * after the impact, of the distance from the attacker it must keep (noHitDistance). A match that
+ * walks through the attacker, or into the blow, pays for it. (An overlap is no longer mended by
+ * moving the found clip, which slid the body at up to 4 m/s: pushAttackerClear pushes the
+ * attacker back.)
  */
-function chooseMatch(def: CharacterDefinition, ctx: ResponseContext, candidates: SearchMatch[], k: MatchConstraints, o: ResponseOptions): SearchMatch {
+function chooseMatch(
+  def: CharacterDefinition, ctx: ResponseContext, candidates: SearchMatch[], k: MatchConstraints, o: ResponseOptions, sim1: { poses: Float32Array; bodies: Float32Array; frames: number },
+): SearchMatch {
   const proxies = capsuleProxies(def);
+  const fps = RECORD_RATE;
+  const stride = 6 * BODY_COUNT;
   let choice = candidates[0]!, least = Infinity;
   for (const c of candidates) {
     const clip = resolveClip(ctx.library, c.clipName, 'match');
-    let shortfall = 0;
-    if (c.handoverTime < PUSH_CHECK_TIME) {
+    const K = Math.min(sim1.frames - 1, Math.max(1, Math.round(c.handoverTime * fps)));
+    samplePose(clip, c.clipTime, _pa);
+    const pl = clipPlacement(def, _pa, sim1.poses, sim1.bodies, K);
+    // Away from the attacker: from its root at the impact toward the match's root at the hand-over.
+    placePose(pl, _pa);
+    let dx = _pa[0]! - k.from[0], dz = _pa[2]! - k.from[1];
+    const len = Math.hypot(dx, dz) || 1;
+    dx /= len;
+    dz /= len;
+    const shortfallAt = (move: number): number => {
+      if (c.handoverTime >= PUSH_CHECK_TIME) return 0;
       samplePose(clip, Math.min(clipDuration(clip), c.clipTime + PUSH_CHECK_TIME - c.handoverTime), _pa);
-      placePose(c.alignment, _pa);
-      shortfall = Math.max(0, k.noHitDistance - comDistance(def, _pa, k.from[0], k.from[1]));
-    }
-    const rest = Math.min(o.afterTime, clipDuration(clip) - c.clipTime);
-    let worst = -Infinity;
-    for (let t = 0; k.attacker && t <= rest + 1e-9 && c.distance + MISS_COST * (worst - o.maxCharacterOverlap + shortfall) < least; t += 1 / 30) {
-      samplePose(clip, c.clipTime + t, _pa);
-      placePose(c.alignment, _pa);
+      placePose(pl, _pa);
       computeBodyTransforms(def, _pa, 1, _bb);
+      centreOfMass(def, _bb, _c);
+      return Math.max(0, k.noHitDistance - Math.hypot(_c[0]! + dx * move - k.from[0], _c[2]! + dz * move - k.from[1]));
+    };
+    // The least move (2 cm steps) that clears every frame after the hand-over: each frame is tried
+    // from the largest move needed so far (a move away only takes the frames farther out), and the
+    // search stops once the cost can no longer be the least.
+    let move = 0, left = 0;
+    const rest = Math.min(o.afterTime, clipDuration(clip) - c.clipTime);
+    for (let t = 0; k.attacker && t <= rest + 1e-9 && c.distance + MISS_COST * (move + left) < least; t += 1 / 30) {
+      samplePose(clip, c.clipTime + t, _pa);
+      placePose(pl, _pa);
+      computeBodyTransforms(def, _pa, 1, _bb);
+      worldSegments(proxies, _bb, 0, _sb);
       trackPose(k.attacker!, k.attackerStart + c.handoverTime + t, _pa);
       computeBodyTransforms(def, _pa, 1, _ba);
       worldSegments(proxies, _ba, 0, _sa);
-      worldSegments(proxies, _bb, 0, _sb);
-      worst = Math.max(worst, deepestOverlap(proxies, _sa, _sb).depth);
+      for (;;) {
+        for (let e = 0; e < stride; e += 3) {
+          _sm[e] = _sb[e]! + dx * move;
+          _sm[e + 1] = _sb[e + 1]!;
+          _sm[e + 2] = _sb[e + 2]! + dz * move;
+        }
+        const over = deepestOverlap(proxies, _sa, _sm, 0xffff, o.maxCharacterOverlap).depth - o.maxCharacterOverlap;
+        if (over <= 0) break;
+        if (move + 0.02 > o.maxMove + 1e-9) {
+          left = Math.max(left, over);
+          break;
+        }
+        move += 0.02;
+      }
     }
-    const score = c.distance + MISS_COST * (Math.max(0, worst - o.maxCharacterOverlap) + shortfall);
+    const score = c.distance + MISS_COST * (move + left + shortfallAt(move));
     if (score < least) {
       least = score;
       choice = c;

@@ -9,7 +9,7 @@ import { headingOf, placementFor } from './placement.ts';
 import { RECORD_RATE } from './passes.ts';
 import { trackPose, type Track } from './scene.ts';
 import { comDistance, PUSH_CHECK_TIME } from './burst.ts';
-import { afterFramesOf, moveClearOfAttacker } from './assemble.ts';
+import { moveAwayForPush } from './assemble.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { ImpulseScenario, ResponseResult } from './types.ts';
 import { measureResponseQuality } from './quality.ts';
@@ -67,7 +67,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     friction,
     impulse: { body: s.body, point: s.point, impulse: s.impulse },
   });
-  if (b.constraints) Object.assign(b, moveClearOfAttacker(ctx.character, o, b, null, 0, afterFramesOf(o, b), b.constraints));
+  if (b.constraints) Object.assign(b, moveAwayForPush(ctx.character, o, b, null, 0, b.constraints));
   const out = finishRecipient(ctx.character, o, b, new Float32Array(0));
   const { tA, tB, tC, tD } = b.times;
   const tE = performance.now();

@@ -73,7 +73,11 @@ export interface ResponseOptions {
   reachTolerance: number;
   reachCarry: number;
   maxBlowReach: number;
-  /** The found clip's frames may come into the attacker's by at most this much, metres; beyond, it is moved away. */
+  /**
+   * The two characters may come into each other by at most this much, metres: a match whose frames
+   * come farther into the attacker's costs more in the choice (burst.ts chooseMatch), and what
+   * overlap is left pushes the attacker back (assemble.ts pushAttackerClear).
+   */
   maxCharacterOverlap: number;
   /**
    * Half a second after the impact the response's centre of mass is at least this much farther
@@ -81,9 +85,9 @@ export interface ResponseOptions {
    */
   pushMargin: number;
   /**
-   * The found clip is moved away from the attacker by at most this much, metres: the move is spread
-   * over the transition as a slide, so a large one would skate the feet (a match that needs more is
-   * better passed over: see burst.ts chooseMatch).
+   * The found clip is moved away from the attacker by at most this much, metres, for the push
+   * (pushMargin): the move is spread over the transition as a slide. The choice of the match
+   * charges a match for the move it would need to keep clear of the attacker up to this much too.
    */
   maxMove: number;
   /**

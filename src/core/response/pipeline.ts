@@ -9,7 +9,7 @@
 import { POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import { poseVelocity } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
-import { afterFramesOf, blendAttackerInto, finishRecipient, keepAboveGround, moveClearOfAttacker, nextContact, stageTimes, yieldToAttacker } from './assemble.ts';
+import { afterFramesOf, blendAttackerInto, finishRecipient, keepAboveGround, moveAwayForPush, nextContact, pushAttackerClear, stageTimes, yieldToAttacker } from './assemble.ts';
 import { limitRotationSpeed } from './blend.ts';
 import { comDistance, MAX_ROTATION_SPEED, PUSH_CHECK_TIME, runBurst, type Burst, type MatchConstraints } from './burst.ts';
 import { DEFAULT_RESPONSE_OPTIONS, resolveClip, resolveScenario, type ResponseContext, type ResponseOptions } from './options.ts';
@@ -151,7 +151,7 @@ export async function computeResponse(
   // Assemble both tracks at the display rate: before, transition, after.
   let ap = trackPoses(scene.attacker, 0, fps, nBefore + K + 1 + afterFramesOf(o, b));
   blendAttackerInto(o, ap, rec2, nBefore, K, Math.round(strikeAt * fps));
-  Object.assign(b, moveClearOfAttacker(def, o, b, ap, nBefore, afterFramesOf(o, b), b.constraints));
+  Object.assign(b, moveAwayForPush(def, o, b, ap, nBefore, b.constraints));
   if (yieldToAttacker(def, o, b, ap, nBefore) > 0) limitRotationSpeed(b.transition, K + 1, MAX_ROTATION_SPEED / fps);
   const out = finishRecipient(def, o, b, before);
 
@@ -190,7 +190,7 @@ export async function computeResponse(
     const apN = trackPoses(scene.attacker, 0, fps, k + bn.K + 1 + afterFramesOf(o, bn));
     apN.set(ap.subarray(0, Math.min(ap.length, k * POSE_STRIDE)), 0);
     blendAttackerInto(o, apN, bn.rec2, k, bn.K);
-    Object.assign(bn, moveClearOfAttacker(def, o, bn, apN, k, afterFramesOf(o, bn), bn.constraints));
+    Object.assign(bn, moveAwayForPush(def, o, bn, apN, k, bn.constraints));
     if (yieldToAttacker(def, o, bn, apN, k) > 0) limitRotationSpeed(bn.transition, bn.K + 1, MAX_ROTATION_SPEED / fps);
     const outN = finishRecipient(def, o, bn, rp.slice(0, k * POSE_STRIDE));
     outN.segment.set(seg.subarray(0, k), 0);
@@ -210,6 +210,8 @@ export async function computeResponse(
   }
   keepAboveGround(def, rp);
   keepAboveGround(def, ap);
+  // The attacker stopped by the body it hit, on the final frames (keepAboveGround's lifts move bodies too).
+  pushAttackerClear(def, o, ap, rp, nBefore);
   // The quality figures, from the frames as they are returned.
   const quality = (at: number, K: number) =>
     measureResponseQuality(def, { recipientPoses: rp, attackerPoses: ap, fps, t0: at, t1: Math.min(nAll - 1, at + K), delay: s.delay });
