@@ -125,5 +125,12 @@ export function composeHit(base: ResponseResult, hit: ClickHit, r: ResponseResul
     transition: r.transition && { start: t0 + r.transition.start, end: t0 + r.transition.end },
     laterHits: [],
     handBack: hb && { ...hb, fromFrame: hb.fromFrame + f },
+    // the hit's own simulation passes, from the struck frame (the strike's are gone with its transition)
+    ...(r.simulations !== undefined ? {
+      simulations: r.simulations && {
+        sim1: { ...r.simulations.sim1, fromFrame: r.simulations.sim1.fromFrame + f },
+        sim2: { ...r.simulations.sim2, fromFrame: r.simulations.sim2.fromFrame + f },
+      },
+    } : {}),
   };
 }

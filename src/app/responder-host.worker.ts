@@ -2,8 +2,8 @@
  * The responder host: runs the library's createResponder (src/index.ts) in a worker of its own,
  * in its 'workers' mode, so the physics and the search still run in two workers (started from
  * here) and even the pipeline's orchestration stays off the page's main thread. The page receives
- * finished results only; a strike's carry its simulation passes (RespondOptions.simulations) for
- * the page's ghosts of simulations 1 and 2.
+ * finished results only, with their simulation passes (RespondOptions.simulations), a strike's
+ * and a click's hit's alike, for the page's ghosts of simulations 1 and 2.
  *
  * In:  { id, type: 'init', library } | { id, type: 'respond', scenario } | { id, type: 'impulse', hit }
  *      | { id, type: 'library', library }
@@ -55,8 +55,9 @@ addEventListener('message', (e: MessageEvent<HostRequest>) => {
         }
         case 'impulse': {
           if (!responder) throw new Error('Burst.App: responder host: impulse before init');
-          const result = await responder.respondToImpulse(m.hit);
-          reply({ id: m.id, ok: true, result }, [result.recipient.poses.buffer]);
+          const result = await responder.respondToImpulse(m.hit, { simulations: true });
+          const sims = result.simulations ? [result.simulations.sim1.poses.buffer, result.simulations.sim2.poses.buffer] : [];
+          reply({ id: m.id, ok: true, result }, [result.recipient.poses.buffer, ...sims]);
           return;
         }
         case 'library':

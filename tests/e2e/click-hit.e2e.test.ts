@@ -2,8 +2,8 @@
  * Click-to-hit (issue 14, item 6): a click on a body of the recipient strikes it there
  * (respondToImpulse, along the view direction, as hard as the "click hit" control says). The
  * response plays from the struck frame on, the frames before it are the strike's as they were,
- * the link holds the hit and opening it computes the same motion bit for bit; an orbit drag over
- * a body strikes nothing.
+ * the link holds the hit and opening it computes the same motion bit for bit; the hit's own
+ * simulation passes show as ghosts from the struck frame; an orbit drag over a body strikes nothing.
  */
 import { afterAll, beforeAll, expect, inject, test } from 'vitest';
 import { openBrowser, type BrowserSession } from './browser.ts';
@@ -86,6 +86,15 @@ test('a click on the recipient\'s chest strikes it there; the link reproduces th
   // it moved along the blow, not against it
   const along = ((after.later[0]! - before.later[0]!) * v[5]! + (after.later[2]! - before.later[2]!) * v[7]!) / Math.hypot(v[5]!, v[7]!);
   expect(along).toBeGreaterThan(0);
+
+  // the hit's own simulation passes come with it, from the struck frame, and show as ghosts
+  const hitFrame = Math.round(r.impactTime * base.fps);
+  expect(r.simulations).toEqual({ fromFrame: hitFrame, sim1Frames: expect.any(Number), sim2Frames: Math.round((r.transition!.end - r.transition!.start) * base.fps) + 1 });
+  await page.locator('[data-control="showSim2"] input').check();
+  await holdAt(page, (r.transition!.start + r.transition!.end) / 2);
+  expect((await hookState(page)).simGhosts.sim2, 'simulation 2 of the hit, mid-transition').not.toBeNull();
+  await holdAt(page, Math.max(0, r.impactTime - 0.2));
+  expect((await hookState(page)).simGhosts.sim2, 'before the hit').toBeNull();
 
   // the link computes the same response, bit for bit
   const link = page.url();

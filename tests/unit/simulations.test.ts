@@ -5,7 +5,7 @@
  * result is the same response, bit for bit, and has no such field.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { createResponder, POSE_STRIDE, SEGMENT, type ResponseResult, type Responder, type Scenario } from '../../src/index.ts';
+import { createResponder, POSE_STRIDE, SEGMENT, VEL_STRIDE, type ResponseResult, type Responder, type Scenario } from '../../src/index.ts';
 import { POSE_ROOT_POS } from '../../src/core/character/layout.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { placePose } from '../../src/core/response/placement.ts';
@@ -126,5 +126,31 @@ describe('respond(scenario, { simulations: true })', () => {
     expect(miss.contact).toBe(false);
     expect(miss.simulations).toBeNull();
     await expect(responder.respond(STANDING, { simulations: 'yes' as unknown as boolean })).rejects.toThrow(/Burst\.Respond: simulations: expected true or false/);
+  }, 60_000);
+});
+
+describe('respondToImpulse(hit, { simulations: true })', () => {
+  it('adds both passes from the hit (frame 0), the first frame the hit\'s own pose, and changes nothing else', async () => {
+    const library = await loadShippedLibrary();
+    const walk = library.clips.find((c) => c.name === 'humanoid3d_walk')!;
+    // the walker half a second in, struck on the chest from the front
+    const t = 0.5, f = Math.round(t * walk.fps);
+    const pose = walk.poses.slice(f * POSE_STRIDE, (f + 1) * POSE_STRIDE);
+    const hit = { pose, velocity: new Float32Array(VEL_STRIDE), recipientClip: 'humanoid3d_walk', recipientTime: t, body: 2, point: [pose[0]!, pose[1]! + 0.3, pose[2]!] as [number, number, number], impulse: [0, 0, -90] as [number, number, number] };
+    const plain = await responder.respondToImpulse(hit);
+    const withSims = await responder.respondToImpulse(hit, { simulations: true });
+    expect('simulations' in plain).toBe(false);
+    const s = withSims.simulations!;
+    expect(s.sim1.fromFrame).toBe(0);
+    expect(s.sim2.fromFrame).toBe(0);
+    expect(s.sim2.frameCount).toBe(Math.round(withSims.transition!.end * withSims.fps) + 1);
+    expect(s.sim1.frameCount).toBeGreaterThan(s.sim2.frameCount);
+    for (const [name, pass] of Object.entries(s)) {
+      expect(pass.poses.length, name).toBe(pass.frameCount * POSE_STRIDE);
+      expect(pass.poses.every(Number.isFinite), `${name}: finite`).toBe(true);
+      expectStartsAt(withSims, pass.poses, 0, name);
+    }
+    expect(hashBytes(withSims.recipient.poses)).toBe(hashBytes(plain.recipient.poses));
+    await expect(responder.respondToImpulse(hit, { simulations: 1 as unknown as boolean })).rejects.toThrow(/Burst\.Respond: simulations: expected true or false/);
   }, 60_000);
 });

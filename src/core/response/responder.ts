@@ -40,10 +40,11 @@ export interface RespondOptions extends MatchFilter {
    */
   place?: { x: number; z: number; yaw: number };
   /**
-   * respond only: true adds result.simulations, the recipient's poses in the first burst's
-   * simulation 1 (the naive pass the search compares) and simulation 2 (the active pass), each
-   * with the result frame it starts at (the impact) and placed by `place` like the tracks; to
-   * show the paper's Figure 1 in a scene. The response itself is the same with or without it.
+   * True adds result.simulations, the recipient's poses in the first burst's simulation 1 (the
+   * naive pass the search compares) and simulation 2 (the active pass), each with the result
+   * frame it starts at (the impact; 0 for respondToImpulse) and placed by `place` like the
+   * tracks; to show the paper's Figure 1 in a scene. The response itself is the same with or
+   * without it.
    */
   simulations?: boolean;
 }
@@ -260,9 +261,11 @@ export class Responder {
   /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. `options` as for respond. */
   respondToImpulse(scenario: ImpulseScenario, options?: RespondOptions): Promise<ResponseResult> {
     let stream: FrameStream | null;
+    let simulations: boolean;
     try {
       checkScenario('respondToImpulse', scenario, 'an ImpulseScenario ({ pose, velocity, recipientClip, recipientTime, body, point, impulse })');
       stream = streamOf(options);
+      simulations = simulationsOf(options);
     } catch (e) {
       return Promise.reject(asBurstError(e));
     }
@@ -270,6 +273,7 @@ export class Responder {
       const r = await computeImpulseResponse(
         { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, options), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
+        simulations ? { simulations } : undefined,
       );
       stream?.finish(r);
       return r;
