@@ -233,10 +233,18 @@ function pushAttacker(def: CharacterDefinition, o: ResponseOptions, ap: Float32A
   if (from >= n) return 0;
   const proxies = capsuleProxies(def);
   const bodies = new Float32Array(BODY_FRAME_STRIDE);
-  const aSeg = new Float64Array(6 * BODY_COUNT), rSeg = new Float64Array(6 * BODY_COUNT);
+  const aSeg = new Float64Array(6 * BODY_COUNT);
   const pose = new Float32Array(POSE_STRIDE);
   const need = new Float64Array(n), dirX = new Float64Array(n), dirZ = new Float64Array(n);
   const push = new Float64Array(2 * n);
+  // The recipient does not move: its segments at each frame, once for every round.
+  const stride = 6 * BODY_COUNT;
+  const rAll = new Float64Array((n - from) * stride);
+  for (let k = from; k < n; k++) {
+    computeBodyTransforms(def, rp.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE), 1, bodies);
+    worldSegments(proxies, bodies, 0, rAll.subarray((k - from) * stride));
+  }
+  let rSeg = rAll.subarray(0, stride);
   const overlapAt = (k: number, dx: number, dz: number, s: number) => {
     pose.set(ap.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
     pose[0]! += dx * s;
@@ -252,8 +260,7 @@ function pushAttacker(def: CharacterDefinition, o: ResponseOptions, ap: Float32A
     let count = 0;
     for (let k = from; k < n; k++) {
       const ko = k * POSE_STRIDE;
-      computeBodyTransforms(def, rp.subarray(ko, ko + POSE_STRIDE), 1, bodies);
-      worldSegments(proxies, bodies, 0, rSeg);
+      rSeg = rAll.subarray((k - from) * stride, (k - from + 1) * stride);
       let dx = ap[ko]! - rp[ko]!, dz = ap[ko + 2]! - rp[ko + 2]!;
       const len = Math.hypot(dx, dz) || 1;
       dx /= len;

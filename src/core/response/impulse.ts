@@ -4,7 +4,7 @@
  * impact, so every frame is the transition or the found clip after it.
  */
 import { POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
-import { DEFAULT_RESPONSE_OPTIONS, finishRecipient, resolveClip, runBurst, type ResponseContext, type ResponseExtras } from './pipeline.ts';
+import { DEFAULT_RESPONSE_OPTIONS, finishRecipient, resolveClip, runBurst, simulationPasses, type ResponseContext, type ResponseExtras } from './pipeline.ts';
 import { headingOf, placementFor } from './placement.ts';
 import { RECORD_RATE } from './passes.ts';
 import { trackPose, type Track } from './scene.ts';
@@ -105,12 +105,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     laterHits: [],
     warnings: b.warnings,
     handBack: handBackOf(b, 0, out.poses, RECORD_RATE),
-    // copies, as computeResponse's: both passes start at the hit (frame 0)
-    ...(extras?.simulations ? {
-      simulations: {
-        sim1: { fromFrame: 0, frameCount: b.frames1, poses: b.rec1.recipientPoses.slice(0, b.frames1 * POSE_STRIDE) },
-        sim2: { fromFrame: 0, frameCount: b.K + 1, poses: b.rec2.recipientPoses.slice(0, (b.K + 1) * POSE_STRIDE) },
-      },
-    } : {}),
+    // both passes start at the hit (frame 0)
+    ...(extras?.simulations ? { simulations: simulationPasses(b, 0) } : {}),
   };
 }

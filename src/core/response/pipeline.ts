@@ -242,12 +242,18 @@ export async function computeResponse(
     })),
     warnings,
     handBack: later.length ? handBackOf(later[later.length - 1]!.burst, later[later.length - 1]!.frame, rp, fps) : handBackOf(b, nBefore, rp, fps),
-    // copies: the passes' own arrays stay the burst's, and a placed result moves its frames in place
-    ...(extras?.simulations ? {
-      simulations: {
-        sim1: { fromFrame: nBefore, frameCount: b.frames1, poses: b.rec1.recipientPoses.slice(0, b.frames1 * POSE_STRIDE) },
-        sim2: { fromFrame: nBefore, frameCount: K + 1, poses: rec2.recipientPoses.slice(0, (K + 1) * POSE_STRIDE) },
-      },
-    } : {}),
+    ...(extras?.simulations ? { simulations: simulationPasses(b, nBefore) } : {}),
+  };
+}
+
+/**
+ * A burst's two passes for ResponseResult.simulations, both from result frame `fromFrame` (its
+ * impact): copies, since the passes' own arrays stay the burst's and a placed result moves its
+ * frames in place.
+ */
+export function simulationPasses(b: Burst, fromFrame: number): NonNullable<ResponseResult['simulations']> {
+  return {
+    sim1: { fromFrame, frameCount: b.frames1, poses: b.rec1.recipientPoses.slice(0, b.frames1 * POSE_STRIDE) },
+    sim2: { fromFrame, frameCount: b.K + 1, poses: b.rec2.recipientPoses.slice(0, (b.K + 1) * POSE_STRIDE) },
   };
 }
