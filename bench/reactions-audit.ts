@@ -4,7 +4,7 @@
  * makes them), kick, punch and spin kick x 8 facings x strength {1, 2, 3} against a recipient
  * standing in the shared guard stance (Idle_Ready held at 0.5 s). What was found is read from the
  * result's frames, not from the figures the code reports:
- *   - family: "fall" when the pelvis goes below FELL_HEIGHT within 2.5 s of the impact, "stagger"
+ *   - family: "fall" when the pelvis goes below FELL_PELVIS_HEIGHT within 2.5 s of the impact, "stagger"
  *     when the root has moved more than STAGGER_DISTANCE horizontally 1.5 s after it, else "recover";
  *   - direction: that horizontal root displacement (to the lowest pelvis for a fall), against the
  *     blow's horizontal direction (result.blow; the attacker-to-recipient line when the blow is
@@ -21,7 +21,7 @@ import { mirrorClip } from '../src/core/motion/clip-ops.ts';
 import { mergeLibraries } from '../src/core/motion/library-file.ts';
 import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
 import { headingOf } from '../src/core/response/placement.ts';
-import type { ResponseResult, Scenario } from '../src/core/response/types.ts';
+import { FELL_PELVIS_HEIGHT, type ResponseResult, type Scenario } from '../src/core/response/types.ts';
 
 export const SHARED_MOCAP = join(fileURLToPath(new URL('..', import.meta.url)), '..', 'shared', 'mocap');
 export const REACTION_STRIKES = ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick'] as const;
@@ -29,7 +29,6 @@ export const REACTION_FACINGS = [0, 45, 90, 135, 180, 225, 270, 315] as const;
 export const REACTION_STRENGTHS = [1, 2, 3] as const;
 /** The recipient: the shared guard stance, held. */
 export const REACTION_RECIPIENT = { recipientClip: 'Idle_Ready', recipientHold: true, recipientStart: 0.5 } as const;
-export const FELL_HEIGHT = 0.5;
 export const STAGGER_DISTANCE = 0.3;
 
 /** The shared BVH files (cmu/ and reallusion-nc/), or none where ../shared/mocap is absent. */
@@ -87,7 +86,7 @@ export function readReaction(s: Scenario, r: ResponseResult): ReactionRow {
   const k0 = Math.round(r.impactTime * fps);
   let lowest = k0;
   for (let k = k0; k < Math.min(n, k0 + Math.round(2.5 * fps)); k++) if (P[k * POSE_STRIDE + 1]! < P[lowest * POSE_STRIDE + 1]!) lowest = k;
-  const fell = P[lowest * POSE_STRIDE + 1]! < FELL_HEIGHT;
+  const fell = P[lowest * POSE_STRIDE + 1]! < FELL_PELVIS_HEIGHT;
   const k1 = fell ? lowest : Math.min(n - 1, k0 + Math.round(1.5 * fps));
   const dx = P[k1 * POSE_STRIDE]! - P[k0 * POSE_STRIDE]!, dz = P[k1 * POSE_STRIDE + 2]! - P[k0 * POSE_STRIDE + 2]!;
   const displacement = Math.hypot(dx, dz);

@@ -9,7 +9,7 @@
  */
 import { HUMANOID } from '../src/core/character/humanoid.ts';
 import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
-import { clearanceClock } from '../src/core/response/assemble.ts';
+import { clearanceClock } from '../src/core/response/clearance.ts';
 import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
 import { computeResponse, resolveClip, resolveScenario, type ResponseContext } from '../src/core/response/pipeline.ts';
 import { placeSceneApart } from '../src/core/response/scene.ts';

@@ -4,7 +4,7 @@
  * their capsule proxies; the recipient coloured by segment (blue before the impact, red the
  * transition, green the found clip), the attacker grey. Drawn as SVG by Debian's Chromium.
  *
- *   npx tsx scripts/filmstrip.ts out.png '{"attackerClip":"humanoid3d_kick","recipientClip":"humanoid3d_walk","recipientHold":true,"facingDeg":0}' [panels] [stepSeconds] [libraryDir...]
+ *   npx tsx scripts/filmstrip.ts out.png '{"attackerClip":"humanoid3d_kick","recipientClip":"humanoid3d_walk","recipientHold":true,"facingDeg":0}' [panels] [stepSeconds] [libraryDir... | reactions]
  *
  * Library folders after the step (burst import's output) are added to the shipped clips.
  * BURST_OPTIONS (JSON) sets response options, e.g. BURST_OPTIONS='{"minActiveTime":0.35}'.
@@ -16,6 +16,7 @@ import { BODY_FRAME_STRIDE, POSE_STRIDE } from '../src/core/character/layout.ts'
 import { computeBodyTransforms } from '../src/core/motion/fk.ts';
 import { loadShippedLibrary, readLibraryDir } from '../src/core/motion/node-library.ts';
 import { mergeLibraries } from '../src/core/motion/library-file.ts';
+import { reactionLibrary } from '../bench/reactions-audit.ts';
 import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
 import { computeResponse, type ResponseContext } from '../src/core/response/pipeline.ts';
 import { capsuleProxies, worldSegments } from '../src/core/response/proxies.ts';
@@ -25,7 +26,7 @@ const scen = JSON.parse(process.argv[3] ?? '{"attackerClip":"humanoid3d_kick","r
 const panels = Number(process.argv[4] ?? 14);
 const step = Number(process.argv[5] ?? 0.1);
 const extra = process.argv.slice(6);
-const library = extra.length === 0 ? await loadShippedLibrary() : mergeLibraries([await loadShippedLibrary(), ...extra.map((d) => readLibraryDir(d))], ['the shipped library', ...extra]);
+const library = extra[0] === 'reactions' ? await reactionLibrary() : extra.length === 0 ? await loadShippedLibrary() : mergeLibraries([await loadShippedLibrary(), ...extra.map((d) => readLibraryDir(d))], ['the shipped library', ...extra]);
 const physics = await LocalPhysics.load(HUMANOID);
 const search = new LocalSearch(library, HUMANOID);
 const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate, options: JSON.parse(process.env.BURST_OPTIONS ?? '{}') };

@@ -2,7 +2,7 @@ import { describe, expect, test } from 'vitest';
 import { BODY_COUNT, BODY_FRAME_STRIDE, POSE_STRIDE } from '../../src/core/character/layout.ts';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
-import { ATTACKER_PUSH_TENT, MAX_ATTACKER_PUSH, pushAttackerClear } from '../../src/core/response/assemble.ts';
+import { ATTACKER_PUSH_TENT, MAX_ATTACKER_PUSH, pushAttacker, pushAttackerClear } from '../../src/core/response/clearance.ts';
 import { DEFAULT_RESPONSE_OPTIONS } from '../../src/core/response/options.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from '../../src/core/response/proxies.ts';
 
@@ -62,6 +62,16 @@ describe('the attacker stopped by the body it hit (pushAttackerClear)', () => {
     }
     // the frames before `from` are as they were
     expect(Array.from(ap.subarray(0, from * POSE_STRIDE))).toEqual(Array.from(before.subarray(0, from * POSE_STRIDE)));
+  });
+
+  test('reports the largest shift it gave a frame (what the choice of the match charges), and no overlap left where the push cleared every frame', () => {
+    const ap = before.slice();
+    const r = pushAttacker(HUMANOID, o, ap, rp, from);
+    let largest = 0;
+    for (let k = 0; k < frames; k++) largest = Math.max(largest, Math.hypot(ap[k * POSE_STRIDE]! - before[k * POSE_STRIDE]!, ap[k * POSE_STRIDE + 2]! - before[k * POSE_STRIDE + 2]!));
+    expect(r.largest).toBeGreaterThan(0.04);
+    expect(r.largest).toBeCloseTo(largest, 6);
+    expect(r.left).toBe(0);
   });
 
   test('leaves the recipient alone, and an attacker that never touches it as it was', () => {

@@ -297,10 +297,14 @@ describe('centre of mass, fall and active time', () => {
 
   test('a pelvis that drops below the fall height in the middle and gets up again fell', () => {
     const p = restTrack(30);
-    p[15 * POSE_STRIDE + 1] = 0.4;
+    p[15 * POSE_STRIDE + 1] = 0.2;
     expect(measureResponseQuality(HUMANOID, input(p, 10, 20)).fell).toBe(true);
+    // a duck as deep as the captured dodges' (their pelvis at 0.48 m) is not a fall
+    const d = restTrack(30);
+    d[15 * POSE_STRIDE + 1] = 0.45;
+    expect(measureResponseQuality(HUMANOID, input(d, 10, 20)).fell).toBe(false);
     const r = restTrack(30);
-    r[5 * POSE_STRIDE + 1] = 0.4; // before the impact: not a fall of the response
+    r[5 * POSE_STRIDE + 1] = 0.2; // before the impact: not a fall of the response
     expect(measureResponseQuality(HUMANOID, input(r, 10, 20)).fell).toBe(false);
   });
 

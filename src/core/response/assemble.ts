@@ -1,9 +1,10 @@
 /**
  * Assembling a response's tracks from its bursts: the recipient's before, transition and after
- * parts; the attacker's return to its clip; the found clip moved away for the push; the attacker
- * pushed back out of the recipient; both tracks kept out of the ground; and the later hits' search.
+ * parts; the attacker's return to its clip; the found clip moved away for the push; both tracks
+ * kept out of the ground; and the later hits' search. (The attacker pushed back out of the
+ * recipient: clearance.ts.)
  */
-import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE } from '../character/layout.ts';
+import { BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
 import { quatSlerp } from '../motion/quat.ts';
@@ -14,10 +15,10 @@ import { sweptFirstContact, type BodySource } from './contact.ts';
 import type { ResponseOptions } from './options.ts';
 import { RECORD_RATE, type PassRecord } from './passes.ts';
 import { placePose } from './placement.ts';
-import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
 import { frameLowestY } from './quality.ts';
 import { STRIKING_BODIES } from './strike.ts';
 import { SEGMENT, type Timings } from './types.ts';
+import { clearanceClock } from './clearance.ts';
 
 /** The attacker after a burst at frame `at`: its simulation for a few frames, then back to its clip. */
 export function blendAttackerInto(o: ResponseOptions, ap: Float32Array, rec2: PassRecord, at: number, K: number, strikeFrame = 0): void {
@@ -78,7 +79,7 @@ export function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Floa
  * the push's origin without one, toward the found clip's root), 2 cm at a time up to maxMove,
  * until it is not; the blend spreads the move over the transition. It no longer moves for the
  * attacker's frames: a found clip that comes into them is charged in the choice of the match
- * (burst.ts chooseMatch), and what overlap is left pushes the attacker back (pushAttackerClear),
+ * (burst.ts chooseMatch), and what overlap is left pushes the attacker back (clearance.ts pushAttackerClear),
  * as moving the found clip 66 cm for a 4 cm overlap slid the body at 4 m/s.
  * Returns the placement used and the frames (clip frames and transition) for it.
  */
@@ -95,12 +96,6 @@ export function moveAwayForPush(
   }
 }
 
-/**
- * Wall time spent keeping the characters apart since the module loaded (moveAwayForPush and
- * pushAttackerClear), ms, and its calls: the respond bench's stage breakdown reads it (the
- * pipeline's own Timings count it in blendMs).
- */
-export const clearanceClock = { ms: 0, calls: 0 };
 
 function moveForPush(
   def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array | null, at: number,
@@ -152,157 +147,6 @@ function moveForPush(
     }
   }
   return out;
-}
-
-/**
- * The transition kept out of the attacker: the blend computes no collisions, and pulling the
- * recipient toward the found clip can push an arm into a foot that simulation 2 had just touched.
- * Where a transition frame comes into the attacker's frame (`ap` from frame `at`) by more than
- * maxCharacterOverlap, its joints are turned back toward simulation 2's own frame (which respected
- * the contact), as little as does, found by bisection; the root stays (moving it back would make
- * it jump). The caller then limits the rotation speeds this gives. The first and last frames are not changed.
- * Returns how many frames it moved.
- */
-export function yieldToAttacker(def: CharacterDefinition, o: ResponseOptions, b: Burst, ap: Float32Array, at: number): number {
-  const { K, transition } = b;
-  const sim = b.rec2.recipientPoses;
-  const proxies = capsuleProxies(def);
-  const bodies = new Float32Array(BODY_FRAME_STRIDE);
-  const aSeg = new Float64Array(6 * BODY_COUNT), rSeg = new Float64Array(6 * BODY_COUNT);
-  const pose = new Float32Array(POSE_STRIDE), blended = new Float32Array(POSE_STRIDE);
-  const overlap = (p: Float32Array) => {
-    computeBodyTransforms(def, p, 1, bodies);
-    worldSegments(proxies, bodies, 0, rSeg);
-    return deepestOverlap(proxies, aSeg, rSeg).depth;
-  };
-  const mix = (k: number, u: number) => {
-    const so = k * POSE_STRIDE;
-    // The root stays where the blend put it (moving it back would make it jump); the joints turn back.
-    for (let c = 0; c < 7; c++) pose[c] = blended[c]!;
-    for (let q = 7; q < POSE_STRIDE; q += 4) quatSlerp(sim, so + q, blended, q, u, pose, q);
-  };
-  let moved = 0;
-  for (let k = 1; k < K && at + k < ap.length / POSE_STRIDE; k++) {
-    computeBodyTransforms(def, ap.subarray((at + k) * POSE_STRIDE, (at + k + 1) * POSE_STRIDE), 1, bodies);
-    worldSegments(proxies, bodies, 0, aSeg);
-    blended.set(transition.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
-    if (overlap(blended) <= o.maxCharacterOverlap) continue;
-    let lo = 0, hi = 1;
-    for (let i = 0; i < 12; i++) {
-      const u = (lo + hi) / 2;
-      mix(k, u);
-      if (overlap(pose) <= o.maxCharacterOverlap) lo = u;
-      else hi = u;
-    }
-    mix(k, lo);
-    transition.set(pose, k * POSE_STRIDE);
-    moved++;
-  }
-  return moved;
-}
-
-/** pushAttackerClear's tent, frames either side, and its largest push, metres. */
-export const ATTACKER_PUSH_TENT = 12;
-export const MAX_ATTACKER_PUSH = 0.5;
-
-/**
- * The attacker stopped by the body it hit: after a strike the attacker's clip plays on as captured
- * (a punch's lunge carries its arm half a metre past where the struck body stood), so from frame
- * `from` on, wherever the attacker's frame comes into the recipient's by more than
- * maxCharacterOverlap, the attacker's root is pushed horizontally away from the recipient's root by
- * the least amount that clears it (bisection, at most MAX_ATTACKER_PUSH), and every frame moves by
- * the largest such push carried by a tent of ATTACKER_PUSH_TENT frames either side (none before
- * `from`: the frames up to it are as captured). A push can bring another part of the attacker into
- * the recipient at a neighbouring frame, so this runs a few rounds, each on the frames as the last
- * left them. The recipient keeps the motion the physics and the found clip gave it. Run on the
- * final tracks (after keepAboveGround, whose lifts move bodies too). In place; returns how many
- * frames needed a push in the first round.
- */
-export function pushAttackerClear(def: CharacterDefinition, o: ResponseOptions, ap: Float32Array, rp: Float32Array, from: number): number {
-  const t0 = performance.now();
-  try {
-    return pushAttacker(def, o, ap, rp, from);
-  } finally {
-    clearanceClock.ms += performance.now() - t0;
-    clearanceClock.calls++;
-  }
-}
-
-function pushAttacker(def: CharacterDefinition, o: ResponseOptions, ap: Float32Array, rp: Float32Array, from: number): number {
-  const n = Math.min(ap.length, rp.length) / POSE_STRIDE;
-  if (from >= n) return 0;
-  const proxies = capsuleProxies(def);
-  const bodies = new Float32Array(BODY_FRAME_STRIDE);
-  const aSeg = new Float64Array(6 * BODY_COUNT);
-  const pose = new Float32Array(POSE_STRIDE);
-  const need = new Float64Array(n), dirX = new Float64Array(n), dirZ = new Float64Array(n);
-  const push = new Float64Array(2 * n);
-  // The recipient does not move: its segments at each frame, once for every round.
-  const stride = 6 * BODY_COUNT;
-  const rAll = new Float64Array((n - from) * stride);
-  for (let k = from; k < n; k++) {
-    computeBodyTransforms(def, rp.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE), 1, bodies);
-    worldSegments(proxies, bodies, 0, rAll.subarray((k - from) * stride));
-  }
-  let rSeg = rAll.subarray(0, stride);
-  const overlapAt = (k: number, dx: number, dz: number, s: number) => {
-    pose.set(ap.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
-    pose[0]! += dx * s;
-    pose[2]! += dz * s;
-    computeBodyTransforms(def, pose, 1, bodies);
-    worldSegments(proxies, bodies, 0, aSeg);
-    return deepestOverlap(proxies, aSeg, rSeg, 0xffff, o.maxCharacterOverlap).depth;
-  };
-  const R = ATTACKER_PUSH_TENT;
-  let first = 0;
-  for (let round = 0; round < 4; round++) {
-    need.fill(0);
-    let count = 0;
-    for (let k = from; k < n; k++) {
-      const ko = k * POSE_STRIDE;
-      rSeg = rAll.subarray((k - from) * stride, (k - from + 1) * stride);
-      let dx = ap[ko]! - rp[ko]!, dz = ap[ko + 2]! - rp[ko + 2]!;
-      const len = Math.hypot(dx, dz) || 1;
-      dx /= len;
-      dz /= len;
-      if (overlapAt(k, dx, dz, 0) <= o.maxCharacterOverlap) continue;
-      let lo = 0, hi = MAX_ATTACKER_PUSH;
-      if (overlapAt(k, dx, dz, hi) > o.maxCharacterOverlap) lo = hi;
-      else {
-        for (let i = 0; i < 10; i++) {
-          const u = (lo + hi) / 2;
-          if (overlapAt(k, dx, dz, u) <= o.maxCharacterOverlap) hi = u;
-          else lo = u;
-        }
-      }
-      need[k] = lo === MAX_ATTACKER_PUSH ? lo : hi;
-      dirX[k] = dx;
-      dirZ[k] = dz;
-      count++;
-    }
-    if (count === 0) break;
-    if (round === 0) first = count;
-    push.fill(0);
-    for (let k = from; k < n; k++) {
-      let best = 0;
-      for (let j = Math.max(from, k - R); j <= Math.min(n - 1, k + R); j++) {
-        if (need[j] === 0) continue;
-        // the rising side starts no earlier than `from`
-        const side = k < j ? Math.min(R, j - from + 1) : R;
-        const w = 1 - Math.abs(k - j) / side;
-        if (w > 0 && need[j]! * w > best) {
-          best = need[j]! * w;
-          push[2 * k] = dirX[j]! * best;
-          push[2 * k + 1] = dirZ[j]! * best;
-        }
-      }
-    }
-    for (let k = from; k < n; k++) {
-      ap[k * POSE_STRIDE]! += push[2 * k]!;
-      ap[k * POSE_STRIDE + 2]! += push[2 * k + 1]!;
-    }
-  }
-  return first;
 }
 
 /**

@@ -17,10 +17,10 @@ import { liftSwingFeet, stepFeet } from './swing.ts';
 import { resolveClip, type ResponseContext, type ResponseOptions } from './options.ts';
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
 import { headingOf, placePose, wrapAngle, type Placement } from './placement.ts';
-import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
 import { frameLowestY } from './quality.ts';
 import { STRIKE_CONTACT_WINDOW, trackPose, trackPoses, type Track } from './scene.ts';
 import { strikingLimb } from './strike.ts';
+import { ATTACKER_PUSH_TENT, pushAttacker } from './clearance.ts';
 import { dcos, dsin } from '../motion/dmath.ts';
 
 /** Joints of the legs: hips, knees, ankles (layout.ts JOINT_NAMES). */
@@ -251,11 +251,8 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
 }
 
 const _pa = new Float32Array(POSE_STRIDE);
-const _ba = new Float32Array(BODY_FRAME_STRIDE);
+const _pr = new Float32Array(POSE_STRIDE);
 const _bb = new Float32Array(BODY_FRAME_STRIDE);
-const _sa = new Float64Array(6 * BODY_COUNT);
-const _sb = new Float64Array(6 * BODY_COUNT);
-const _sm = new Float64Array(6 * BODY_COUNT);
 const _c = [0, 0, 0];
 
 /** The blow (ResponseResult.blow) is the contacts' impulse up to this long after the strike's moment, seconds. */
@@ -284,75 +281,84 @@ export interface MatchConstraints {
 
 /** What a metre of a match's miss (below) adds to its search distance in chooseMatch. */
 export const MISS_COST = 20;
+/** The rate at which chooseMatch checks a match's frames after its hand-over, Hz. */
+const CHOICE_RATE = 30;
+/**
+ * chooseMatch's allowances, metres and seconds: the found clip's centre of mass may stand
+ * HEIGHT_TOLERANCE above or below simulation 1's at the hand-over, and rise RISE_TOLERANCE within
+ * RISE_TIME after it. Measured on the shared library: the captured dodges rise 0.17-0.22 m out of
+ * their duck within 0.6 s, a backflip's take-off 0.39 m.
+ */
+export const HEIGHT_TOLERANCE = 0.05;
+export const RISE_TOLERANCE = 0.25;
+export const RISE_TIME = 0.6;
 
 /**
  * Of the search's best match and its alternatives, the one of least search distance plus
  * MISS_COST per metre of its miss, each placed where the final blend will put it: its centre of
  * mass on simulation 1's at its hand-over (clipPlacement; simulation 2 follows simulation 1's
- * centre of mass closely over a transition). The miss is (1) how far the placement would have
- * to move away from the attacker for the match's frames after the hand-over (checked at 30 Hz
- * over afterTime) to come into the attacker's by at most maxCharacterOverlap, plus what overlap
- * is left beyond maxMove, plus (2) how far short its centre of mass then falls, PUSH_CHECK_TIME
- * after the impact, of the distance from the attacker it must keep (noHitDistance). A match that
- * walks through the attacker, or into the blow, pays for it. (An overlap is no longer mended by
- * moving the found clip, which slid the body at up to 4 m/s: pushAttackerClear pushes the
- * attacker back.)
+ * centre of mass closely over a transition). The miss is what the final frames would have to do
+ * for the match: (1) how far the attacker would be pushed back to stay out of the match's frames
+ * after the hand-over (pushAttacker, the same push the final frames get, at CHOICE_RATE over
+ * afterTime), with what overlap a push of MAX_ATTACKER_PUSH leaves, plus (2) how far short the
+ * match's centre of mass falls, PUSH_CHECK_TIME after the impact, of the distance from the
+ * attacker it must keep (noHitDistance), plus (3) how far its centre of mass at the hand-over
+ * stands above or below simulation 1's, and (4) how far it then rises, beyond the allowances
+ * above. A match that walks through the attacker, into the blow, down into a crouch the physics
+ * never made or up into a jump pays for it; a match that stays on its feet where it was struck
+ * pays only for stopping the attacker's follow-through, not for the whole lunge the attacker's
+ * clip carries on with (a light punch from the side: 0.29 m for a backward dodge, where charging
+ * the lunge in full made a get-up's crouch the cheapest).
  */
 function chooseMatch(
   def: CharacterDefinition, ctx: ResponseContext, candidates: SearchMatch[], k: MatchConstraints, o: ResponseOptions, sim1: { poses: Float32Array; bodies: Float32Array; frames: number },
 ): SearchMatch {
-  const proxies = capsuleProxies(def);
   const fps = RECORD_RATE;
-  const stride = 6 * BODY_COUNT;
   let choice = candidates[0]!, least = Infinity;
   for (const c of candidates) {
+    if (c.distance >= least) continue;
     const clip = resolveClip(ctx.library, c.clipName, 'match');
     const K = Math.min(sim1.frames - 1, Math.max(1, Math.round(c.handoverTime * fps)));
     samplePose(clip, c.clipTime, _pa);
     const pl = clipPlacement(def, _pa, sim1.poses, sim1.bodies, K);
-    // Away from the attacker: from its root at the impact toward the match's root at the hand-over.
-    placePose(pl, _pa);
-    let dx = _pa[0]! - k.from[0], dz = _pa[2]! - k.from[1];
-    const len = Math.hypot(dx, dz) || 1;
-    dx /= len;
-    dz /= len;
-    const shortfallAt = (move: number): number => {
-      if (c.handoverTime >= PUSH_CHECK_TIME) return 0;
+    let miss = 0;
+    // (3) The blend spreads the root's error at the hand-over over the transition: a clip whose
+    // centre of mass stands far above or below simulation 1's is a rise or a drop the physics
+    // never made (a light punch blended into a get-up's crouch bobs 19 cm down and up in 0.2 s).
+    computeBodyTransforms(def, _pa, 1, _bb);
+    centreOfMass(def, _bb, _c);
+    const cy = _c[1]!;
+    centreOfMass(def, sim1.bodies, _c, K * BODY_FRAME_STRIDE);
+    miss += Math.max(0, Math.abs(cy - _c[1]!) - HEIGHT_TOLERANCE);
+    // (4) A struck body does not jump: the clip's centre of mass rising more than RISE_TOLERANCE
+    // within RISE_TIME of the hand-over (a backflip's take-off, 0.39 m) is energy the blow never gave.
+    let rise = 0;
+    for (let t = 1 / CHOICE_RATE; t <= RISE_TIME + 1e-9 && c.clipTime + t <= clipDuration(clip); t += 1 / CHOICE_RATE) {
+      samplePose(clip, c.clipTime + t, _pr);
+      computeBodyTransforms(def, _pr, 1, _bb);
+      centreOfMass(def, _bb, _c);
+      rise = Math.max(rise, _c[1]! - cy);
+    }
+    miss += Math.max(0, rise - RISE_TOLERANCE);
+    if (c.handoverTime < PUSH_CHECK_TIME) {
       samplePose(clip, Math.min(clipDuration(clip), c.clipTime + PUSH_CHECK_TIME - c.handoverTime), _pa);
       placePose(pl, _pa);
       computeBodyTransforms(def, _pa, 1, _bb);
       centreOfMass(def, _bb, _c);
-      return Math.max(0, k.noHitDistance - Math.hypot(_c[0]! + dx * move - k.from[0], _c[2]! + dz * move - k.from[1]));
-    };
-    // The least move (2 cm steps) that clears every frame after the hand-over: each frame is tried
-    // from the largest move needed so far (a move away only takes the frames farther out), and the
-    // search stops once the cost can no longer be the least.
-    let move = 0, left = 0;
-    const rest = Math.min(o.afterTime, clipDuration(clip) - c.clipTime);
-    for (let t = 0; k.attacker && t <= rest + 1e-9 && c.distance + MISS_COST * (move + left) < least; t += 1 / 30) {
-      samplePose(clip, c.clipTime + t, _pa);
-      placePose(pl, _pa);
-      computeBodyTransforms(def, _pa, 1, _bb);
-      worldSegments(proxies, _bb, 0, _sb);
-      trackPose(k.attacker!, k.attackerStart + c.handoverTime + t, _pa);
-      computeBodyTransforms(def, _pa, 1, _ba);
-      worldSegments(proxies, _ba, 0, _sa);
-      for (;;) {
-        for (let e = 0; e < stride; e += 3) {
-          _sm[e] = _sb[e]! + dx * move;
-          _sm[e + 1] = _sb[e + 1]!;
-          _sm[e + 2] = _sb[e + 2]! + dz * move;
-        }
-        const over = deepestOverlap(proxies, _sa, _sm, 0xffff, o.maxCharacterOverlap).depth - o.maxCharacterOverlap;
-        if (over <= 0) break;
-        if (move + 0.02 > o.maxMove + 1e-9) {
-          left = Math.max(left, over);
-          break;
-        }
-        move += 0.02;
-      }
+      miss += Math.max(0, k.noHitDistance - Math.hypot(_c[0]! - k.from[0], _c[2]! - k.from[1]));
     }
-    const score = c.distance + MISS_COST * (move + left + shortfallAt(move));
+    if (k.attacker && c.distance + MISS_COST * miss < least) {
+      const n = Math.floor(Math.min(o.afterTime, clipDuration(clip) - c.clipTime) * CHOICE_RATE + 1e-9) + 1;
+      const rp = new Float32Array(n * POSE_STRIDE);
+      for (let f = 0; f < n; f++) {
+        samplePose(clip, c.clipTime + f / CHOICE_RATE, rp, f * POSE_STRIDE);
+        placePose(pl, rp, f * POSE_STRIDE);
+      }
+      const ap = trackPoses(k.attacker, k.attackerStart + c.handoverTime, CHOICE_RATE, n);
+      const push = pushAttacker(def, o, ap, rp, 0, Math.round((ATTACKER_PUSH_TENT * CHOICE_RATE) / RECORD_RATE));
+      miss += push.largest + push.left;
+    }
+    const score = c.distance + MISS_COST * miss;
     if (score < least) {
       least = score;
       choice = c;

@@ -76,7 +76,7 @@ export interface ResponseOptions {
   /**
    * The two characters may come into each other by at most this much, metres: a match whose frames
    * come farther into the attacker's costs more in the choice (burst.ts chooseMatch), and what
-   * overlap is left pushes the attacker back (assemble.ts pushAttackerClear).
+   * overlap is left pushes the attacker back (clearance.ts pushAttackerClear).
    */
   maxCharacterOverlap: number;
   /**

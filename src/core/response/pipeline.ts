@@ -9,9 +9,9 @@
 import { POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import { poseVelocity } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
-import { afterFramesOf, blendAttackerInto, finishRecipient, keepAboveGround, moveAwayForPush, nextContact, pushAttackerClear, stageTimes, yieldToAttacker } from './assemble.ts';
-import { limitRotationSpeed } from './blend.ts';
-import { comDistance, MAX_ROTATION_SPEED, PUSH_CHECK_TIME, runBurst, type Burst, type MatchConstraints } from './burst.ts';
+import { afterFramesOf, blendAttackerInto, finishRecipient, keepAboveGround, moveAwayForPush, nextContact, stageTimes } from './assemble.ts';
+import { pushAttackerClear } from './clearance.ts';
+import { comDistance, PUSH_CHECK_TIME, runBurst, type Burst, type MatchConstraints } from './burst.ts';
 import { DEFAULT_RESPONSE_OPTIONS, resolveClip, resolveScenario, type ResponseContext, type ResponseOptions } from './options.ts';
 import { RECORD_RATE } from './passes.ts';
 import { placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
@@ -152,7 +152,6 @@ export async function computeResponse(
   let ap = trackPoses(scene.attacker, 0, fps, nBefore + K + 1 + afterFramesOf(o, b));
   blendAttackerInto(o, ap, rec2, nBefore, K, Math.round(strikeAt * fps));
   Object.assign(b, moveAwayForPush(def, o, b, ap, nBefore, b.constraints));
-  if (yieldToAttacker(def, o, b, ap, nBefore) > 0) limitRotationSpeed(b.transition, K + 1, MAX_ROTATION_SPEED / fps);
   const out = finishRecipient(def, o, b, before);
 
   // Later hits (a one-two punch, which the paper could not handle): each starts a new burst from
@@ -191,7 +190,6 @@ export async function computeResponse(
     apN.set(ap.subarray(0, Math.min(ap.length, k * POSE_STRIDE)), 0);
     blendAttackerInto(o, apN, bn.rec2, k, bn.K);
     Object.assign(bn, moveAwayForPush(def, o, bn, apN, k, bn.constraints));
-    if (yieldToAttacker(def, o, bn, apN, k) > 0) limitRotationSpeed(bn.transition, bn.K + 1, MAX_ROTATION_SPEED / fps);
     const outN = finishRecipient(def, o, bn, rp.slice(0, k * POSE_STRIDE));
     outN.segment.set(seg.subarray(0, k), 0);
     rp = outN.poses;

@@ -253,5 +253,9 @@ export interface ResponseResult {
   simulations?: { sim1: SimulationPass; sim2: SimulationPass } | null;
 }
 
-/** Pelvis height below which a result counts as a fall, metres (standing is about 0.9 m). */
-export const FELL_PELVIS_HEIGHT = 0.5;
+/**
+ * Pelvis height below which a result counts as a fall, metres. Measured on the captured clips:
+ * standing is 0.85-0.89 m (DeepMimic) and 0.67-0.70 m in the shared guard stance; the captured
+ * dodges and parries duck to 0.48-0.59 m; the captured falls reach 0.09-0.27 m.
+ */
+export const FELL_PELVIS_HEIGHT = 0.35;
