@@ -88,6 +88,11 @@ export interface FrameAudit {
   /** How far the attacker's root comes from where its own clip puts it, after the impact, horizontally, the largest over the frames, cm. */
   attackerShiftCm: number;
   /**
+   * Largest slide of a planted attacker foot from the impact to the end, beyond its own clip's over
+   * the same frames (the no-hit counterfactual's), cm: what stopping the attacker costs its feet.
+   */
+  attackerFootSkateCm: number;
+  /**
    * Largest difference between the result's frames before the impact and the counterfactual's, in
    * any float but the root height: 0 when they agree (the push away then compares like with like).
    */
@@ -171,6 +176,12 @@ function deepestBelowGround(def: CharacterDefinition, bodies: Float32Array, fram
  * PLANTED_HEIGHT, or PLANTED_LOW_HEIGHT and slow) and only from a slow step on; the step into
  * `from` may start an interval; each interval reads the farthest its summed slide gets.
  */
+function cfAttackerBodies(def: CharacterDefinition, poses: Float32Array, n: number): Float32Array {
+  const b = new Float32Array(n * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, poses, n, b);
+  return b;
+}
+
 function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps: number): number {
   let worst = 0;
   const a = [0, 0, 0], b = [0, 0, 0];
@@ -328,7 +339,7 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     return {
       ...common, t0: -1, t1: -1, transitionTime: 0, activeTime: 0, pushAwayRoot: NaN, pushAwayCom: NaN, pushSpeedCom: NaN,
       rootAtPush: [NaN, NaN], comAtPush: [NaN, NaN], peakJointSpeed: 0, peakJoint: 'none', peakRootSpeed: 0,
-      clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSkateCm: 0, departureCm: NaN, attackerShiftCm: 0,
+      clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSkateCm: 0, departureCm: NaN, attackerShiftCm: 0, attackerFootSkateCm: 0,
       beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, n), attacker: maxAbsDiff(ap, cf.attacker, n) },
       beforeLift: { recipient: liftRange(rp, cf.recipient, n), attacker: liftRange(ap, cf.attacker, n) },
     };
@@ -381,6 +392,7 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     footSkateCm: plantedSlide(def, rb, t0, t1, fps) * 100,
     departureCm: departure(def, rb, r, t0, t1) * 100,
     attackerShiftCm: rootShift(ap, cf.attacker, t0, n) * 100,
+    attackerFootSkateCm: Math.max(0, plantedSlide(def, ab, t0, n - 1, fps) - plantedSlide(def, cfAttackerBodies(def, cf.attacker, n), t0, n - 1, fps)) * 100,
     beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, nBefore), attacker: maxAbsDiff(ap, cf.attacker, t0) },
     beforeLift: { recipient: liftRange(rp, cf.recipient, nBefore), attacker: liftRange(ap, cf.attacker, t0) },
   };

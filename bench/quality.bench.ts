@@ -117,6 +117,11 @@ export default async function qualityBench(): Promise<object> {
           rule: "no rule: how far the attacker's root comes from where its own clip puts it after the impact (its simulation, and the push back out of the recipient), cm",
           ...stats(contact.map((a) => a.attackerShiftCm)),
         },
+        attackerFootSkate: {
+          rule: "no rule: the largest slide of a planted attacker foot after the impact beyond its own clip's, cm (what stopping the attacker costs its feet)",
+          ...stats(contact.map((a) => a.attackerFootSkateCm)),
+          over5Cm: contact.filter((a) => a.attackerFootSkateCm > 5).length,
+        },
         strength: {
           rule: 'strength 2 gives a faster centre-of-mass speed away (first 0.25 s) and a larger push away than strength 1 (a miss fails)',
           pairs: soft.length,
