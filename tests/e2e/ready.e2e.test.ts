@@ -1,9 +1,8 @@
 /**
  * Warm start in a page: Responder.ready() resolves only when both workers are up, the physics
- * module is loaded in one and the search database built in the other, so the first response after
- * it costs about what the second does (before, ready() resolved at once and the first hit paid
- * for the worker start and the wasm compile: 0.9 to 2.4 s). A ratio, not a time: the machine's
- * speed cancels out.
+ * module is loaded in one and the search database built in the other, and the warm-up responses
+ * leave nothing behind. How fast the first response after it is, against the second, is a figure
+ * of the bench (bench/ready.bench.ts), not of a test: the machine is shared.
  */
 import { afterAll, beforeAll, expect, test } from 'vitest';
 import { openBrowser, type BrowserSession } from './browser.ts';
@@ -52,7 +51,7 @@ afterAll(async () => {
   await built?.close();
 });
 
-test('the first response after ready() is not much slower than the second; a clip filter and an abort work through the workers', async () => {
+test('ready() then two responses give the same frames; a clip filter and an abort work through the workers', async () => {
   const { page, errors } = session!;
   await page.goto(built!.url, { waitUntil: 'load' });
   await page.waitForFunction(() => (window as unknown as { __ready?: unknown }).__ready !== undefined, undefined, { timeout: 120_000 });
@@ -65,8 +64,5 @@ test('the first response after ready() is not much slower than the second; a cli
   expect(got.order).toEqual(['AbortError', 'next']);
   expect(got.nextSame).toBe(true);
   expect(got.ownClips as number).toBeGreaterThan(1);
-  const first = got.firstMs as number, second = got.secondMs as number;
-  // Generous (seen: 0.8 to 1.5 on a loaded machine; 2.7 to 3 before the warm-up).
-  expect(first).toBeLessThan(2 * second);
   expect(errors).toEqual([]);
 });
