@@ -1,10 +1,11 @@
 import { describe, expect, test } from 'vitest';
 import { BODY_COUNT, BODY_FRAME_STRIDE, POSE_STRIDE } from '../../src/core/character/layout.ts';
-import { HUMANOID } from '../../src/core/character/humanoid.ts';
+import { HUMANOID, HUMANOID_STANDING_ROOT_HEIGHT } from '../../src/core/character/humanoid.ts';
 import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { ATTACKER_PUSH_TENT, MAX_ATTACKER_PUSH, pushAttacker, pushAttackerClear } from '../../src/core/response/clearance.ts';
 import { DEFAULT_RESPONSE_OPTIONS } from '../../src/core/response/options.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from '../../src/core/response/proxies.ts';
+import { footSkate } from '../../src/core/response/quality.ts';
 
 const o = DEFAULT_RESPONSE_OPTIONS;
 
@@ -83,5 +84,31 @@ describe('the attacker stopped by the body it hit (pushAttackerClear)', () => {
     const farCopy = far.slice();
     expect(pushAttackerClear(HUMANOID, o, far, rp, 0)).toBe(0);
     expect(far).toEqual(farCopy);
+  });
+
+  test('an attacker standing still that the recipient walks into steps back instead of sliding on its feet', () => {
+    const n = 60;
+    // The attacker stands 0.45 m in front; the recipient walks 0.4 m into it over frames 10 to 30, then stands.
+    const stand = (x: (k: number) => number, z: (k: number) => number) => {
+      const p = track(n, x, z);
+      for (let k = 0; k < n; k++) p[k * POSE_STRIDE + 1] = HUMANOID_STANDING_ROOT_HEIGHT;
+      return p;
+    };
+    const recipient = stand(() => 0, (k) => 0.4 * Math.min(1, Math.max(0, (k - 10) / 20)));
+    const still = stand(() => 0, () => 0.45);
+    const ap = still.slice();
+    expect(pushAttackerClear(HUMANOID, o, ap, recipient, 0)).toBeGreaterThan(0);
+    const shift = Math.max(...Array.from({ length: n }, (_, k) => ap[k * POSE_STRIDE + 2]! - 0.45));
+    expect(shift).toBeGreaterThan(0.1);
+    for (let k = 0; k < n; k++) expect(overlapAt(ap, recipient, k), `frame ${k}`).toBeLessThanOrEqual(o.maxCharacterOverlap + 1e-4);
+    // Its feet: planted ones do not slide with the pushed root (they lift and step).
+    const bodies = new Float32Array(n * BODY_FRAME_STRIDE);
+    computeBodyTransforms(HUMANOID, ap, n, bodies);
+    expect(footSkate(HUMANOID, bodies, 1, n - 1)).toBeLessThan(0.02);
+    // (pushed without the step, the same root slides them by the whole push)
+    const slid = still.slice();
+    for (let k = 0; k < n; k++) slid[k * POSE_STRIDE + 2] = ap[k * POSE_STRIDE + 2]!;
+    computeBodyTransforms(HUMANOID, slid, n, bodies);
+    expect(footSkate(HUMANOID, bodies, 1, n - 1)).toBeGreaterThan(0.1);
   });
 });

@@ -7,6 +7,7 @@ import type { CharacterDefinition } from '../character/types.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
 import type { ResponseOptions } from './options.ts';
 import { capsuleProxies, deepestOverlap, worldSegments } from './proxies.ts';
+import { STEP_MIN_FRAMES, stepFeet } from './swing.ts';
 /**
  * Wall time spent keeping the characters apart since the module loaded (moveAwayForPush and
  * pushAttackerClear), ms, and its calls: the respond bench's stage breakdown reads it (the
@@ -34,7 +35,14 @@ export const MAX_ATTACKER_PUSH = 0.5;
 export function pushAttackerClear(def: CharacterDefinition, o: ResponseOptions, ap: Float32Array, rp: Float32Array, from: number): number {
   const t0 = performance.now();
   try {
-    return pushAttacker(def, o, ap, rp, from).frames;
+    const before = ap.slice();
+    const r = pushAttacker(def, o, ap, rp, from);
+    if (r.frames > 0) {
+      stepPushedFeet(def, ap, before, from);
+      // A stepping leg can reach into the recipient: what it overlaps is pushed as ever.
+      pushAttacker(def, o, ap, rp, from);
+    }
+    return r.frames;
   } finally {
     clearanceClock.ms += performance.now() - t0;
     clearanceClock.calls++;
@@ -135,4 +143,27 @@ export function pushAttacker(def: CharacterDefinition, o: ResponseOptions, ap: F
     }
   }
   return out;
+}
+
+/**
+ * The pushed attacker steps: while the push grows or shrinks, the root moves under feet its clip
+ * plants, and they would slide with it (measured on the quality grid: 17 of 96 responses slid an
+ * attacker foot more than 5 cm beyond its own clip's, up to 54 cm; two-bone IK holding them does
+ * not reach a 30-69 cm push). Over each run of frames where the push changes, a foot down at both
+ * ends of the run in different places takes a step between them (swing.ts stepFeet: a stagger
+ * step, the root and the run's first and last frames untouched). In place.
+ */
+function stepPushedFeet(def: CharacterDefinition, ap: Float32Array, before: Float32Array, from: number): void {
+  const n = ap.length / POSE_STRIDE;
+  const moving = (k: number) => {
+    const a = k * POSE_STRIDE, b = (k - 1) * POSE_STRIDE;
+    return Math.abs(ap[a]! - before[a]! - (ap[b]! - before[b]!)) + Math.abs(ap[a + 2]! - before[a + 2]! - (ap[b + 2]! - before[b + 2]!)) > 1e-6;
+  };
+  for (let k = Math.max(1, from); k < n; ) {
+    if (!moving(k)) { k++; continue; }
+    const s = k - 1;
+    while (k < n && moving(k)) k++;
+    const e = Math.min(n - 1, k);
+    if (e - s >= STEP_MIN_FRAMES + 1) stepFeet(def, ap.subarray(s * POSE_STRIDE, (e + 1) * POSE_STRIDE), e - s + 1);
+  }
 }
