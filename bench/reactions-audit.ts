@@ -74,6 +74,12 @@ export interface ReactionRow {
   fromBlowDeg: number;
   /** The displacement's direction relative to the recipient's facing at the impact. */
   side: Side;
+  /**
+   * How far the pelvis drops inside the transition below its height at the impact, metres: the
+   * blend pulling a body the physics kept up into the found clip's crouch (0.19 m in 0.25 s where
+   * a light punch was blended into a get-up) shows as a bob down and up.
+   */
+  transitionDrop: number;
 }
 
 const wrapDeg = (a: number) => ((((a * 180) / Math.PI) % 360) + 540) % 360 - 180;
@@ -81,7 +87,7 @@ const wrapDeg = (a: number) => ((((a * 180) / Math.PI) % 360) + 540) % 360 - 180
 /** Reads one result's reaction from its frames. */
 export function readReaction(s: Scenario, r: ResponseResult): ReactionRow {
   const base = { strike: s.attackerClip.replace('humanoid3d_', ''), facingDeg: s.facingDeg, strength: s.strength ?? 1 };
-  if (!r.contact || !r.match) return { ...base, clip: null, clipTime: NaN, handoverTime: NaN, blowNs: 0, family: 'recover', displacement: 0, fromBlowDeg: NaN, side: 'none' };
+  if (!r.contact || !r.match) return { ...base, clip: null, clipTime: NaN, handoverTime: NaN, blowNs: 0, family: 'recover', displacement: 0, fromBlowDeg: NaN, side: 'none', transitionDrop: 0 };
   const P = r.recipient.poses, n = r.frameCount, fps = r.fps;
   const k0 = Math.round(r.impactTime * fps);
   let lowest = k0;
@@ -98,6 +104,9 @@ export function readReaction(s: Scenario, r: ResponseResult): ReactionRow {
   // Facing: the recipient's heading at the impact, about +Y (0 = +Z; +X is its left).
   const facing = headingOf(P, k0 * POSE_STRIDE + POSE_ROOT_ROT);
   const rel = wrapDeg(dir - facing);
+  let transitionDrop = 0;
+  const kT = Math.min(n - 1, Math.round((r.transition?.end ?? r.impactTime) * fps));
+  for (let k = k0; k <= kT; k++) transitionDrop = Math.max(transitionDrop, P[k0 * POSE_STRIDE + 1]! - P[k * POSE_STRIDE + 1]!);
   const side: Side = displacement < 0.1 ? 'none' : Math.abs(rel) <= 45 ? 'forward' : Math.abs(rel) >= 135 ? 'backward' : rel > 0 ? 'left' : 'right';
   return {
     ...base,
@@ -109,6 +118,7 @@ export function readReaction(s: Scenario, r: ResponseResult): ReactionRow {
     displacement,
     fromBlowDeg: Math.abs(wrapDeg(dir - blowDir)),
     side,
+    transitionDrop,
   };
 }
 

@@ -69,6 +69,7 @@ export default async function reactionsBench(): Promise<object> {
       hardWithin60DegOfBlow: { count: hard.filter((r) => r.family !== 'recover' && r.fromBlowDeg <= 60).length, of: hard.length },
       lightFalls: { count: light.filter((r) => r.family === 'fall').length, of: light.length },
       lightRecovers: { count: light.filter((r) => r.family === 'recover').length, of: light.length },
+      lightPelvisDropInTransitionM: { max: Math.round(Math.max(...light.map((r) => r.transitionDrop)) * 1000) / 1000, over12Cm: light.filter((r) => r.transitionDrop > 0.12).length, of: light.length },
       handoverTime: { median: r2(median(rows.filter((r) => r.clip).map((r) => r.handoverTime))), max: r2(Math.max(...rows.filter((r) => r.clip).map((r) => r.handoverTime))) },
       matchedSharedClip: { count: rows.filter((r) => r.clip !== null && !r.clip.startsWith('humanoid3d_') && !r.clip.startsWith('walker/')).length, of: rows.filter((r) => r.clip).length },
     },

@@ -59,6 +59,9 @@ describe(`reactions found in the shared reaction mocap (needs ${SHARED_MOCAP}; s
     const soft = light.filter((r) => r.blowNs < 60);
     expect(soft.length).toBeGreaterThan(light.length / 2);
     expect(soft.filter((r) => r.family === 'fall').map((r) => `${r.strike} ${r.facingDeg}`), table(soft)).toEqual([]);
+    // nor bob down into a crouch the physics never made: inside the transition the pelvis stays
+    // within 12 cm of its height at the impact (a light punch blended into a get-up dropped 19 cm)
+    expect(soft.filter((r) => r.transitionDrop > 0.12).map((r) => `${r.strike} ${r.facingDeg}: ${(r.transitionDrop * 100).toFixed(0)} cm`), table(soft)).toEqual([]);
     const lightest = light.filter((r) => r.blowNs < 20);
     expect(lightest.filter((r) => r.displacement < 0.5).length, table(lightest)).toBeGreaterThan(lightest.length / 2);
   });

@@ -74,9 +74,9 @@ export interface ResponseOptions {
   reachCarry: number;
   maxBlowReach: number;
   /**
-   * The two characters may come into each other by at most this much, metres: a match whose frames
-   * come farther into the attacker's costs more in the choice (burst.ts chooseMatch), and what
-   * overlap is left pushes the attacker back (clearance.ts pushAttackerClear).
+   * The two characters may come into each other by at most this much, metres: beyond it the
+   * attacker is pushed back (clearance.ts pushAttackerClear), and the choice of the match charges a
+   * match for the push its frames would need (burst.ts chooseMatch).
    */
   maxCharacterOverlap: number;
   /**
@@ -86,8 +86,7 @@ export interface ResponseOptions {
   pushMargin: number;
   /**
    * The found clip is moved away from the attacker by at most this much, metres, for the push
-   * (pushMargin): the move is spread over the transition as a slide. The choice of the match
-   * charges a match for the move it would need to keep clear of the attacker up to this much too.
+   * (pushMargin): the move is spread over the transition as a slide.
    */
   maxMove: number;
   /**
