@@ -7,7 +7,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
 import { bodyLowestY } from '../../src/core/response/quality.ts';
-import { stepFeet } from '../../src/core/response/swing.ts';
+import { STEP_STEPPED_HEIGHT, stepFeet } from '../../src/core/response/swing.ts';
 
 import { rng } from './search.fixture.ts';
 
@@ -508,6 +508,30 @@ describe('stepFeet', () => {
     const legs = new Set([...legFloats('right'), ...legFloats('left')]);
     for (let k = 0; k < frames; k++) for (let i = 0; i < POSE_STRIDE; i++) if (!legs.has(i)) expect(poses[k * POSE_STRIDE + i]).toBe(input[k * POSE_STRIDE + i]);
     expectUnitQuats(poses, frames);
+  });
+
+  test('a foot dragged along the ground that lifts a few centimetres only after the drag still steps', () => {
+    const frames = 19;
+    // Dragged 27 cm, then lifted 6 cm over frames 12 to 15 (the blend lifting a foot it has
+    // already slid): lower than a step's rise, so it is a slide with a hop, not a step.
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.015, 0, 0]);
+    for (let k = 12; k <= 15; k++) poses[k * POSE_STRIDE + 1]! += 0.06;
+    const b0 = fk(poses, frames);
+    for (const leg of LEGS) {
+      let high = 0;
+      for (let k = 1; k < frames - 1; k++) high = Math.max(high, sole(b0, LEG_PARTS[leg].foot, k));
+      expect(high).toBeGreaterThan(0.05);
+      expect(high).toBeLessThan(STEP_STEPPED_HEIGHT);
+    }
+    expect(stepFeet(HUMANOID, poses, frames)).toBe(2);
+    const b = fk(poses, frames);
+    for (const leg of LEGS) {
+      const foot = LEG_PARTS[leg].foot;
+      let slid = 0;
+      for (let k = 1; k < frames; k++) if (sole(b, foot, k - 1) < 0.05 && sole(b, foot, k) < 0.05) slid += contactSlide(b, foot, k);
+      // (the hop stretches the standing leg past its reach for a few frames: a centimetre or two)
+      expect(slid).toBeLessThan(0.03);
+    }
   });
 
   test('leaves alone feet that stand still, and a foot that steps already', () => {

@@ -70,6 +70,8 @@ export const STEP_DISTANCE = 0.04;
 export const STEP_DOWN_HEIGHT = 0.04;
 /** A step's lift at its highest, metres (above PLANTED_LOW_HEIGHT of quality.ts, so the foot reads as off the ground). */
 export const STEP_HEIGHT = 0.1;
+/** A foot whose sole rises higher than this between the ends steps already, metres. */
+export const STEP_STEPPED_HEIGHT = 0.08;
 /** Fewest frames a step takes: a shorter transition leaves its feet to lockFeet. */
 export const STEP_MIN_FRAMES = 6;
 
@@ -80,7 +82,8 @@ const _rot = new Float64Array(4);
 /**
  * Steps, in place, each foot of `frames` poses (the final blend's transition, frame 0 simulation
  * 2's and frame frames - 1 the found clip's) that is on the ground at both ends but stands in
- * different places (farther apart than STEP_DISTANCE) and never rises off the ground in between:
+ * different places (farther apart than STEP_DISTANCE) and never rises as high as a step in between
+ * (STEP_STEPPED_HEIGHT):
  * such a foot can only slide from one place to the other (the blend spreads the root's error over
  * the transition, and the found clip may have been placed away from simulation 2's feet, e.g. out
  * of the attacker), which a viewer reads as skating. Instead the foot stays where it stood at
@@ -103,7 +106,10 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
     if (!(d > STEP_DISTANCE)) continue;
     let high = 0;
     for (let k = 1; k < K; k++) high = Math.max(high, bodyLowestY(def, bodies, k * BODY_FRAME_STRIDE, foot));
-    if (high > STEP_HEIGHT / 2) continue; // it steps already
+    // It steps already if it rises as high as a step (a walk's swing lifts the sole 11-12 cm); a
+    // foot the blend drags along the ground and then lifts a few centimetres still slides (a kick's
+    // blend dragged one 30 cm in 5 frames, then lifted it 5 cm).
+    if (high > STEP_STEPPED_HEIGHT) continue;
     steps.push({ leg, foot, d });
   }
   if (steps.length === 0) return 0;
