@@ -8,21 +8,10 @@
  */
 import { openBrowser } from '../tests/e2e/browser.ts';
 import { buildLibPage } from '../tests/e2e/lib-page.ts';
+import { WARM_START_SCRIPT } from '../tests/e2e/warm-start-page.ts';
 
-const MAIN = `import { createResponder } from 'burst';
-import { fetchShippedLibrary } from 'burst/shipped-library';
-const library = await fetchShippedLibrary();
-const responder = createResponder({ library });
-const s = { attackerClip: 'humanoid3d_punch', recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 20 };
-const t0 = performance.now();
-await responder.ready();
-const t1 = performance.now();
-await responder.respond(s);
-const t2 = performance.now();
-await responder.respond(s);
-const t3 = performance.now();
-responder.free();
-window.__ready = { readyMs: t1 - t0, firstMs: t2 - t1, secondMs: t3 - t2 };
+const MAIN = `${WARM_START_SCRIPT}responder.free();
+window.__ready = { readyMs, firstMs, secondMs };
 `;
 
 function median(xs: number[]): number {

@@ -7,21 +7,10 @@
 import { afterAll, beforeAll, expect, test } from 'vitest';
 import { openBrowser, type BrowserSession } from './browser.ts';
 import { buildLibPage, type LibPage } from './lib-page.ts';
+import { WARM_START_SCRIPT } from './warm-start-page.ts';
 
 
-const MAIN = `import { createResponder } from 'burst';
-import { fetchShippedLibrary } from 'burst/shipped-library';
-const library = await fetchShippedLibrary();
-const responder = createResponder({ library });
-const s = { attackerClip: 'humanoid3d_punch', recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 20 };
-const t0 = performance.now();
-await responder.ready();
-const t1 = performance.now();
-const a = await responder.respond(s);
-const t2 = performance.now();
-const b = await responder.respond(s);
-const t3 = performance.now();
-// A per-call filter in the page: its own search worker, over the clips it allows.
+const MAIN = `${WARM_START_SCRIPT}// A per-call filter in the page: its own search worker, over the clips it allows.
 const own = await responder.respond(s, { mirrored: false, clips: (c) => !c.name.startsWith('walker/') });
 const ownClips = [own.match.clip, ...own.match.alternatives.map((m) => m.clip)];
 const filtered = ownClips.every((n) => !library.clips.find((c) => c.name === n).mirrored && !n.startsWith('walker/'));
@@ -35,7 +24,7 @@ setTimeout(() => ac.abort(), 30);
 const [, next] = await Promise.all([p1, p2]);
 const nextSame = next.recipient.poses.every((v, i) => Object.is(v, a.recipient.poses[i]));
 responder.free();
-window.__ready = { ok: true, readyMs: t1 - t0, firstMs: t2 - t1, secondMs: t3 - t2, filtered, order, nextSame, ownClips: ownClips.length, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
+window.__ready = { ok: true, filtered, order, nextSame, ownClips: ownClips.length, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
 `;
 
 let built: LibPage | undefined;
