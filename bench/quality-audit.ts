@@ -37,6 +37,10 @@ export const RULES = {
   maxDepartureCm: 15,
   /** Delay 0.1 vs 0.3 and friction 0.2 vs 1.0 differ by more than this in displacement or foot slip, cm. */
   minVariantDifferenceCm: 5,
+  /** The low friction of the friction pair (its Coulomb bound, FrameAudit.frictionBoundCm). */
+  lowFriction: 0.2,
+  /** The ground force is read from simulation 2's centre of mass from this long after the impact on (the strike's contact over), seconds. */
+  frictionBoundFrom: 0.1,
 } as const;
 
 /** What the audit finds in one result. Figures that need an impact are NaN for a miss. */
@@ -77,7 +81,13 @@ export interface FrameAudit {
   /** Deepest overlap of the two characters' capsule proxies over every frame, cm, and the frame. */
   characterPenetrationCm: number;
   characterPenetrationFrame: number;
-  /** Largest slide of a planted recipient foot over frames [t0, t1], cm (planted as quality.ts defines it). */
+  /** Largest slide of a planted recipient foot over frames [t0, t1], cm (planted as quality.ts defines it): what a viewer sees slip. */
+  footSlipCm: number;
+  /**
+   * The same as far as it is from simulation 2's own slide of that foot over those steps (the
+   * physics' slip on the ground under the friction the user set), or from none, whichever is
+   * nearer, cm: the blend's kinematic skate. Without the result's simulations, the whole slide.
+   */
   footSkateCm: number;
   /**
    * How far the output's horizontal centre of mass leaves simulation 2's over the transition, the
@@ -85,6 +95,14 @@ export interface FrameAudit {
    * simulations, respond(s, { simulations: true })).
    */
   departureCm: number;
+  /**
+   * The most friction RULES.lowFriction could move the centre of mass beyond simulation 2's over the
+   * transition, by Coulomb's law, cm: the ground's horizontal force (the centre of mass's
+   * acceleration, from RULES.frictionBoundFrom on) beyond lowFriction times its normal force,
+   * integrated twice. Where friction 0.2 can hold what this response asks of the ground, a floor of
+   * friction 0.2 gives the same motion (NaN without the result's simulations).
+   */
+  frictionBoundCm: number;
   /** How far the attacker's root comes from where its own clip puts it, after the impact, horizontally, the largest over the frames, cm. */
   attackerShiftCm: number;
   /**
@@ -182,7 +200,34 @@ function cfAttackerBodies(def: CharacterDefinition, poses: Float32Array, n: numb
   return b;
 }
 
-function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps: number): number {
+/**
+ * The step k - 1 -> k of a foot: its sole's lowest corner in frame k - 1, that corner's horizontal
+ * slide over the step, and the lowest corner heights at both ends (world y).
+ */
+function footStep(bodies: Float32Array, foot: number, corners: readonly (readonly number[])[], k: number, a: number[], b: number[]) {
+  const ta = (k - 1) * BODY_FRAME_STRIDE + foot * BODY_STRIDE, tb = ta + BODY_FRAME_STRIDE;
+  let lowA = Infinity, lowB = Infinity, slideX = 0, slideZ = 0;
+  for (const v of corners) {
+    worldPoint(bodies, ta, v[0]!, v[1]!, v[2]!, a);
+    worldPoint(bodies, tb, v[0]!, v[1]!, v[2]!, b);
+    if (a[1]! < lowA) {
+      lowA = a[1]!;
+      slideX = b[0]! - a[0]!;
+      slideZ = b[2]! - a[2]!;
+    }
+    lowB = Math.min(lowB, b[1]!);
+  }
+  return { lowA, lowB, slideX, slideZ };
+}
+
+/**
+ * Largest slide of a planted foot over frames [from, to] of `bodies` at fps (see above). With a
+ * reference (the bodies of simulation 2, its frame 0 at `reference.from`), a run's summed slide
+ * counts only as far as it is from the reference foot's own summed slide over the same steps
+ * (where that foot is down), or from none, whichever is nearer: a foot held still, or one that slips
+ * as the physics slipped it, does not skate.
+ */
+function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps: number, reference?: { bodies: Float32Array; from: number; frames: number }): number {
   let worst = 0;
   const a = [0, 0, 0], b = [0, 0, 0];
   for (const foot of SUPPORT_BODIES) {
@@ -190,20 +235,9 @@ function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: numb
     if (s.kind !== 'box') throw new Error('quality-audit: expected box feet');
     const c = s.center, h = s.halfExtents;
     const corners = [0, 1, 2, 3, 4, 5, 6, 7].map((i) => [c[0] + (i & 1 ? h[0] : -h[0]), c[1] + (i & 2 ? h[1] : -h[1]), c[2] + (i & 4 ? h[2] : -h[2])] as const);
-    let run: [number, number] | null = null;
+    let run: [number, number, number, number] | null = null;
     for (let k = Math.max(1, from); k <= to; k++) {
-      const ta = (k - 1) * BODY_FRAME_STRIDE + foot * BODY_STRIDE, tb = k * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
-      let lowA = Infinity, lowB = Infinity, slideX = 0, slideZ = 0;
-      for (const v of corners) {
-        worldPoint(bodies, ta, v[0], v[1], v[2], a);
-        worldPoint(bodies, tb, v[0], v[1], v[2], b);
-        if (a[1]! < lowA) {
-          lowA = a[1]!;
-          slideX = b[0]! - a[0]!;
-          slideZ = b[2]! - a[2]!;
-        }
-        lowB = Math.min(lowB, b[1]!);
-      }
+      const { lowA, lowB, slideX, slideZ } = footStep(bodies, foot, corners, k, a, b);
       const speed = Math.hypot(slideX, slideZ) * fps;
       const planted = (lowA < PLANTED_HEIGHT && lowB < PLANTED_HEIGHT) || (lowA < PLANTED_LOW_HEIGHT && lowB < PLANTED_LOW_HEIGHT && speed < PLANTED_SPEED);
       if (!planted) {
@@ -211,11 +245,20 @@ function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: numb
         continue;
       }
       if (run === null && speed >= PLANTED_SPEED) continue;
-      run ??= [0, 0];
+      run ??= [0, 0, 0, 0];
       if (k - 1 < from) continue;
       run[0] += slideX;
       run[1] += slideZ;
-      worst = Math.max(worst, Math.hypot(run[0], run[1]));
+      const j = reference ? k - reference.from : -1;
+      if (reference && j >= 1 && j < reference.frames) {
+        const r = footStep(reference.bodies, foot, corners, j, a, b);
+        if (r.lowA < PLANTED_LOW_HEIGHT && r.lowB < PLANTED_LOW_HEIGHT) {
+          run[2] += r.slideX;
+          run[3] += r.slideZ;
+        }
+      }
+      // A foot held still, or one slipping as the physics slipped it, does not skate.
+      worst = Math.max(worst, Math.min(Math.hypot(run[0], run[1]), Math.hypot(run[0] - run[2], run[1] - run[3])));
     }
   }
   return worst;
@@ -286,6 +329,39 @@ function rootShift(a: Float32Array, b: Float32Array, from: number, n: number): n
   return worst;
 }
 
+/** Simulation 2's body transforms as plantedSlide's reference (undefined without the result's simulations). */
+function sim2Reference(def: CharacterDefinition, r: ResponseResult): { bodies: Float32Array; from: number; frames: number } | undefined {
+  const sim2 = r.simulations?.sim2;
+  if (!sim2) return undefined;
+  const bodies = new Float32Array(sim2.frameCount * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, sim2.poses, sim2.frameCount, bodies);
+  return { bodies, from: sim2.fromFrame, frames: sim2.frameCount };
+}
+
+/** FrameAudit.frictionBoundCm of a result, metres (NaN without simulations). */
+function frictionBound(def: CharacterDefinition, r: ResponseResult): number {
+  const sim2 = r.simulations?.sim2;
+  if (!sim2) return NaN;
+  const K = sim2.frameCount, dt = 1 / r.fps, g = 9.81;
+  const bodies = new Float32Array(K * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, sim2.poses, K, bodies);
+  const c = Array.from({ length: K }, (_, k) => {
+    const x = [0, 0, 0];
+    centreOfMass(def, bodies, x, k * BODY_FRAME_STRIDE);
+    return x;
+  });
+  let v = 0, d = 0;
+  // Second differences over two-frame spans (the 60 fps frames are noisy at one).
+  for (let k = 2; k < K - 2; k++) {
+    if (k * dt < RULES.frictionBoundFrom) continue;
+    const a = [0, 1, 2].map((i) => (c[k + 2]![i]! - 2 * c[k]![i]! + c[k - 2]![i]!) / (4 * dt * dt));
+    const normal = a[1]! + g, horizontal = Math.hypot(a[0]!, a[2]!);
+    v += Math.max(0, horizontal - RULES.lowFriction * Math.max(0, normal)) * dt;
+    d += v * dt;
+  }
+  return d;
+}
+
 /** The largest horizontal distance between the output's centre of mass and simulation 2's over the transition frames t0..t1, metres (NaN without simulations). */
 function departure(def: CharacterDefinition, rb: Float32Array, r: ResponseResult, t0: number, t1: number): number {
   const sim2 = r.simulations?.sim2;
@@ -339,7 +415,7 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     return {
       ...common, t0: -1, t1: -1, transitionTime: 0, activeTime: 0, pushAwayRoot: NaN, pushAwayCom: NaN, pushSpeedCom: NaN,
       rootAtPush: [NaN, NaN], comAtPush: [NaN, NaN], peakJointSpeed: 0, peakJoint: 'none', peakRootSpeed: 0,
-      clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSkateCm: 0, departureCm: NaN, attackerShiftCm: 0, attackerFootSkateCm: 0,
+      clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSlipCm: 0, footSkateCm: 0, departureCm: NaN, frictionBoundCm: NaN, attackerShiftCm: 0, attackerFootSkateCm: 0,
       beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, n), attacker: maxAbsDiff(ap, cf.attacker, n) },
       beforeLift: { recipient: liftRange(rp, cf.recipient, n), attacker: liftRange(ap, cf.attacker, n) },
     };
@@ -389,8 +465,10 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     peakRootSpeed: speeds.root,
     clipPeakJointSpeed: own.joint,
     clipPeakRootSpeed: own.root,
-    footSkateCm: plantedSlide(def, rb, t0, t1, fps) * 100,
+    footSlipCm: plantedSlide(def, rb, t0, t1, fps) * 100,
+    footSkateCm: plantedSlide(def, rb, t0, t1, fps, sim2Reference(def, r)) * 100,
     departureCm: departure(def, rb, r, t0, t1) * 100,
+    frictionBoundCm: frictionBound(def, r) * 100,
     attackerShiftCm: rootShift(ap, cf.attacker, t0, n) * 100,
     attackerFootSkateCm: Math.max(0, plantedSlide(def, ab, t0, n - 1, fps) - plantedSlide(def, cfAttackerBodies(def, cf.attacker, n), t0, n - 1, fps)) * 100,
     beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, nBefore), attacker: maxAbsDiff(ap, cf.attacker, t0) },
@@ -449,7 +527,7 @@ export function strengthFailure(soft: FrameAudit, hard: FrameAudit): string | nu
 export function variantDifferenceCm(a: FrameAudit, b: FrameAudit): { displacement: number; footSlip: number } {
   return {
     displacement: Math.hypot(a.comAtPush[0] - b.comAtPush[0], a.comAtPush[1] - b.comAtPush[1]) * 100,
-    footSlip: Math.abs(a.footSkateCm - b.footSkateCm),
+    footSlip: Math.abs(a.footSlipCm - b.footSlipCm),
   };
 }
 

@@ -57,9 +57,17 @@ export default async function qualityBench(): Promise<object> {
         displacementDifferenceCm: stats(d.map((v) => v.displacement)),
         footSlipDifferenceCm: stats(d.map((v) => v.footSlip)),
         ...failCount(x, (_a, i) => alike(i)),
+        // For the friction pair: where Coulomb's law lets friction 0.2 move the body more than the
+        // rule asks, judged from the friction-1.0 variant's simulation 2 (y).
+        physicallyPossible: (() => {
+          const can = y.map((v) => v.frictionBoundCm > RULES.minVariantDifferenceCm);
+          return { boundCm: stats(y.map((v) => v.frictionBoundCm)), pairs: can.filter(Boolean).length, fails: can.filter((c, i) => c && alike(i)).length };
+        })(),
       };
     };
 
+    const delayPair = await pair({ delay: 0.1 }, { delay: 0.3 });
+    const frictionPair = await pair({ friction: RULES.lowFriction }, { friction: 1.0 });
     const skates = contact.map((a) => a.footSkateCm);
     return {
       grid: 'kick, punch, spinkick x facings 0..315 step 45 x {standing: humanoid3d_walk held, walking: humanoid3d_walk playing} x strength {1, 2}',
@@ -102,8 +110,12 @@ export default async function qualityBench(): Promise<object> {
           ...stats(all.map((a) => a.characterPenetrationCm)),
           ...perResponse('characterPenetration'),
         },
+        footSlip: {
+          rule: "no rule: the largest planted-foot slide in the transition as a viewer sees it, the physics' slip on the ground included (cm)",
+          ...stats(contact.map((a) => a.footSlipCm)),
+        },
         footSkate: {
-          rule: `median planted-foot slide in the transition at most ${RULES.maxFootSkateMedianCm} cm over the grid (cm; fails: responses above it)`,
+          rule: `median planted-foot slide in the transition, unless it is simulation 2's own slip of that foot, at most ${RULES.maxFootSkateMedianCm} cm over the grid (cm; fails: responses above it)`,
           ...stats(skates),
           medianHolds: median(skates) <= RULES.maxFootSkateMedianCm,
           ...failCount(contact, (a) => a.footSkateCm > RULES.maxFootSkateMedianCm),
@@ -131,13 +143,13 @@ export default async function qualityBench(): Promise<object> {
           pushAwayComStrength2: stats(hard.map((a) => a.pushAwayCom)),
           ...failCount(soft, (a, i) => strengthFailure(a, hard[i]!) !== null),
         },
-        delay: {
-          rule: `delay 0.1 vs 0.3 s: centre of mass ${RULES.pushTime} s after impact or foot slip differ by more than ${RULES.minVariantDifferenceCm} cm`,
-          ...(await pair({ delay: 0.1 }, { delay: 0.3 })),
-        },
+        delay: (() => {
+          const { physicallyPossible: _, ...rest } = delayPair;
+          return { rule: `delay 0.1 vs 0.3 s: centre of mass ${RULES.pushTime} s after impact or foot slip differ by more than ${RULES.minVariantDifferenceCm} cm`, ...rest };
+        })(),
         friction: {
-          rule: `friction 0.2 vs 1.0: centre of mass ${RULES.pushTime} s after impact or foot slip differ by more than ${RULES.minVariantDifferenceCm} cm`,
-          ...(await pair({ friction: 0.2 }, { friction: 1.0 })),
+          rule: `friction ${RULES.lowFriction} vs 1.0: centre of mass ${RULES.pushTime} s after impact or foot slip differ by more than ${RULES.minVariantDifferenceCm} cm; physicallyPossible: the pairs where Coulomb's law lets friction ${RULES.lowFriction} move the centre of mass more than that over the transition (FrameAudit.frictionBoundCm of the 1.0 variant), and the fails among them`,
+          ...frictionPair,
         },
       },
       wallSeconds: round((performance.now() - t0) / 1000),

@@ -29,7 +29,7 @@ response, over the transition. The recipient you see is simulation 2 blended int
 <ul>
 <li><b>facing</b>: how the recipient stands to the attacker (0\u00B0 faces it, 90\u00B0 shows its left side, 180\u00B0 its back).</li>
 <li><b>reaction delay</b>: how long the recipient takes before it acts on the hit.</li>
-<li><b>friction</b>: the ground's grip during the active response (low: the feet slide).</li>
+<li><b>friction</b>: the ground's grip (the naive pass runs on twice it, as the paper's 1.0 for 0.5): low, the feet slip where the blow asks more of the floor than it holds, and the naive pass may find another clip.</li>
 <li><b>strike strength</b>: scales the momentum of the strike (the striking limb's mass, at the captured speed).</li>
 <li><b>click hit</b>: click any body of the recipient to strike it there, along the view, this hard (N s).</li>
 </ul>

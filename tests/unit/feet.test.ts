@@ -457,6 +457,44 @@ describe('lockFeet', () => {
     expectUnitQuats(poses, frames);
   });
 
+  test('slideWith: a held foot slips as the physics under it slips, and only while that foot is down', () => {
+    const frames = 24;
+    // The stance dragged at 0.36 m/s for 12 frames, then lifted 2 cm a frame.
+    const dragged = new Float32Array(frames * POSE_STRIDE);
+    // The physics: the same stance slipping 4 mm a frame along -z for 8 frames, then standing
+    // still, then (frames 10 on) lifted off the ground and moving on, which must not count.
+    const physics = new Float32Array(frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) {
+      dragged.set(poseOf(walk, 0), k * POSE_STRIDE);
+      dragged[k * POSE_STRIDE]! += 0.006 * Math.min(k, 12);
+      dragged[k * POSE_STRIDE + 1]! += 0.02 * Math.max(0, k - 12);
+      physics.set(poseOf(walk, 0), k * POSE_STRIDE);
+      physics[k * POSE_STRIDE + 2]! -= 0.004 * Math.min(k, 8) + 0.01 * Math.max(0, k - 10);
+      physics[k * POSE_STRIDE + 1]! += 0.05 * (k >= 10 ? 1 : 0);
+    }
+    const held = dragged.slice(), slipping = dragged.slice();
+    lockFeet(HUMANOID, held, frames, { fps: 60, keepFirstFrame: true, holdFromStart: true });
+    lockFeet(HUMANOID, slipping, frames, { fps: 60, keepFirstFrame: true, holdFromStart: true, slideWith: physics });
+    const bh = fk(held, frames), bs = fk(slipping, frames);
+    for (const leg of LEGS) {
+      const foot = LEG_PARTS[leg].foot;
+      for (const k of [4, 8, 12]) {
+        const h = at(bh, foot, k), s = at(bs, foot, k);
+        // The slipping foot is where the held one is, moved by the physics' slide up to frame k.
+        expect(s[0] - h[0]).toBeCloseTo(0, 2);
+        expect(s[2] - h[2]).toBeCloseTo(-0.004 * Math.min(k, 8), 2);
+      }
+    }
+    // With a physics whose feet stand still, the result is the held one, bit for bit.
+    const still = new Float32Array(frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) still.set(poseOf(walk, 0), k * POSE_STRIDE);
+    const again = dragged.slice();
+    lockFeet(HUMANOID, again, frames, { fps: 60, keepFirstFrame: true, holdFromStart: true, slideWith: still });
+    expect(Buffer.from(again.buffer).equals(Buffer.from(held.buffer))).toBe(true);
+    expect(() => lockFeet(HUMANOID, dragged.slice(), frames, { fps: 60, slideWith: still.subarray(0, 5 * POSE_STRIDE) }))
+      .toThrow(`Burst.Feet: lockFeet: slideWith holds ${5 * POSE_STRIDE} floats, need ${frames * POSE_STRIDE}`);
+  });
+
   test('is deterministic', () => {
     const frames = walk.frameCount;
     const make = () => {

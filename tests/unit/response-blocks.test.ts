@@ -3,7 +3,7 @@ import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STR
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { quatFromAxisAngle, quatNormalize } from '../../src/core/motion/quat.ts';
-import { blendAttacker, blendTransition, limitRotationSpeed } from '../../src/core/response/blend.ts';
+import { blendAttacker, blendTransition, easeInOut, limitRotationSpeed } from '../../src/core/response/blend.ts';
 import { headingOf, placementFor, placePose, placePoint } from '../../src/core/response/placement.ts';
 import { capsuleProxies, segmentDistanceSq } from '../../src/core/response/proxies.ts';
 import { bodyLowestY, poseErrorDeg } from '../../src/core/response/quality.ts';
@@ -140,9 +140,30 @@ describe('final blend', () => {
     for (let k = 0; k < frames; k++) {
       let l = Infinity;
       for (let b = 0; b < 16; b++) l = Math.min(l, bodyLowestY(HUMANOID, bodies, k * BODY_FRAME_STRIDE, b));
-      // The lowest point blends from the lying body's to the standing one's (both on the ground, within 1 mm).
-      expect(Math.abs(l - (1 - k / (frames - 1)) * simLow), `frame ${k}`).toBeLessThan(1e-3);
+      // The lowest point blends from the lying body's to the standing one's with the eased weight (both on the ground, within 1 mm).
+      expect(Math.abs(l - (1 - easeInOut(k / (frames - 1))) * simLow), `frame ${k}`).toBeLessThan(1e-3);
     }
+  });
+
+  test('leaves simulation 2 and joins the clip without a velocity jump: the root error is spread with an eased weight', () => {
+    // Both stand still, the clip 1 m along x: a linear weight would move the root 1/K a frame from the first step to the last.
+    const frames = 21, K = frames - 1;
+    const sim = new Float32Array(frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) {
+      const o = k * POSE_STRIDE;
+      sim[o + 1] = 1;
+      sim[o + POSE_ROOT_ROT + 3] = 1;
+      for (let q = 0; q < JOINT_COUNT; q++) sim[o + POSE_JOINT_ROT + 4 * q + 3] = 1;
+    }
+    const clip = sim.slice();
+    for (let k = 0; k < frames; k++) clip[k * POSE_STRIDE]! += 1;
+    const out = new Float32Array(frames * POSE_STRIDE);
+    blendTransition(HUMANOID, sim, clip, frames, out);
+    const step = (k: number) => out[(k + 1) * POSE_STRIDE]! - out[k * POSE_STRIDE]!;
+    expect(step(0)).toBeLessThan(0.25 / K);
+    expect(step(K - 1)).toBeLessThan(0.25 / K);
+    expect(step(K / 2)).toBeGreaterThan(1.25 / K);
+    expect(out[K * POSE_STRIDE]! - out[0]!).toBeCloseTo(1, 5);
   });
 
   test('the rotation speed limit leaves no step faster than the limit, and the first and last frames as they were', () => {

@@ -101,7 +101,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   if (attacker1) attacker1.leaveAfterContact = o.attackerLeaveAfterContact;
   const rec1 = await ctx.physics.run({
     frames: frames1,
-    friction: o.sim1Friction,
+    friction: o.sim1FrictionRatio * args.friction,
     recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp * o.holdScale, kv: o.kv * o.holdScale, targets: hold, passiveTicks: 0, gainScales: legs },
     attacker: attacker1,
     impulse: args.impulse,
@@ -241,8 +241,9 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   // Plants found in the clip first (its anchors at the end), then any slow plant left in the result.
   const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, detectFrom: clipFrames });
   lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });
-  // A foot that stood at the impact stays there until it lifts, however fast the blend drags it.
-  lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, holdFromStart: true });
+  // A foot that stood at the impact stays where simulation 2 keeps it until it lifts, however fast
+  // the blend drags it: held, or slipping as the physics slipped it on the ground.
+  lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, holdFromStart: true, slideWith: sim2 });
   // A foot down at both ends in different places could only slide between them: it steps.
   stepFeet(def, transition, K + 1);
   limitRotationSpeed(transition, K + 1, MAX_ROTATION_SPEED / fps);

@@ -8,13 +8,9 @@
  */
 import { JOINT_COUNT, POSE_JOINT_ROT, POSE_STRIDE } from '../character/layout.ts';
 import { quatSlerpArc } from '../motion/quat.ts';
-import { alignSigns, makeContinuous } from './blend.ts';
+import { alignSigns, easeInOut, makeContinuous } from './blend.ts';
 
-/** Ease-in/ease-out weight on [0, 1]: 3u^2 - 2u^3 (zero slope at both ends). */
-export function easeInOut(u: number): number {
-  const x = u < 0 ? 0 : u > 1 ? 1 : u;
-  return x * x * (3 - 2 * x);
-}
+export { easeInOut } from './blend.ts';
 
 /**
  * Writes the desired joint rotations (JOINT_COUNT quats, x y z w, 4 * JOINT_COUNT floats a tick)

@@ -71,6 +71,14 @@ export interface FootLockOptions {
    * drags it toward the found clip's. Default false.
    */
   holdFromStart?: boolean;
+  /**
+   * Poses of the physics under the result (frames poses, the same layout), e.g. simulation 2 over
+   * the transition: a run anchored at its start slides with this track's foot, step by step, while
+   * that foot is down (its sole's contact point's slide, as the anchor's). The physics' own slip on
+   * the ground (Coulomb friction, the paper's "physically based slipping") then shows in the
+   * result, and only the blend's kinematic drag is held. Default: none (the anchor stays put).
+   */
+  slideWith?: Float32Array;
 }
 
 /** What lockFeet did, for the caller to report. */
@@ -97,6 +105,7 @@ export const FOOT_LOCK_DEFAULTS = { groundY: 0, plantHeight: 0.03, plantSpeed: 0
 // the correction (dx, dy, dz, dyaw) of one foot.
 let _bodies = new Float64Array(0);
 let _detect = new Float64Array(0);
+let _slide = new Float64Array(0);
 let _corr = new Float64Array(0);
 let _planted = new Uint8Array(0);
 const _target = new Float64Array(3);
@@ -160,6 +169,34 @@ function contactStep(def: CharacterDefinition, bodies: Float64Array, foot: numbe
   corr[4 * to + 2] = z;
 }
 
+/**
+ * Adds to the horizontal corrections of frames s + 1 .. e the summed slide of the reference foot's
+ * contact point (its lowest point at each step's first frame, as contactStep holds it) over the
+ * steps where that foot is down at both ends (sole below `down`).
+ */
+function slideAlong(def: CharacterDefinition, ref: Float64Array, foot: number, s: number, e: number, down: number, corr: Float64Array): void {
+  const fo = foot * BODY_STRIDE;
+  let sx = 0, sz = 0;
+  for (let f = s; f < e; f++) {
+    const ao = f * BODY_FRAME_STRIDE, bo = ao + BODY_FRAME_STRIDE;
+    if (bodyLowestY(def, ref, ao, foot) < down && bodyLowestY(def, ref, bo, foot) < down) {
+      contactPoint(def, ref, ao, foot);
+      const vx = _p[0]!, vy = _p[1]!, vz = _p[2]!;
+      for (let side = 0; side < 2; side++) {
+        const t = (side === 0 ? ao : bo) + fo;
+        const qx = ref[t + 3]!, qy = ref[t + 4]!, qz = ref[t + 5]!, qw = ref[t + 6]!;
+        const tx = 2 * (qy * vz - qz * vy), ty = 2 * (qz * vx - qx * vz), tz = 2 * (qx * vy - qy * vx);
+        const wx = ref[t]! + vx + qw * tx + (qy * tz - qz * ty), wz = ref[t + 2]! + vz + qw * tz + (qx * ty - qy * tx);
+        const sign = side === 0 ? -1 : 1;
+        sx += sign * wx;
+        sz += sign * wz;
+      }
+    }
+    corr[4 * (f + 1)]! += sx;
+    corr[4 * (f + 1) + 2]! += sz;
+  }
+}
+
 function heading(bodies: Float64Array, o: number): number {
   // The foot's rotation about world Y (swing-twist): 2 atan2(qy, qw).
   return 2 * datan2(bodies[o + 4]!, bodies[o + 6]!);
@@ -213,9 +250,12 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
   if (o.detectFrom && frames * POSE_STRIDE > o.detectFrom.length) {
     throw new Error(`Burst.Feet: lockFeet: detectFrom holds ${o.detectFrom.length} floats, need ${frames * POSE_STRIDE}`);
   }
+  if (o.slideWith && frames * POSE_STRIDE > o.slideWith.length) {
+    throw new Error(`Burst.Feet: lockFeet: slideWith holds ${o.slideWith.length} floats, need ${frames * POSE_STRIDE}`);
+  }
   if (frames < 2) return result;
   const n = frames * BODY_FRAME_STRIDE;
-  if (_bodies.length < n) { _bodies = new Float64Array(n); _detect = new Float64Array(n); }
+  if (_bodies.length < n) { _bodies = new Float64Array(n); _detect = new Float64Array(n); _slide = new Float64Array(n); }
   if (_corr.length < 4 * frames) { _corr = new Float64Array(4 * frames); _planted = new Uint8Array(frames); }
   const bodies = _bodies, corr = _corr, planted = _planted;
   computeBodyTransforms(def, poses, frames, bodies);
@@ -224,6 +264,7 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
     computeBodyTransforms(def, o.detectFrom, frames, _detect);
     det = _detect;
   }
+  if (o.slideWith) computeBodyTransforms(def, o.slideWith, frames, _slide);
   const first = o.keepFirstFrame ? 1 : 0;
   const last = frames - 1;
   const ease = Math.max(0, Math.floor(o.easeFrames));
@@ -287,6 +328,7 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
         for (let f = e; f > s; f--) contactStep(def, bodies, foot, f, f - 1, corr);
       } else {
         for (let f = s; f < e; f++) contactStep(def, bodies, foot, f, f + 1, corr);
+        if (o.slideWith) slideAlong(def, _slide, foot, s, e, ground + o.plantHeight, corr);
       }
       // Ease in over the free frames before the run, out over those after it (to the next run, or
       // to the last frame, which stays as it is).

@@ -48,8 +48,13 @@ export interface ResponseOptions {
   attackerBlendTime: number;
   /** How much of the found clip plays after the transition, seconds (at most the clip's rest). */
   afterTime: number;
-  /** Ground friction of simulation 1 (the paper's 1.0). */
-  sim1Friction: number;
+  /**
+   * Simulation 1's ground friction over the scenario's (simulation 2 runs on the scenario's): the
+   * paper's 1.0 for its 0.5, kept as a ratio so that one floor serves both passes. A slippery floor
+   * then changes the naive trajectory, and so the match, too (quality grid, friction 0.2 vs 1.0:
+   * 42 -> 34 of 48 pairs alike with a fixed 1.0); the search stays on a rough surface at the default.
+   */
+  sim1FrictionRatio: number;
   /**
    * Options passed to the search (hand-over range, weights, alternatives). The response asks for
    * 10 alternatives within 3 times the best's distance, for chooseMatch (burst.ts) to pass over
@@ -123,7 +128,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   attackerFollowTime: 4 / 30,
   attackerBlendTime: 0.25,
   afterTime: 2,
-  sim1Friction: 1.0,
+  sim1FrictionRatio: 2,
   search: { alternatives: 10, alternativeBand: 3 },
   minActiveTime: 0.15,
   reachWeight: 20,

@@ -15,7 +15,7 @@ export interface Scenario {
   facingDeg: number;
   /** Reaction delay before the active response, seconds, in [0, 0.5]. Default 0.15. */
   delay?: number;
-  /** Ground friction of the second pass (Coulomb mu). Default 0.5; the first pass uses 1.0. */
+  /** Ground friction (Coulomb mu) of the second pass. Default 0.5; the first pass runs on twice it (the paper's 1.0 for 0.5; options.sim1FrictionRatio). */
   friction?: number;
   /** Root-to-root horizontal distance at the start, metres. Default: the distance at which the strike lands on the recipient's trunk. */
   distance?: number;

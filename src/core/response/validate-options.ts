@@ -22,7 +22,7 @@
  * | attackerFollowTime         | 0 to 2 s              | 4/30    |
  * | attackerBlendTime          | 0 to 2 s              | 0.25    |
  * | afterTime                  | 0 to 10 s             | 2       |
- * | sim1Friction               | 0 to 5                | 1       |
+ * | sim1FrictionRatio          | 0 to 10               | 2       |
  * | minActiveTime              | 0 to 2 s              | 0.15    |
  * | reachWeight                | 0 to 1e3              | 20      |
  * | reachTolerance             | 0 to 10               | 0.25    |
@@ -86,7 +86,7 @@ export const RESPONSE_OPTION_RANGES: Readonly<Record<Exclude<keyof ResponseOptio
   attackerFollowTime: r(0, 2, 's'),
   attackerBlendTime: r(0, 2, 's'),
   afterTime: r(0, 10, 's'),
-  sim1Friction: r(0, 5, ''),
+  sim1FrictionRatio: r(0, 10, ''),
   minActiveTime: r(0, 2, 's'),
   reachWeight: r(0, 1e3, ''),
   reachTolerance: r(0, 10, ''),
