@@ -1,8 +1,8 @@
 /**
  * One-click scenarios for a first visit: each sets the response controls (the others keep their
  * values) and recomputes once. What each shows is checked by the browser suite
- * (tests/e2e/presets.e2e.test.ts): the hard hit takes the recipient lower than the stumble, the hit from behind
- * lands on the recipient's back.
+ * (tests/e2e/presets.e2e.test.ts): the knockdown falls (its pelvis under a fall's height), the
+ * hard hit takes the recipient lower than the stumble.
  */
 import type { Controls } from './controls-state.ts';
 
@@ -15,10 +15,14 @@ export interface Preset {
 
 export const PRESETS: readonly Preset[] = [
   {
-    // Not called a knockdown: the shipped library has no fall to return to (its only clips on the
-    // floor are get-ups, rolls and a crawl), so a hit this hard throws the walker aside and low,
-    // but on its feet. With a reaction library (burst import, --library) the same hit falls.
-    id: 'knockdown', label: 'hard hit', title: 'a spin kick at 2.5x strength on a walker\'s left side: thrown aside, low (the shipped library has no falls; add your own reaction library for those)',
+    // The shipped library has no fall, but it has the crawl: kicked hard in the side, a standing
+    // walker falls flat and goes on on hands and knees. With a reaction library (burst import,
+    // --library) hard hits find real falls and get-ups.
+    id: 'knockdown', label: 'knockdown', title: 'a kick at 3x strength in a standing walker\'s right side: knocked flat, it goes on crawling (the shipped library has no falls; add your own reaction library for those)',
+    controls: { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: -90, strength: 3, delay: 0.15, distance: 0, hold: true },
+  },
+  {
+    id: 'hard', label: 'hard hit', title: 'a spin kick at 2.5x strength on a walker\'s left side: thrown aside, low, on its feet',
     controls: { attackerClip: 'humanoid3d_spinkick', recipientClip: 'humanoid3d_walk', facingDeg: 90, strength: 2.5, delay: 0.15, distance: 0, hold: false },
   },
   {

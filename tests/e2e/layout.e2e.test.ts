@@ -8,7 +8,7 @@
 import { mkdirSync, readFileSync, statSync } from 'node:fs';
 import { afterAll, beforeAll, expect, inject, test } from 'vitest';
 import { openBrowser, type BrowserSession } from './browser.ts';
-import { holdAt, viewPixels, waitReady, HARD_HIT_QUERY } from './page-helpers.ts';
+import { holdAt, viewPixels, waitReady, KNOCKDOWN_QUERY } from './page-helpers.ts';
 
 let session: BrowserSession;
 
@@ -28,7 +28,7 @@ for (const [width, height] of [[1600, 1000], [800, 600]] as const) {
   test(`at ${width}x${height}: a view that is not squeezed, nothing overprinted, time in seconds, the fight in the clear`, async () => {
     const { page, errors } = session;
     await page.setViewportSize({ width, height });
-    await page.goto(`${inject('burstUrl')}?${HARD_HIT_QUERY}`, { waitUntil: 'load' });
+    await page.goto(`${inject('burstUrl')}?${KNOCKDOWN_QUERY}`, { waitUntil: 'load' });
     const s = await waitReady(page, { responder: true });
     const r = s.lastResult!;
     expect(r.contact).toBe(true);
@@ -88,8 +88,8 @@ for (const [width, height] of [[1600, 1000], [800, 600]] as const) {
     expect(seconds(labels.timeline)).toBeGreaterThanOrEqual(2);
     for (let i = 1; i < labels.timeline.length; i++) expect(overlap(labels.timeline[i - 1]!, labels.timeline[i]!)).toBe(false);
 
-    // hold in the knockdown, after the transition, for the picture
-    await holdAt(page, r.transition ? Math.min(r.transition.end + 0.6, (r.frameCount - 1) / r.fps) : 1);
+    // hold in the knockdown, the body on the floor at the end of the transition, for the picture
+    await holdAt(page, r.transition ? r.transition.end : 1);
     mkdirSync('docs', { recursive: true });
     const path = `docs/demo-${width}x${height}.png`;
     await page.screenshot({ path });

@@ -1,12 +1,12 @@
 /**
  * One-click presets (issue 14, item 8): each button sets its scenario's controls, recomputes once,
- * and the result is the scenario it names: the strike lands, and the knockdown takes the recipient
- * lower than the stumble does. (Whether the knockdown counts as a fall moves with the physics and
- * the search, which other work tunes; the ordering is what the buttons promise.)
+ * and the result is the scenario it names: the strike lands, the knockdown falls (the pelvis under
+ * FELL_PELVIS_HEIGHT), and the hard hit takes the recipient lower than the stumble does.
  */
 import { afterAll, beforeAll, expect, inject, test } from 'vitest';
 import { openBrowser, type BrowserSession } from './browser.ts';
 import { hookState, waitForResult, waitReady } from './page-helpers.ts';
+import { FELL_PELVIS_HEIGHT } from '../../src/core/response/types.ts';
 
 let session: BrowserSession;
 
@@ -23,7 +23,8 @@ test('each preset is one click: its controls, one recompute, and the response it
   await page.goto(`${inject('burstUrl')}?row=0`, { waitUntil: 'load' });
   let s = await waitReady(page, { responder: true });
   const cases = [
-    { id: 'knockdown', attacker: 'humanoid3d_spinkick', facing: 90 },
+    { id: 'knockdown', attacker: 'humanoid3d_kick', facing: -90 },
+    { id: 'hard', attacker: 'humanoid3d_spinkick', facing: 90 },
     { id: 'stumble', attacker: 'humanoid3d_kick', facing: 90 },
     { id: 'behind', attacker: 'humanoid3d_kick', facing: 180 },
   ];
@@ -44,6 +45,7 @@ test('each preset is one click: its controls, one recompute, and the response it
     expect(Number(await page.inputValue('[data-control="facingDeg"] input'))).toBe(c.facing);
     expect(new URL(page.url()).searchParams.get('attacker')).toBe(c.attacker);
   }
-  expect(lowest.knockdown!).toBeLessThan(lowest.stumble! - 0.05);
+  expect(lowest.knockdown!).toBeLessThan(FELL_PELVIS_HEIGHT);
+  expect(lowest.hard!).toBeLessThan(lowest.stumble! - 0.05);
   expect(errors).toEqual([]);
 });
