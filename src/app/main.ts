@@ -22,7 +22,7 @@ import { ControlPanel } from './gui.ts';
 import { hashBytes, summariseResult, type BurstHook } from './hook.ts';
 import { LibraryPanel, type LibraryEntry } from './library-panel.ts';
 import { LoadingScreen } from './loading.ts';
-import { presetBar } from './presets.ts';
+import { presetBar, secondBlowHit, type SecondBlow } from './presets.ts';
 import { Figure2Strip } from './figure2-strip.ts';
 import { Notices } from './notices.ts';
 import { importBvhFiles, JOINT_MAPS, resultToBvh } from './motion-io.ts';
@@ -156,10 +156,13 @@ const lower = document.createElement('div');
 lower.id = 'dock-lower';
 lower.append(plotHost, candidates.element);
 $('dock').append(lower);
+/** A preset's second blow, landed once the strike it follows (by scenario key) is in. */
+let pendingSecond: { key: string; blow: SecondBlow } | null = null;
 $('title').append(presetBar((p) => {
   // every control of the preset at once, then one recompute
   Object.assign(controls, p.controls);
   hits.clear();
+  pendingSecond = p.second ? { key: scenarioKey(controls), blow: p.second } : null;
   panel?.refresh();
   libraryPanel.markChosen(controls.recipientClip, controls.attackerClip);
   updateUrl();
@@ -569,6 +572,12 @@ async function start(): Promise<void> {
       // a link's click hits are replayed on the strike first; only the last stage is shown
       result: (key, r, ms) => {
         const shownNow = hits.onResult(key, scenarioKey(controls), r);
+        if (shownNow && pendingSecond && shownNow.key === pendingSecond.key && shownNow.key === scenarioKey(controls)) {
+          // a preset's second blow lands on the strike's response; the two are shown together
+          const hit = secondBlowHit(HUMANOID, shownNow.result, pendingSecond.blow);
+          pendingSecond = null;
+          if (hit && hits.add(hit)) return;
+        } else if (shownNow && shownNow.key === scenarioKey(controls)) pendingSecond = null; // another strike: the blow is off
         if (shownNow) {
           onResult(shownNow.key, shownNow.result, ms);
           if (shownNow.key !== scenarioKey(controls)) afterHit(shownNow.result);

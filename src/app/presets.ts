@@ -2,15 +2,30 @@
  * One-click scenarios for a first visit: each sets the response controls (the others keep their
  * values) and recomputes once. What each shows is checked by the browser suite
  * (tests/e2e/presets.e2e.test.ts): the knockdown falls (its pelvis under a fall's height), the
- * hard hit takes the recipient lower than the stumble.
+ * hard hit takes the recipient lower than the stumble, the one-two lands its second blow.
  */
+import { BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE } from '../core/character/layout.ts';
+import type { CharacterDefinition } from '../core/character/types.ts';
+import { computeBodyTransforms } from '../core/motion/fk.ts';
+import type { ResponseResult } from '../core/response/types.ts';
+import { roundHit, type ClickHit } from './click-hit.ts';
 import type { Controls } from './controls-state.ts';
+import { clickImpulse } from './hit-pick.ts';
+
+/** A second blow after the strike's, as a click hit lands it: `after` seconds after the impact, on `body`, `impulse` N s from the attacker's side. */
+export interface SecondBlow {
+  after: number;
+  body: number;
+  impulse: number;
+}
 
 export interface Preset {
   id: string;
   label: string;
   title: string;
   controls: Pick<Controls, 'attackerClip' | 'recipientClip' | 'facingDeg' | 'strength' | 'delay' | 'distance' | 'hold'>;
+  /** Landed on the strike's response once it is in (the page's click-hit chain), if any. */
+  second?: SecondBlow;
 }
 
 export const PRESETS: readonly Preset[] = [
@@ -30,10 +45,42 @@ export const PRESETS: readonly Preset[] = [
     controls: { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: 90, strength: 1, delay: 0.15, distance: 0, hold: false },
   },
   {
-    id: 'behind', label: 'hit from behind', title: 'a kick at 1.5x strength in a walker\'s back',
+    // The paper's own limit ("a one-two punch would likely lead to an undesirable behavior"):
+    // here the second blow is a new burst from the state the first left (click-hit.ts).
+    id: 'onetwo', label: 'one-two', title: 'a punch on a standing walker, then a 70 N s blow to the head 0.35 s later that floors it, each a burst of its own',
+    controls: { attackerClip: 'humanoid3d_punch', recipientClip: 'humanoid3d_walk', facingDeg: 0, strength: 1, delay: 0.15, distance: 0, hold: true },
+    second: { after: 0.35, body: 3, impulse: 70 },
+  },
+  {
+    id: 'behind', label: 'from behind', title: 'a kick at 1.5x strength in a walker\'s back',
     controls: { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: 180, strength: 1.5, delay: 0.15, distance: 0, hold: false },
   },
 ];
+
+/**
+ * The second blow on a strike's response: at the frame `blow.after` after its impact (the last
+ * frame at most), on the centre of `blow.body`'s shape, pushed horizontally (and a little up or
+ * down, as a click's) from the attacker's root toward it. Null for a miss.
+ */
+export function secondBlowHit(def: CharacterDefinition, r: ResponseResult, blow: SecondBlow): ClickHit | null {
+  if (!r.contact || r.frameCount < 1) return null;
+  const frame = Math.min(r.frameCount - 1, Math.round((r.impactTime + blow.after) * r.fps));
+  const bodies = new Float32Array(BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, r.recipient.poses.subarray(frame * POSE_STRIDE, (frame + 1) * POSE_STRIDE), 1, bodies);
+  const o = blow.body * BODY_STRIDE;
+  const c = def.bodies[blow.body]!.shape.center;
+  // The shape's centre in the world: the body's rotation applied to it, plus its position.
+  const qx = bodies[o + 3]!, qy = bodies[o + 4]!, qz = bodies[o + 5]!, qw = bodies[o + 6]!;
+  const tx = 2 * (qy * c[2] - qz * c[1]), ty = 2 * (qz * c[0] - qx * c[2]), tz = 2 * (qx * c[1] - qy * c[0]);
+  const point: [number, number, number] = [
+    bodies[o]! + c[0] + qw * tx + (qy * tz - qz * ty),
+    bodies[o + 1]! + c[1] + qw * ty + (qz * tx - qx * tz),
+    bodies[o + 2]! + c[2] + qw * tz + (qx * ty - qy * tx),
+  ];
+  const a = frame * POSE_STRIDE;
+  const dir: [number, number, number] = [point[0] - r.attacker.poses[a]!, 0, point[2] - r.attacker.poses[a + 2]!];
+  return roundHit({ frame, body: blow.body, point, impulse: clickImpulse(dir, blow.impulse) });
+}
 
 /** The preset buttons, in a row; `apply` is called with the preset clicked. */
 export function presetBar(apply: (p: Preset) => void): HTMLElement {
