@@ -1,5 +1,5 @@
 /**
- * The layout from 800x600 up (issue 14, item 10): the 3D view keeps most of the window and a clear
+ * The layout from 800x600 to 4K (issue 14, item 10): the 3D view keeps most of the window and a clear
  * part that no panel covers, where the camera frames the whole fight; the status line overlaps no
  * control; the plot's title, legend and tick labels never overprint, and the plot and the timeline
  * label time with its unit; the ground grid shows. Screenshots of a knockdown at both sizes go to
@@ -24,7 +24,7 @@ afterAll(async () => {
 type Box = { x: number; y: number; w: number; h: number };
 const overlap = (a: Box, b: Box): boolean => a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
 
-for (const [width, height] of [[1600, 1000], [800, 600]] as const) {
+for (const [width, height] of [[1600, 1000], [800, 600], [3840, 2160]] as const) {
   test(`at ${width}x${height}: a view that is not squeezed, nothing overprinted, time in seconds, the fight in the clear`, async () => {
     const { page, errors } = session;
     await page.setViewportSize({ width, height });
@@ -89,7 +89,12 @@ for (const [width, height] of [[1600, 1000], [800, 600]] as const) {
     for (let i = 1; i < labels.timeline.length; i++) expect(overlap(labels.timeline[i - 1]!, labels.timeline[i]!)).toBe(false);
 
     // hold in the knockdown, the body on the floor at the end of the transition, for the picture
+    // (docs/ keeps the two sizes the README and docs/demo.md show; 4K is checked, not kept)
     await holdAt(page, r.transition ? r.transition.end : 1);
+    if (width > 2000) {
+      expect(errors).toEqual([]);
+      return;
+    }
     mkdirSync('docs', { recursive: true });
     const path = `docs/demo-${width}x${height}.png`;
     await page.screenshot({ path });
