@@ -106,6 +106,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     attacker: attacker1,
     impulse: args.impulse,
     coarseAfter: o.coarseAfter,
+    coarseSteps: o.coarseStepsPerFrame,
     blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
   });
   const tB = now();

@@ -39,10 +39,17 @@ export interface ResponseOptions {
   /** In simulation 1 the attacker leaves this long after the characters last touched, seconds. */
   attackerLeaveAfterContact: number;
   /**
-   * Simulation 1 steps at twice the small step from this long after the last contact (seconds;
-   * Infinity: never). The paper needs the small step for good contact, not for the tail.
+   * Simulation 1 steps coarsely from this long after the last contact (seconds; Infinity: never).
+   * The paper needs the small step for good contact, not for the tail.
    */
   coarseAfter: number;
+  /**
+   * Steps a frame (1/60 s) in that tail: 6, steps of 2.8 ms (the small step is 0.49 ms). The tail
+   * holds the pose at half gains, its attacker gone; measured on the quality grid of 96 and the
+   * reactions grid of 72 against 17 a frame (0.98 ms): no divergence, every rule's fails within
+   * one of before, the reactions table the same, and simulation 1 about a third cheaper.
+   */
+  coarseStepsPerFrame: number;
   /** The attacker follows its simulation for this long after the impact, then blends back over attackerBlendTime. */
   attackerFollowTime: number;
   attackerBlendTime: number;
@@ -125,6 +132,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   attackerSimAfterStrike: 0.3,
   attackerLeaveAfterContact: 0.05,
   coarseAfter: 0.1,
+  coarseStepsPerFrame: 6,
   attackerFollowTime: 4 / 30,
   attackerBlendTime: 0.25,
   afterTime: 2,

@@ -67,9 +67,11 @@ export interface PassSpec {
   attacker: PassCharacter | null;
   /**
    * Seconds after the last contact (and once the attacker has left, with the recipient's targets
-   * held) after which the pass steps at twice SIM_DT: pass one's long tail after the burst.
+   * held) after which the pass takes coarseSteps steps a frame (default SUBSTEPS_PER_TICK, twice
+   * SIM_DT): pass one's long tail after the burst.
    */
   coarseAfter?: number;
+  coarseSteps?: number;
   /** A game's hit: an impulse on a recipient body at the first substep. */
   impulse?: { body: number; point: [number, number, number]; impulse: [number, number, number] };
   /**
@@ -176,6 +178,7 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
     const ticks = (frames - 1) * TICKS_PER_FRAME;
     let lastGood = 0;
     let coarse = false;
+    const coarseSteps = spec.coarseSteps ?? SUBSTEPS_PER_TICK;
     const heldTargets = spec.recipient.targets.length === 4 * JOINT_COUNT;
     for (let tick = 0; tick < ticks; ) {
       const t = tick * SUBSTEPS_PER_TICK * SIM_DT;
@@ -193,13 +196,13 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
         }
       }
       // Once the contact is over, the attacker gone and the targets held, the rest of the pass
-      // needs no fine step: a frame becomes one tick of SUBSTEPS_PER_TICK steps of twice the length.
+      // needs no fine step: a frame becomes one tick of coarseSteps steps.
       if (!coarse && spec.coarseAfter !== undefined && ac === null && heldTargets && tick % TICKS_PER_FRAME === 0 && t - rec.contactEnd >= spec.coarseAfter) {
         coarse = true;
-        world.set({ dt: SIM_DT * TICKS_PER_FRAME });
+        world.set({ dt: 1 / (RECORD_RATE * coarseSteps) });
       }
       const stepTicks = coarse ? TICKS_PER_FRAME : 1;
-      const r = world.step(SUBSTEPS_PER_TICK);
+      const r = world.step(coarse ? coarseSteps : SUBSTEPS_PER_TICK);
       if (!r.ok) {
         rec.diverged = `${nameCharacters(r.message, new Map(ac ? [[rc.handle, 'the recipient'], [ac.handle, 'the attacker']] : [[rc.handle, 'the recipient']]))} (at ${t.toFixed(4)} s into the pass)`;
         break;

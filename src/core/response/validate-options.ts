@@ -19,6 +19,7 @@
  * | attackerSimAfterStrike     | 0 to 5 s              | 0.3     |
  * | attackerLeaveAfterContact  | 0 to 5 s              | 0.05    |
  * | coarseAfter                | 0 to 10 s, or Infinity (never) | 0.1 |
+ * | coarseStepsPerFrame        | whole, 4 to 68        | 6       |
  * | attackerFollowTime         | 0 to 2 s              | 4/30    |
  * | attackerBlendTime          | 0 to 2 s              | 0.25    |
  * | afterTime                  | 0 to 10 s             | 2       |
@@ -83,6 +84,7 @@ export const RESPONSE_OPTION_RANGES: Readonly<Record<Exclude<keyof ResponseOptio
   attackerSimAfterStrike: r(0, 5, 's'),
   attackerLeaveAfterContact: r(0, 5, 's'),
   coarseAfter: r(0, 10, 's', { infinite: true }),
+  coarseStepsPerFrame: r(4, 68, '', { integer: true }),
   attackerFollowTime: r(0, 2, 's'),
   attackerBlendTime: r(0, 2, 's'),
   afterTime: r(0, 10, 's'),
