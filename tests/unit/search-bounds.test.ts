@@ -1,46 +1,66 @@
 /**
- * The per-component pivot bound (bounds.ts componentBound) against D itself: never above it (the
- * search is exact only if so), and tight on the queries the response pipeline sends (the reason
- * it exists), on the shipped library.
+ * The feature bounds (feature-index.ts) against D itself: never above it (the search is exact only
+ * if so), for a window's own features and for every tree node holding it, and tight on the
+ * queries the response pipeline sends (the reason they exist), on the shipped library; and the
+ * tree holds every window once, in leaves of at most LEAF.
  */
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { BODY_FRAME_STRIDE } from '../../src/core/character/layout.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
-import { boundSlack, componentBound, fillComponentOrder } from '../../src/core/search/bounds.ts';
+import { boundSlack } from '../../src/core/search/bounds.ts';
 import { buildSearchDatabase } from '../../src/core/search/database.ts';
+import { FEATURE_STRIDE, LEAF, nodeBound, pointBound, windowFeatures } from '../../src/core/search/feature-index.ts';
 import { seededRandom } from '../../src/core/search/paper-library.ts';
 import { decodeQueries } from '../../src/core/search/query-file.ts';
 import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from '../../src/core/search/query.ts';
 import { buildWeightTables } from '../../src/core/search/weights.ts';
-import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowBodyDistances, windowCost } from '../../src/core/search/window.ts';
+import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowCost } from '../../src/core/search/window.ts';
 
-describe('per-component pivot bound', async () => {
+describe('feature bounds', async () => {
   const db = buildSearchDatabase(await loadShippedLibrary(), HUMANOID);
+  const tree = db.features;
   const recorded = decodeQueries(new Uint8Array(readFileSync(new URL('../fixtures/search-sim-queries.bin', import.meta.url))));
   const L = db.windowFrames;
   const W = L * BODY_FRAME_STRIDE;
-  const np = db.pivots.count;
   const T = buildWeightTables(undefined, db.window);
-  const comp = new Int32Array(32);
-  const wc = new Float64Array(32);
-  const key = new Float64Array(32);
-  const mc = new Float64Array(32);
-  const dist = new Float64Array(32);
-  const Q = new Float64Array(W);
-  const A = new Float64Array(ALIGN_STRIDE);
-  const U = new Float64Array(W);
-  const QU = new Float64Array(32 * np);
   const slack = boundSlack(T.body, 1);
+  // The nodes on the way from the root to each tree position (node ranges nest).
+  const path = (pos: number): number[] => {
+    const out = [0];
+    for (let n = 0; tree.child[n]! >= 0; ) {
+      const c = tree.child[n]!;
+      n = pos < tree.end[c]! ? c : c + 1;
+      out.push(n);
+    }
+    return out;
+  };
 
-  it('is a lower bound on D and most of it, on pipeline queries against random kept windows', () => {
+  it('holds every window once, in leaves of at most LEAF', () => {
+    const seen = new Uint8Array(db.frameCount);
+    for (let k = 0; k < tree.window.length; k++) seen[tree.window[k]!]!++;
+    let windows = 0;
+    for (let c = 0; c < db.clipNames.length; c++) {
+      for (let f = db.clipStart[c]!; f <= db.clipStart[c + 1]! - L; f++, windows++) expect(seen[f]).toBe(1);
+    }
+    expect(tree.window.length).toBe(windows);
+    for (let n = 0; n < tree.nodeCount; n++) {
+      const c = tree.child[n]!;
+      if (c < 0) expect(tree.end[n]! - tree.begin[n]!).toBeLessThanOrEqual(LEAF);
+      else expect([tree.begin[c], tree.end[c], tree.begin[c + 1], tree.end[c + 1]]).toEqual([tree.begin[n], tree.begin[c + 1], tree.end[c], tree.end[n]]);
+    }
+  });
+
+  it('is a lower bound on D and most of it, window by window and node by node, on pipeline queries', () => {
     const r = seededRandom(5);
+    const Q = new Float64Array(W);
+    const A = new Float64Array(ALIGN_STRIDE);
+    const U = new Float64Array(W);
+    const QF = new Float64Array(FEATURE_STRIDE);
     let ratio = 0;
     let n = 0;
     for (const s of [0, 1]) {
-      // Foot s raised for the query only: the lower-bound table (weights.ts table 3s).
-      fillComponentOrder(T.body, 3 * s * 32, new Float64Array(32).fill(1), comp, wc, key);
       for (let k = 0; k < recorded.length; k += 5) {
         const { query } = recorded[k]!;
         const range = handoverRange(db, query.contactEndTime, DEFAULT_SEARCH_OPTIONS);
@@ -48,23 +68,42 @@ describe('per-component pivot bound', async () => {
         const f = range.first + Math.floor(r() * (range.last - range.first + 1));
         alignmentOf(traj, f * BODY_FRAME_STRIDE, A, 0);
         localizeWindow(traj, f, L, A, 0, Q, 0);
-        for (let j = 0; j < np; j++) {
-          windowBodyDistances(Q, 0, db.pivots.windows, j * W, L, db.window, dist, 0);
-          for (let c = 0; c < 32; c++) QU[c * np + j] = dist[c]!;
-        }
+        windowFeatures(Q, 0, L, db.window, QF, 0);
         for (let t = 0; t < 40; t++) {
-          const u = Math.floor(r() * db.clusterCount);
-          const us = db.clusterStart[u]!;
-          localizeWindow(db.frames, us, L, db.align, us * ALIGN_STRIDE, U, 0);
+          const pos = Math.floor(r() * tree.window.length);
+          const u = tree.window[pos]!;
+          localizeWindow(db.frames, u, L, db.align, u * ALIGN_STRIDE, U, 0);
+          // Foot s raised for the query only: the lower-bound table (weights.ts table 3s).
           const d = windowCost(Q, 0, U, 0, L, db.window, T.body, 3 * s * 32, Infinity);
-          const lb = componentBound(QU, 0, db.pivots.unit, u * 32 * np, np, comp, wc, Infinity, mc) - slack;
+          const lb = pointBound(QF, 0, tree, pos, T.body, 3 * s * 32, Infinity) - slack;
           expect(lb).toBeLessThanOrEqual(d);
+          for (const node of path(pos)) expect(nodeBound(QF, 0, tree, node, T.body, 3 * s * 32, Infinity) - slack).toBeLessThanOrEqual(d);
           ratio += lb / d;
           n++;
         }
       }
     }
-    // Tight (about 0.8 of D measured): what lets the search prune queries far from every clip.
-    expect(ratio / n).toBeGreaterThan(0.6);
+    // Tight (about 0.85 of D measured): what lets the search prune queries far from every clip.
+    expect(ratio / n).toBeGreaterThan(0.7);
+  });
+
+  it('is a lower bound on D for random weights and a window close to the query', () => {
+    const r = seededRandom(8);
+    const table = new Float64Array(32);
+    const Q = new Float64Array(W);
+    const U = new Float64Array(W);
+    const QF = new Float64Array(FEATURE_STRIDE);
+    for (let t = 0; t < 200; t++) {
+      const pos = Math.floor(r() * tree.window.length);
+      const u = tree.window[pos]!;
+      // The next frame's window, localised to this one's root: close, but not the same.
+      localizeWindow(db.frames, u + L >= db.frameCount ? u : u + 1, L, db.align, u * ALIGN_STRIDE, Q, 0);
+      windowFeatures(Q, 0, L, db.window, QF, 0);
+      localizeWindow(db.frames, u, L, db.align, u * ALIGN_STRIDE, U, 0);
+      for (let c = 0; c < 32; c++) table[c] = r() * 3;
+      const d = windowCost(Q, 0, U, 0, L, db.window, table, 0, Infinity);
+      const lb = pointBound(QF, 0, tree, pos, table, 0, Infinity) - boundSlack(Float64Array.from({ length: 128 }, (_, i) => table[i % 32]!), 1);
+      expect(lb).toBeLessThanOrEqual(d);
+    }
   });
 });

@@ -46,7 +46,7 @@ describe('fast search = brute force, synthetic library', () => {
   const lib = syntheticLibrary(8, 11, 3);
   for (const tol of [0, 1, 4]) {
     it(`random queries, unique tolerance ${tol}`, () => {
-      const db = buildSearchDatabase(lib, HUMANOID, { uniqueTolerance: tol, pivotCount: 6 });
+      const db = buildSearchDatabase(lib, HUMANOID, { uniqueTolerance: tol });
       const s = new MotionSearcher(db);
       const r = seededRandom(100 + tol);
       const cases: { q: SearchQuery; o: Partial<SearchOptions> }[] = [];

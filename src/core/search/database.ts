@@ -1,13 +1,16 @@
 /**
  * The search database: every clip of a motion library resampled once to the search rate, with the
- * per-frame data the search reads (alignment records, support foot) and the unique-frame index.
+ * per-frame data the search reads (alignment records, support foot, reach), the feature index
+ * that bounds its windows (feature-index.ts) and the unique-frame index.
  *
  * Unique-frame index (paper section 3): within each clip, window starts are scanned in order; a
  * start is KEPT when its window differs from the window of the current kept start by more than
  * `uniqueTolerance` (D with the default body weights, both feet raised, the database's window
  * weights); otherwise it joins the kept start's cluster. A cluster is thus an interval of starts
  * (the paper's "surrounding interval") and stores, per body, the largest window distance of a
- * member to its kept start (its radius), which the search turns into exact lower bounds.
+ * member to its kept start (its radius). The search itself bounds windows with the feature index,
+ * which needs no tolerance and groups like windows wherever they are in the library; the clusters
+ * count the library's unique frames (reported as uniqueFrames).
  *
  * Layout: `frames` holds all clips back to back, frame-major, BODY_FRAME_STRIDE float32s a frame
  * (layout.ts), clip c at frames clipStart[c] .. clipStart[c+1]-1 (search-rate frame indices).
@@ -16,11 +19,10 @@
 import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_STRIDE, SUPPORT_BODIES } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { MotionLibrary } from '../motion/clip.ts';
-import { buildPivots, weightRadii } from './pivots.ts';
-import type { PivotIndex } from './pivots.ts';
+import { buildFeatureTree } from './feature-index.ts';
+import type { FeatureTree } from './feature-index.ts';
 import { resampleBodies } from './resample.ts';
-import { buildTermScale } from './term-order.ts';
-import { frameComXZ, reachBoxes, windowReach } from './reach.ts';
+import { frameComXZ, windowReach } from './reach.ts';
 import { ALIGN_STRIDE, alignmentOf, localizeWindow, windowBodyDistances } from './window.ts';
 import { DEFAULT_WINDOW_FLOOR, DEFAULT_WINDOW_FRAMES, buildWeightTables, quadraticWindowWeights } from './weights.ts';
 import { MAX_CLIP_FRAMES, MAX_CLIP_SECONDS, MAX_FPS, MIN_FPS } from '../motion/limits.ts';
@@ -34,8 +36,6 @@ export interface DatabaseOptions {
   windowFloor: number;
   /** Unique-frame tolerance, in units of D (weighted metres; default 0.5). 0 keeps every start. */
   uniqueTolerance: number;
-  /** Pivot windows for the search's lower bounds (pivots.ts; default 6). */
-  pivotCount: number;
 }
 
 export const DEFAULT_DATABASE_OPTIONS: DatabaseOptions = {
@@ -43,9 +43,6 @@ export const DEFAULT_DATABASE_OPTIONS: DatabaseOptions = {
   windowFrames: DEFAULT_WINDOW_FRAMES,
   windowFloor: DEFAULT_WINDOW_FLOOR,
   uniqueTolerance: 0.5,
-  // 6, not 8: with the per-component bound, fewer pivots cost less than they lose (measured side
-  // by side: 6-15% faster on queries cut from the library, 1-6% on the pipeline's queries).
-  pivotCount: 6,
 };
 
 export interface SearchDatabase {
@@ -82,15 +79,6 @@ export interface SearchDatabase {
   /** clusterCount * 2 * BODY_COUNT: per body, largest position then orientation window distance. */
   clusterRadius: Float64Array;
   clusterCount: number;
-  /** 2 * clusterCount: the radii weighted by the default lower-bound tables (query foot 0, then 1). */
-  clusterRadiusDefault: Float64Array;
-  pivots: PivotIndex;
-  /**
-   * 2 * windowFrames * BODY_COUNT: mean unit position (m) then orientation (rad) distance of each
-   * (window frame, body) term between sampled kept windows, which orders the kernel's terms
-   * (term-order.ts).
-   */
-  termScale: Float64Array;
   /** Masses and centres of mass of the character, for the support-foot choice of queries. */
   bodyMass: Float64Array;
   /** BODY_COUNT * 3: centre of mass in each body frame, metres. */
@@ -100,8 +88,8 @@ export interface SearchDatabase {
    * (reach.ts windowReach).
    */
   reach: Float64Array;
-  /** clusterCount * 4: the box (min x, max x, min z, max z) of the reach of each cluster's window starts, for the reach term's lower bound. */
-  clusterReach: Float64Array;
+  /** The feature index over every window (feature-index.ts): the search's lower bounds. */
+  features: FeatureTree;
 }
 
 const E = 'Burst.Search';
@@ -148,9 +136,6 @@ function checkOptions(o: DatabaseOptions): void {
   }
   if (!(o.uniqueTolerance >= 0) || !Number.isFinite(o.uniqueTolerance)) {
     throw new Error(`${E}: options: uniqueTolerance must be a finite number >= 0, got ${o.uniqueTolerance}`);
-  }
-  if (!Number.isInteger(o.pivotCount) || o.pivotCount < 1) {
-    throw new Error(`${E}: options: pivotCount must be a whole number >= 1, got ${o.pivotCount}`);
   }
 }
 
@@ -240,9 +225,6 @@ export function buildSearchDatabase(
     );
   }
   const reach = windowReach(frames, align, ALIGN_STRIDE, clipStart, rate, bodyMass, bodyCom);
-  const clusterRadiusDefault = new Float64Array(2 * index.clusterCount);
-  weightRadii(index.clusterRadius, index.clusterCount, buildWeightTables(undefined, window).body, clusterRadiusDefault);
-  const pivots = buildPivots({ frames, align, windowFrames: L, window, ...index }, o.pivotCount);
   return {
     rate,
     windowFrames: L,
@@ -259,13 +241,10 @@ export function buildSearchDatabase(
     firstFrames,
     support,
     ...index,
-    clusterRadiusDefault,
-    pivots,
-    termScale: buildTermScale(frames, align, index.clusterStart, index.clusterCount, L),
     bodyMass,
     bodyCom,
     reach,
-    clusterReach: reachBoxes(reach, index.clusterStart, index.clusterEnd),
+    features: buildFeatureTree({ frames, align, clipStart, windowFrames: L, window, reach }),
   };
 }
 

@@ -99,23 +99,6 @@ export function windowReach(
   return out;
 }
 
-/** Per cluster (window starts start[u] .. end[u] - 1), the box of their reaches: min x, max x, min z, max z. */
-export function reachBoxes(reach: Float64Array, start: Int32Array, end: Int32Array): Float64Array {
-  const out = new Float64Array(4 * start.length);
-  for (let u = 0; u < start.length; u++) {
-    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
-    for (let f = start[u]!; f < end[u]!; f++) {
-      const x = reach[2 * f]!, z = reach[2 * f + 1]!;
-      if (x < x0) x0 = x;
-      if (x > x1) x1 = x;
-      if (z < z0) z0 = z;
-      if (z > z1) z1 = z;
-    }
-    out[4 * u] = x0; out[4 * u + 1] = x1; out[4 * u + 2] = z0; out[4 * u + 3] = z1;
-  }
-  return out;
-}
-
 /** Throws unless `m` is a valid reach target; `where` names it in the message. */
 export function checkReachTarget(m: ReachTarget, where: string): void {
   if (typeof m !== 'object' || m === null) throw new Error(`${where}: expected { reach: [x, z], weight, tolerance }, got ${String(m)}`);
@@ -167,9 +150,10 @@ export function reachTerm(q: LocalReach, reach: Float64Array, f: number, qi: num
 }
 
 /**
- * A lower bound on R over cluster u's windows against hand-over start qi: the target's distance
- * to the box of the cluster's reaches (boxes: reachBoxes), a hair under the exact bound so that
- * rounding never prunes a window whose sum would be kept.
+ * A lower bound on R over the windows of group u against hand-over start qi: the target's
+ * distance to the box of their reaches (boxes: 4 floats a group, min x, max x, min z, max z; the
+ * feature tree's nodes', feature-index.ts), a hair under the exact bound so that rounding never
+ * prunes a window whose sum would be kept.
  */
 export function reachTermBound(q: LocalReach, boxes: Float64Array, u: number, qi: number): number {
   const x = q.target[2 * qi]!, z = q.target[2 * qi + 1]!;
@@ -185,37 +169,4 @@ export function reachTermBound(q: LocalReach, boxes: Float64Array, u: number, qi
  */
 export function less(cut: number, m: number): number {
   return m === 0 ? cut : (cut - m) * (1 + 1e-12) + 1e-12;
-}
-
-/**
- * The box (min x, max x, min z, max z) of the localised targets of each block of `block`
- * hand-over starts, then of all of them (index ceil(nq / block)): 4 floats each.
- */
-export function targetBoxes(q: LocalReach, nq: number, block: number, into: Float64Array): Float64Array {
-  const nb = Math.ceil(nq / block);
-  const out = into.length >= 4 * (nb + 1) ? into : new Float64Array(4 * (nb + 1));
-  for (let g = 0; g <= nb; g++) {
-    out[4 * g] = Infinity; out[4 * g + 1] = -Infinity; out[4 * g + 2] = Infinity; out[4 * g + 3] = -Infinity;
-  }
-  for (let qi = 0; qi < nq; qi++) {
-    const x = q.target[2 * qi]!, z = q.target[2 * qi + 1]!;
-    for (const g of [(qi / block) | 0, nb]) {
-      if (x < out[4 * g]!) out[4 * g] = x;
-      if (x > out[4 * g + 1]!) out[4 * g + 1] = x;
-      if (z < out[4 * g + 2]!) out[4 * g + 2] = z;
-      if (z > out[4 * g + 3]!) out[4 * g + 3] = z;
-    }
-  }
-  return out;
-}
-
-/**
- * A lower bound on R over cluster u's windows against every hand-over start of target box g (see
- * targetBoxes): the gap between the two boxes, a hair under, as reachTermBound.
- */
-export function reachBoxBound(q: LocalReach, targets: Float64Array, g: number, boxes: Float64Array, u: number): number {
-  const gx = Math.max(0, boxes[4 * u]! - targets[4 * g + 1]!, targets[4 * g]! - boxes[4 * u + 1]!);
-  const gz = Math.max(0, boxes[4 * u + 2]! - targets[4 * g + 3]!, targets[4 * g + 2]! - boxes[4 * u + 3]!);
-  const d = Math.sqrt(gx * gx + gz * gz) / q.scale - q.tolerance;
-  return d > 0 ? q.weight * d * (1 - 1e-9) : 0;
 }

@@ -23,9 +23,10 @@ const BS = 7;
 /**
  * acos(x) / sqrt(1 - x) on [0, 1] as a degree-7 polynomial (Abramowitz and Stegun 4.4.46): the
  * kernel's angle 2 sqrt(1 - |d|) acosPoly(|d|) is the geodesic angle to within 4.4e-8 rad, at
- * about a third of the cost of Math.acos. Every use of D (search, brute force, radii, pivots,
+ * about a third of the cost of Math.acos. Every use of D (search, brute force, radii,
  * breakdowns) goes through this one formula, so they agree exactly; the bounds' slack
- * (bounds.ts BOUND_SLACK) covers the approximation's breach of the triangle inequality.
+ * (bounds.ts BOUND_SLACK) covers the approximation's shortfall from the exact angle, which the
+ * feature bounds (feature-index.ts) bound.
  */
 function acosPoly(x: number): number {
   return (
@@ -285,49 +286,4 @@ export function windowBodyDistances(
     out[oo + b] = sp;
     out[oo + NB + b] = so;
   }
-}
-
-/**
- * D between localised windows A at `ao` and B at 0 (all L frames ready), one body at a time (all
- * frames, position and orientation) in `bodies` order, stopping as soon as the exact part summed
- * so far plus lower bounds on the bodies not yet summed exceeds `threshold`: bound[b] is a lower
- * bound on body b's part of D (its two components, e.g. from the per-component pivot bound), and
- * `rest` their sum over all bodies. Returns a value above `threshold` when stopped, else the full
- * sum (equal to windowCost's up to the rounding of another order: callers recompute with
- * windowCost before ranking a candidate).
- */
-export function bodyMajorCost(
-  A: Float64Array,
-  ao: number,
-  B: Float64Array,
-  L: number,
-  win: Float64Array,
-  table: Float64Array,
-  to: number,
-  bodies: Int32Array,
-  bound: Float64Array,
-  rest: number,
-  threshold: number,
-): number {
-  let sum = 0;
-  for (let k = 0; k < NB; k++) {
-    const b = bodies[k]!;
-    const wp = table[to + b]!;
-    const wo = table[to + NB + b]!;
-    let s = 0;
-    for (let i = 0, c = b * BS; i < L; i++, c += FS) {
-      const a = ao + c;
-      const dx = A[a]! - B[c]!;
-      const dy = A[a + 1]! - B[c + 1]!;
-      const dz = A[a + 2]! - B[c + 2]!;
-      let d = A[a + 3]! * B[c + 3]! + A[a + 4]! * B[c + 4]! + A[a + 5]! * B[c + 5]! + A[a + 6]! * B[c + 6]!;
-      if (d < 0) d = -d;
-      const ang = d >= 1 ? 0 : 2 * Math.sqrt(1 - d) * acosPoly(d);
-      s += win[i]! * (wp * Math.sqrt(dx * dx + dy * dy + dz * dz) + wo * ang);
-    }
-    sum += s;
-    rest -= bound[b]!;
-    if (sum + rest > threshold) return sum + rest;
-  }
-  return sum;
 }
