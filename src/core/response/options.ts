@@ -47,7 +47,8 @@ export interface ResponseOptions {
    * Steps a frame (1/60 s) in that tail: 6, steps of 2.8 ms (the small step is 0.49 ms). The tail
    * holds the pose at half gains, its attacker gone; measured on the quality grid of 96 and the
    * reactions grid of 72 against 17 a frame (0.98 ms): no divergence, every rule's fails within
-   * one of before, the reactions table the same, and simulation 1 about a third cheaper.
+   * one of before, the reactions summary the same (25 of its 72 rows changed match), and
+   * simulation 1 about a quarter cheaper.
    */
   coarseStepsPerFrame: number;
   /** The attacker follows its simulation for this long after the impact, then blends back over attackerBlendTime. */
