@@ -33,8 +33,8 @@ export const PRESETS: readonly Preset[] = [
     // The shipped library has no fall, but it has the crawl: kicked hard in the side, a standing
     // walker falls flat and goes on on hands and knees. With a reaction library (burst import,
     // --library) hard hits find real falls and get-ups.
-    id: 'knockdown', label: 'knockdown', title: 'a kick at 3x strength in a standing walker\'s right side: knocked flat, it goes on crawling (the shipped library has no falls; add your own reaction library for those)',
-    controls: { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: -90, strength: 3, delay: 0.15, distance: 0, hold: true },
+    id: 'knockdown', label: 'knockdown', title: 'a kick at 2.5x strength in a standing walker\'s right side: knocked flat, it goes on crawling (the shipped library has no falls; add your own reaction library for those)',
+    controls: { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: -90, strength: 2.5, delay: 0.15, distance: 0, hold: true },
   },
   {
     id: 'hard', label: 'hard hit', title: 'a spin kick at 2.5x strength on a walker\'s left side: thrown aside, low, on its feet',
