@@ -10,9 +10,10 @@
  * over the queries of each query's median over REPS runs.
  *
  * simulatedQueries: the queries the response pipeline really sends (simulation 1 of a standing
- * recipient hit by a kick, a punch or a spin kick from 8 facings, every burst; recorded by
- * scripts/record-search-queries.ts into tests/fixtures/search-sim-queries.bin). They match no
- * clip closely, so the cut-off stays high and the pruning works hardest there.
+ * recipient hit by a kick, a punch or a spin kick from 8 facings, every burst, with the reach
+ * target it sends; recorded by scripts/record-search-queries.ts into
+ * tests/fixtures/search-sim-queries.bin). They match no clip closely, so the cut-off stays high and
+ * the pruning works hardest there.
  */
 import { readFileSync } from 'node:fs';
 import { HUMANOID } from '../src/core/character/humanoid.ts';

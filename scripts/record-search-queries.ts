@@ -35,7 +35,8 @@ const search: SearchService = {
     const src = Float32Array.from(q.bodies);
     const rate = local.database.rate;
     const bodies = q.rate === rate ? src : resampleBodies(src, src.length / BODY_FRAME_STRIDE, q.rate, rate);
-    recorded.push({ label: `${label} burst ${burst++}`, query: { bodies, rate, contactEndTime: q.contactEndTime ?? 0 }, options: { ...(o ?? {}) } });
+    // With its reach target: the pipeline's queries carry one, and the search's pruning works with it.
+    recorded.push({ label: `${label} burst ${burst++}`, query: { bodies, rate, contactEndTime: q.contactEndTime ?? 0, ...(q.reach ? { reach: q.reach } : {}) }, options: { ...(o ?? {}) } });
     return local.query(q, o);
   },
 };

@@ -8,7 +8,10 @@ function sample(): RecordedQuery[] {
   const r = rng(3);
   return [2, 5].map((frames, i) => ({
     label: `q${i} ü`,
-    query: { bodies: Float32Array.from({ length: frames * 112 }, () => r() * 4 - 2), rate: 30 + 30 * i, contactEndTime: 0.1 + r() / 7 },
+    query: {
+      bodies: Float32Array.from({ length: frames * 112 }, () => r() * 4 - 2), rate: 30 + 30 * i, contactEndTime: 0.1 + r() / 7,
+      ...(i === 1 ? { reach: { reach: [0.1 + r(), -r()] as [number, number], weight: 20, tolerance: 0.25 } } : {}),
+    },
     options: i === 0 ? {} : { latest: 0.8, alternatives: 2 },
   }));
 }
@@ -24,7 +27,23 @@ describe('recorded search queries', () => {
       expect(back[i]!.query.contactEndTime).toBe(q[i]!.query.contactEndTime);
       expect(back[i]!.options).toEqual(q[i]!.options);
       expect(back[i]!.query.bodies).toEqual(q[i]!.query.bodies);
+      expect(back[i]!.query.reach).toEqual(q[i]!.query.reach);
     }
+    expect(back[0]!.query.reach).toBeUndefined();
+    expect(back[1]!.query.reach!.weight).toBe(20);
+  });
+
+  it('rejects a malformed reach target, naming the query and the field', () => {
+    const bytes = encodeQueries(sample());
+    // The header is ASCII JSON from byte 8: edit it in place, the same length.
+    const swap = (from: string, to: string) => {
+      const b = bytes.slice();
+      const head = Buffer.from(b).indexOf(from, 8, 'latin1');
+      expect(head).toBeGreaterThan(8);
+      b.set(new TextEncoder().encode(to.padEnd(from.length, ' ')), head);
+      return b;
+    };
+    expect(() => decodeQueries(swap('"weight":20', '"weight":-1'))).toThrow('Burst.SearchQueries: query 1: reach.weight must be a number >= 0, got -1');
   });
 
   it('rejects a wrong magic, a truncated body and trailing bytes, saying where', () => {

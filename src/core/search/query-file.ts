@@ -5,12 +5,15 @@
  * Layout, little-endian: the 4 bytes "BSQ1", a uint32 byte length J of a UTF-8 JSON header, the
  * header padded with spaces to a multiple of 4 bytes, then every query's bodies as float32s back
  * to back (BODY_FRAME_STRIDE floats a frame, layout.ts: world positions in metres, rotations
- * x y z w). The header is { queries: [{ label, rate, frames, contactEndTime, options }] }: rate in
- * Hz, frames the query's frame count, contactEndTime in seconds after the impact (a JSON number
- * round-trips the float64 exactly), options the search options sent with it.
+ * x y z w). The header is { queries: [{ label, rate, frames, contactEndTime, options, reach? }] }:
+ * rate in Hz, frames the query's frame count, contactEndTime in seconds after the impact (a JSON
+ * number round-trips the float64 exactly), options the search options sent with it, reach the
+ * query's reach target if it had one (reach.ts ReachTarget: the target (x, z) in metres, its
+ * weight and tolerance).
  */
 import { BODY_FRAME_STRIDE } from '../character/layout.ts';
 import type { SearchOptions, SearchQuery } from './query.ts';
+import type { ReachTarget } from './reach.ts';
 
 /** One recorded query and the options it was sent with. */
 export interface RecordedQuery {
@@ -29,6 +32,7 @@ interface HeaderEntry {
   frames: number;
   contactEndTime: number;
   options: Partial<SearchOptions>;
+  reach?: ReachTarget;
 }
 
 /** Encodes queries into a new byte array (owned by the caller). Bodies are stored as float32. */
@@ -38,7 +42,11 @@ export function encodeQueries(queries: readonly RecordedQuery[]): Uint8Array {
     if (n === 0 || n % BODY_FRAME_STRIDE !== 0) {
       throw new Error(`${E}: query ${i} "${r.label}": bodies: expected a whole number of ${BODY_FRAME_STRIDE}-float frames, got ${n} floats`);
     }
-    return { label: r.label, rate: r.query.rate, frames: n / BODY_FRAME_STRIDE, contactEndTime: r.query.contactEndTime, options: r.options };
+    const reach = r.query.reach;
+    return {
+      label: r.label, rate: r.query.rate, frames: n / BODY_FRAME_STRIDE, contactEndTime: r.query.contactEndTime, options: r.options,
+      ...(reach ? { reach: { reach: [reach.reach[0], reach.reach[1]] as [number, number], weight: reach.weight, tolerance: reach.tolerance } } : {}),
+    };
   });
   let json = JSON.stringify({ queries: entries });
   const raw = new TextEncoder().encode(json);
@@ -57,6 +65,18 @@ export function encodeQueries(queries: readonly RecordedQuery[]): Uint8Array {
     for (let i = 0; i < b.length; i++, o += 4) view.setFloat32(o, b[i]!, true);
   }
   return out;
+}
+
+/** A header's reach target, checked: `where` names the query in the error. */
+function readReach(raw: unknown, where: string): ReachTarget {
+  const r = raw as Partial<ReachTarget> | null;
+  const xz = r?.reach;
+  if (typeof r !== 'object' || r === null || !Array.isArray(xz) || xz.length !== 2 || !xz.every(Number.isFinite)) {
+    throw new Error(`${where}: reach.reach must be two finite numbers (x, z in metres), got ${JSON.stringify(xz)}`);
+  }
+  if (!(typeof r.weight === 'number' && r.weight >= 0)) throw new Error(`${where}: reach.weight must be a number >= 0, got ${JSON.stringify(r.weight)}`);
+  if (!(typeof r.tolerance === 'number' && r.tolerance >= 0)) throw new Error(`${where}: reach.tolerance must be a number >= 0, got ${JSON.stringify(r.tolerance)}`);
+  return { reach: [xz[0]!, xz[1]!], weight: r.weight, tolerance: r.tolerance };
 }
 
 /**
@@ -92,7 +112,9 @@ export function decodeQueries(bytes: Uint8Array): RecordedQuery[] {
     }
     const bodies = new Float32Array(n);
     for (let k = 0; k < n; k++, o += 4) bodies[k] = view.getFloat32(o, true);
-    out.push({ label: String(e.label), query: { bodies, rate: e.rate, contactEndTime: e.contactEndTime }, options: e.options ?? {} });
+    const query: RecordedQuery['query'] = { bodies, rate: e.rate, contactEndTime: e.contactEndTime };
+    if (e.reach !== undefined) query.reach = readReach(e.reach, where);
+    out.push({ label: String(e.label), query, options: e.options ?? {} });
   });
   if (o !== bytes.length) throw new Error(`${E}: byte ${o}: ${bytes.length - o} bytes left after the last query`);
   return out;
