@@ -170,7 +170,15 @@ export class MotionSearcher {
         const q = splitNode ? qn : qc + k;
         const qi = st.rep[q]!;
         const single = st.child[q]! < 0;
-        const rb = reachOn && single ? reachTermBound(p.reach, tree.reach, n, qi) : 0;
+        // The reach term's bound: the start's own, or the least over a group's starts.
+        let rb = 0;
+        if (reachOn) {
+          if (single) rb = reachTermBound(p.reach, tree.reach, n, qi);
+          else {
+            rb = Infinity;
+            for (let j = st.begin[q]!, e = st.end[q]!; j < e && rb > 0; j++) rb = Math.min(rb, reachTermBound(p.reach, tree.reach, n, j));
+          }
+        }
         if (rb > cut) continue;
         const spread = st.spread[q]!;
         let lb = rmin * (nodeBound(QF, qi * FEATURE_STRIDE, tree, n, st.table, st.table0[q]!, (cut - rb + slack) / rmin + spread) - spread) - slack + rb;
