@@ -227,7 +227,7 @@ function footStep(bodies: Float32Array, foot: number, corners: readonly (readonl
  * (where that foot is down), or from none, whichever is nearer: a foot held still, or one that slips
  * as the physics slipped it, does not skate.
  */
-function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps: number, reference?: { bodies: Float32Array; from: number; frames: number }): number {
+function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps: number, reference?: Sim2Bodies): number {
   let worst = 0;
   const a = [0, 0, 0], b = [0, 0, 0];
   for (const foot of SUPPORT_BODIES) {
@@ -329,8 +329,15 @@ function rootShift(a: Float32Array, b: Float32Array, from: number, n: number): n
   return worst;
 }
 
-/** Simulation 2's body transforms as plantedSlide's reference (undefined without the result's simulations). */
-function sim2Reference(def: CharacterDefinition, r: ResponseResult): { bodies: Float32Array; from: number; frames: number } | undefined {
+/** Simulation 2's body transforms, its frame 0 at the result's frame `from`. */
+interface Sim2Bodies {
+  bodies: Float32Array;
+  from: number;
+  frames: number;
+}
+
+/** Simulation 2's body transforms, computed once for every figure that reads them (undefined without the result's simulations). */
+function sim2Bodies(def: CharacterDefinition, r: ResponseResult): Sim2Bodies | undefined {
   const sim2 = r.simulations?.sim2;
   if (!sim2) return undefined;
   const bodies = new Float32Array(sim2.frameCount * BODY_FRAME_STRIDE);
@@ -339,12 +346,10 @@ function sim2Reference(def: CharacterDefinition, r: ResponseResult): { bodies: F
 }
 
 /** FrameAudit.frictionBoundCm of a result, metres (NaN without simulations). */
-function frictionBound(def: CharacterDefinition, r: ResponseResult): number {
-  const sim2 = r.simulations?.sim2;
-  if (!sim2) return NaN;
-  const K = sim2.frameCount, dt = 1 / r.fps, g = 9.81;
-  const bodies = new Float32Array(K * BODY_FRAME_STRIDE);
-  computeBodyTransforms(def, sim2.poses, K, bodies);
+function frictionBound(def: CharacterDefinition, s2: Sim2Bodies | undefined, fps: number): number {
+  if (!s2) return NaN;
+  const K = s2.frames, dt = 1 / fps, g = 9.81;
+  const bodies = s2.bodies;
   const c = Array.from({ length: K }, (_, k) => {
     const x = [0, 0, 0];
     centreOfMass(def, bodies, x, k * BODY_FRAME_STRIDE);
@@ -363,17 +368,14 @@ function frictionBound(def: CharacterDefinition, r: ResponseResult): number {
 }
 
 /** The largest horizontal distance between the output's centre of mass and simulation 2's over the transition frames t0..t1, metres (NaN without simulations). */
-function departure(def: CharacterDefinition, rb: Float32Array, r: ResponseResult, t0: number, t1: number): number {
-  const sim2 = r.simulations?.sim2;
-  if (!sim2) return NaN;
-  const sb = new Float32Array(BODY_FRAME_STRIDE);
+function departure(def: CharacterDefinition, rb: Float32Array, s2: Sim2Bodies | undefined, t0: number, t1: number): number {
+  if (!s2) return NaN;
   const a = [0, 0, 0], b = [0, 0, 0];
   let worst = 0;
-  for (let k = t0; k <= t1 && k - sim2.fromFrame < sim2.frameCount; k++) {
-    const j = k - sim2.fromFrame;
+  for (let k = t0; k <= t1 && k - s2.from < s2.frames; k++) {
+    const j = k - s2.from;
     if (j < 0) continue;
-    computeBodyTransforms(def, sim2.poses.subarray(j * POSE_STRIDE, (j + 1) * POSE_STRIDE), 1, sb);
-    centreOfMass(def, sb, a);
+    centreOfMass(def, s2.bodies, a, j * BODY_FRAME_STRIDE);
     centreOfMass(def, rb, b, k * BODY_FRAME_STRIDE);
     worst = Math.max(worst, Math.hypot(a[0]! - b[0]!, a[2]! - b[2]!));
   }
@@ -444,6 +446,7 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
       comAt: [cr[0]!, cr[2]!] as [number, number],
     };
   };
+  const s2 = sim2Bodies(def, r);
   const push = away(RULES.pushTime), early = away(RULES.pushSpeedTime);
   const speeds = stepSpeeds(rp, t0, Math.min(t1 + 1, n - 1), fps);
   const clip = clipNamed(library, r.match!.clip);
@@ -466,9 +469,9 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     clipPeakJointSpeed: own.joint,
     clipPeakRootSpeed: own.root,
     footSlipCm: plantedSlide(def, rb, t0, t1, fps) * 100,
-    footSkateCm: plantedSlide(def, rb, t0, t1, fps, sim2Reference(def, r)) * 100,
-    departureCm: departure(def, rb, r, t0, t1) * 100,
-    frictionBoundCm: frictionBound(def, r) * 100,
+    footSkateCm: plantedSlide(def, rb, t0, t1, fps, s2) * 100,
+    departureCm: departure(def, rb, s2, t0, t1) * 100,
+    frictionBoundCm: frictionBound(def, s2, fps) * 100,
     attackerShiftCm: rootShift(ap, cf.attacker, t0, n) * 100,
     attackerFootSkateCm: Math.max(0, plantedSlide(def, ab, t0, n - 1, fps) - plantedSlide(def, cfAttackerBodies(def, cf.attacker, n), t0, n - 1, fps)) * 100,
     beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, nBefore), attacker: maxAbsDiff(ap, cf.attacker, t0) },
