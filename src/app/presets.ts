@@ -7,6 +7,7 @@
 import { BODY_FRAME_STRIDE, BODY_STRIDE, POSE_STRIDE } from '../core/character/layout.ts';
 import type { CharacterDefinition } from '../core/character/types.ts';
 import { computeBodyTransforms } from '../core/motion/fk.ts';
+import { quatRotate } from '../core/motion/quat.ts';
 import type { ResponseResult } from '../core/response/types.ts';
 import { roundHit, type ClickHit } from './click-hit.ts';
 import type { Controls } from './controls-state.ts';
@@ -47,7 +48,7 @@ export const PRESETS: readonly Preset[] = [
   {
     // The paper's own limit ("a one-two punch would likely lead to an undesirable behavior"):
     // here the second blow is a new burst from the state the first left (click-hit.ts).
-    id: 'onetwo', label: 'one-two', title: 'a punch on a standing walker, then a 70 N s blow to the head 0.35 s later that floors it, each a burst of its own',
+    id: 'onetwo', label: 'one-two', title: 'a punch on a standing walker, then a 70 N s blow to the head 0.35 s after it, each a burst of its own (on the shipped library the second mostly ends in a spin or a cartwheel: it has no falls)',
     controls: { attackerClip: 'humanoid3d_punch', recipientClip: 'humanoid3d_walk', facingDeg: 0, strength: 1, delay: 0.15, distance: 0, hold: true },
     second: { after: 0.35, body: 3, impulse: 70 },
   },
@@ -68,15 +69,10 @@ export function secondBlowHit(def: CharacterDefinition, r: ResponseResult, blow:
   const bodies = new Float32Array(BODY_FRAME_STRIDE);
   computeBodyTransforms(def, r.recipient.poses.subarray(frame * POSE_STRIDE, (frame + 1) * POSE_STRIDE), 1, bodies);
   const o = blow.body * BODY_STRIDE;
-  const c = def.bodies[blow.body]!.shape.center;
   // The shape's centre in the world: the body's rotation applied to it, plus its position.
-  const qx = bodies[o + 3]!, qy = bodies[o + 4]!, qz = bodies[o + 5]!, qw = bodies[o + 6]!;
-  const tx = 2 * (qy * c[2] - qz * c[1]), ty = 2 * (qz * c[0] - qx * c[2]), tz = 2 * (qx * c[1] - qy * c[0]);
-  const point: [number, number, number] = [
-    bodies[o]! + c[0] + qw * tx + (qy * tz - qz * ty),
-    bodies[o + 1]! + c[1] + qw * ty + (qz * tx - qx * tz),
-    bodies[o + 2]! + c[2] + qw * tz + (qx * ty - qy * tx),
-  ];
+  const point: [number, number, number] = [0, 0, 0];
+  quatRotate(bodies, o + 3, def.bodies[blow.body]!.shape.center, 0, point, 0);
+  for (let i = 0; i < 3; i++) point[i]! += bodies[o + i]!;
   const a = frame * POSE_STRIDE;
   const dir: [number, number, number] = [point[0] - r.attacker.poses[a]!, 0, point[2] - r.attacker.poses[a + 2]!];
   return roundHit({ frame, body: blow.body, point, impulse: clickImpulse(dir, blow.impulse) });
