@@ -19,15 +19,16 @@ const stats = (xs: number[]) => ({ median: round(median(xs)), min: round(Math.mi
 const short = (clip: string) => clip.replace('humanoid3d_', '');
 
 /** Count of failures, and per strike. */
-function failCount(audits: FrameAudit[], fails: (a: FrameAudit, i: number) => boolean): { fails: number; byStrike: Record<string, number> } {
+/** The count of audits that fail, by strike, and which (strike, facing, standing or walking, strength). */
+function failCount(audits: FrameAudit[], fails: (a: FrameAudit, i: number) => boolean): { fails: number; byStrike: Record<string, number>; failing: string[] } {
   const byStrike: Record<string, number> = Object.fromEntries(GRID_STRIKES.map((s) => [short(s), 0]));
-  let n = 0;
+  const failing: string[] = [];
   audits.forEach((a, i) => {
     if (!fails(a, i)) return;
-    n++;
     byStrike[short(a.scenario.attackerClip)]!++;
+    failing.push(`${short(a.scenario.attackerClip)} ${a.scenario.facingDeg} ${a.scenario.recipientHold ? 'standing' : 'walking'} x${a.scenario.strength}`);
   });
-  return { fails: n, byStrike };
+  return { fails: failing.length, byStrike, failing };
 }
 
 export default async function qualityBench(): Promise<object> {

@@ -29,6 +29,8 @@ export default async function reactionsBench(): Promise<object> {
   const ctx: ResponseContext = {
     character: HUMANOID, library, physics, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate,
     search: { query: (q, o) => (queries.push({ q: { ...q, bodies: q.bodies.slice() }, o: o ?? {} }), search.query(q, o)) },
+    // BURST_OPTIONS (JSON): response options to measure, as the quality bench takes them.
+    options: JSON.parse(process.env.BURST_OPTIONS ?? '{}'),
   };
   const rows: ReactionRow[] = [];
   try {
