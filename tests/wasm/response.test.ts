@@ -12,6 +12,7 @@ import { headingOf } from '../../src/core/response/placement.ts';
 import { computeResponse, type ResponseContext } from '../../src/core/response/pipeline.ts';
 import type { ResponseResult, Scenario } from '../../src/core/response/types.ts';
 import { physics } from './load.ts';
+import { auditResponse } from './frame-audit.ts';
 import { BODY_FRAME_STRIDE, BODY_NAMES, POSE_STRIDE, VEL_STRIDE } from '../../src/core/character/layout.ts';
 import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { makeClip } from '../../src/core/motion/clip-ops.ts';
@@ -57,12 +58,11 @@ function landsOnClip(r: ResponseResult, match: { clip: string; clipTime: number 
   return worst;
 }
 
-/** The recipient's centre-of-mass shift along the horizontal attacker-to-recipient direction, metres. */
-function shiftAway(r: ResponseResult): number {
+/** The blow's impulse along the horizontal attacker-to-recipient direction at the impact, N s. */
+function blowAway(r: ResponseResult): number {
   const a = r.scenario.attackerRootAtImpact, b = r.scenario.recipientRootAtImpact;
   const dx = b[0] - a[0], dz = b[2] - a[2];
-  const n = Math.hypot(dx, dz);
-  return (r.quality!.comShift[0] * dx + r.quality!.comShift[2] * dz) / n;
+  return (r.blow!.impulse[0] * dx + r.blow!.impulse[2] * dz) / Math.hypot(dx, dz);
 }
 
 describe('a kick at every facing (the paper\'s Figure 2)', () => {
@@ -72,9 +72,18 @@ describe('a kick at every facing (the paper\'s Figure 2)', () => {
   });
 
   test('moves the recipient away from the attacker, at every facing', () => {
+    // From the frames, against the no-hit counterfactual (the clips played on without the hit):
+    // 0.5 s after the impact the root and the centre of mass a viewer sees are farther from the
+    // attacker; and the blow itself pushes away. (Not the centre of mass over the 0.3 s transition
+    // alone: the held walking pose kicked in the back, at 180, moves 1 cm away in simulation 2 and
+    // then 1.3 cm back toward the kicker, its foot still on the back, and stands 14 cm farther than
+    // without the hit 0.5 s after it.)
     for (const r of results) {
       expect(r.contact).toBe(true);
-      expect(shiftAway(r), `facing ${r.scenario.facingDeg}`).toBeGreaterThan(0.003);
+      const a = auditResponse(HUMANOID, library, r);
+      expect(a.pushAwayRoot, `facing ${r.scenario.facingDeg}: root`).toBeGreaterThan(0);
+      expect(a.pushAwayCom, `facing ${r.scenario.facingDeg}: centre of mass`).toBeGreaterThan(0);
+      expect(blowAway(r), `facing ${r.scenario.facingDeg}: blow`).toBeGreaterThan(5);
     }
   });
 

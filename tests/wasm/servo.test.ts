@@ -1,7 +1,8 @@
 import { afterEach, describe, expect, it } from 'vitest';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { JOINT_COUNT, POSE_JOINT_ROT, POSE_STRIDE, VEL_STRIDE } from '../../src/core/character/layout.ts';
-import { quatAngleBetween } from '../../src/core/motion/quat.ts';
+import { quatAngleBetween, quatFromAxisAngle } from '../../src/core/motion/quat.ts';
+import { targetVelocities } from '../../src/core/response/passes.ts';
 import type { World } from '../../src/core/physics/index.ts';
 import { physics } from './load.ts';
 import { bentPose, restPose } from './scene.ts';
@@ -128,5 +129,41 @@ describe('the inertia-scaled PD servo', () => {
     c.readState(out);
     expect(out[1]!).toBeLessThan(0.8);
     expect(() => c.setRootTarget(target, -1)).toThrow(/omega: expected a finite number >= 0 rad\/s, got -1/);
+  });
+  it('target velocities: a joint following a turning target keeps up with it, where the PD alone lags', async () => {
+    const p = await physics();
+    // The right shoulder (joint 3) turns at 6 rad/s for 0.3 s, its targets set every 1/120 s.
+    const rate = 120, omega = 6, ticks = 36, J = 3;
+    const targets = new Float32Array((ticks + 1) * 4 * JOINT_COUNT);
+    for (let i = 0; i <= ticks; i++) {
+      for (let j = 0; j < JOINT_COUNT; j++) targets[(i * JOINT_COUNT + j) * 4 + 3] = 1;
+      quatFromAxisAngle(1, 0, 0, (omega * i) / rate, targets, (i * JOINT_COUNT + J) * 4);
+    }
+    const velocities = targetVelocities(targets);
+    // The step from one target to the next, as an angular velocity: 6 rad/s about x, child frame.
+    expect(velocities[J * 3]!).toBeCloseTo(omega, 6);
+    expect(Math.hypot(velocities[J * 3 + 1]!, velocities[J * 3 + 2]!)).toBeLessThan(1e-6);
+    const lag = (feedForward: boolean) => {
+      world?.free();
+      world = p.createWorld({ ground: false, gravity: [0, 0, 0] });
+      // The attacker's gains (options.ts attackerKp, attackerKv).
+      const c = world.addCharacter(HUMANOID, { kp: 1500, kv: 80, rootFixed: true });
+      c.setState(restPose(1.2));
+      const pose = new Float64Array(POSE_STRIDE);
+      for (let i = 0; i < ticks; i++) {
+        c.setTargets(targets, i * 4 * JOINT_COUNT);
+        if (feedForward) c.setTargetVelocities(velocities, i * 3 * JOINT_COUNT);
+        world.step(17);
+      }
+      c.readState(pose);
+      // Behind the target it was last given, which is where it should be by now.
+      return quatAngleBetween(pose, POSE_JOINT_ROT + 4 * J, targets, ((ticks - 1) * JOINT_COUNT + J) * 4);
+    };
+    const without = lag(false), withVel = lag(true);
+    // The PD alone trails by about (kv + dt kp) / kp * omega = 0.32 rad.
+    expect(without).toBeGreaterThan(0.2);
+    expect(withVel).toBeLessThan(0.2 * without);
+    const c = world!.addCharacter(HUMANOID, {});
+    expect(() => c.setTargetVelocities(new Float64Array(3 * JOINT_COUNT).fill(Number.NaN))).toThrow(/velocities/);
   });
 });

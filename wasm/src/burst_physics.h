@@ -126,6 +126,9 @@ int bw_character_read_state(int character, double *pose, double *vel);
 int bw_character_read_bodies(int character, double *out);
 // 4 * (bodyCount - 1) doubles: target rotation of each joint, child relative to parent.
 int bw_character_set_targets(int character, const double *quats);
+// 3 * (bodyCount - 1) doubles: each joint's target angular velocity, child frame, rad/s (default 0):
+// the PD damps the difference from it, so a joint that follows a moving target does not lag it.
+int bw_character_set_target_velocities(int character, const double *velocities);
 // bodyCount - 1 doubles >= 0: a factor on each joint's gains (default 1).
 int bw_character_set_gain_scales(int character, const double *scales);
 // 3 * (bodyCount - 1) doubles: the torque each joint applied to its child in the last substep, child frame, N m.

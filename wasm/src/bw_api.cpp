@@ -443,6 +443,16 @@ BW_EXPORT int bw_character_set_targets(int h, const double *q) {
 	return BW_OK;
 }
 
+BW_EXPORT int bw_character_set_target_velocities(int h, const double *w) {
+	const char *fn = "bw_character_set_target_velocities";
+	Character *c = char_of(h, fn);
+	if (!c) return BW_ERROR;
+	const int joints = c->bodyCount - 1;
+	if (!check_finite(w, 3 * joints, fn, "velocities")) return BW_ERROR;
+	for (int j = 0; j < joints; j++) c->targetVel[j] = btVector3(w[3 * j], w[3 * j + 1], w[3 * j + 2]);
+	return BW_OK;
+}
+
 BW_EXPORT int bw_character_set_gain_scales(int h, const double *s) {
 	const char *fn = "bw_character_set_gain_scales";
 	Character *c = char_of(h, fn);

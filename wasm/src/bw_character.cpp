@@ -90,6 +90,7 @@ bool character_build(Character *c, World *w, const BodyDef *defs, int count) {
 	for (int b = 0; b < count; b++) {
 		const BodyDef &d = defs[b];
 		c->target[b] = btQuaternion(0, 0, 0, 1);
+		c->targetVel[b].setZero();
 		c->gainScale[b] = 1;
 		c->torque[b].setZero();
 		c->extForce[b].setZero();
@@ -364,9 +365,10 @@ void character_add_forces(Character *c, bool firstSubstep, int substepIndex) {
 			btVector3 axisAngle = s > 1e-12 ? v * (2.0 * std::atan2(s, e.w()) / s) : v * 2.0;
 			double kp = c->kp * c->gainScale[j], kv = c->kv * c->gainScale[j];
 			btVector3 omega(jv[0], jv[1], jv[2]);
-			// Stable PD: the stiffness acts on the position one step ahead (e - dt * omega), and the
-			// velocity terms are implicit through the hook: (M + dt B + dt^2 K) qdd = tau.
-			btVector3 tau = I[j] * (axisAngle * kp - omega * (kv + dt * kp));
+			// Stable PD: the stiffness acts on the position one step ahead (e + dt * (omega_t - omega),
+			// the target moving on at its velocity omega_t), and the velocity terms are implicit
+			// through the hook: (M + dt B + dt^2 K) qdd = tau.
+			btVector3 tau = I[j] * (axisAngle * kp + (c->targetVel[j] - omega) * (kv + dt * kp));
 			double mag = tau.length();
 			if (mag > c->maxTorque) tau *= c->maxTorque / mag;
 			double scale = dt * kv + dt * dt * kp;

@@ -82,6 +82,7 @@ struct Character {
 	int inertiaMode = 1;
 	bool rootFixed = false;
 	btQuaternion target[kMaxBodies];  // joint j (body j + 1) at index j
+	btVector3 targetVel[kMaxBodies];  // joint j's target angular velocity, child frame (rad/s)
 	double gainScale[kMaxBodies];
 	btMatrix3x3 jointInertia[2][kMaxBodies];  // [mode][joint], child frame, about the pivot
 	btVector3 torque[kMaxBodies];  // applied in the last substep (explicit plus implicit part)

@@ -139,6 +139,17 @@ export class Character {
     heap.check(heap.raw.bw_character_set_targets(this.handle, heap.scratch), 'Character.setTargets');
   }
 
+  /**
+   * Sets each joint's target angular velocity: 3 * jointCount numbers from `offset`, rad/s, child
+   * frame (as readState's joint velocities); all 0 by default. The PD damps the difference from
+   * it, so a joint whose target moves (a clip played back) follows it without lagging behind.
+   */
+  setTargetVelocities(velocities: ArrayLike<number>, offset = 0): void {
+    const heap = this.#live('setTargetVelocities');
+    this.#input(heap, 'setTargetVelocities', 'velocities', velocities, offset, 3 * this.jointCount, 0);
+    heap.check(heap.raw.bw_character_set_target_velocities(this.handle, heap.scratch), 'Character.setTargetVelocities');
+  }
+
   /** A factor (>= 0) on each joint's kp and kv, jointCount numbers; all 1 by default. */
   setGainScales(scales: ArrayLike<number>, offset = 0): void {
     const heap = this.#live('setGainScales');

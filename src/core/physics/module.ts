@@ -35,6 +35,7 @@ export interface RawExports {
   bw_character_read_bodies(character: number, out: number): number;
   bw_character_set_targets(character: number, quats: number): number;
   bw_character_set_gain_scales(character: number, scales: number): number;
+  bw_character_set_target_velocities(character: number, velocities: number): number;
   bw_character_read_torques(character: number, out: number): number;
   bw_character_set_root_target(character: number, target: number, omega: number, zeta: number): number;
   bw_character_apply_impulse(character: number, body: number, pointAndVector: number): number;

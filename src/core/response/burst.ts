@@ -10,7 +10,7 @@ import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
 import { REACH_HORIZON } from '../search/reach.ts';
-import { blendTransition, limitRootSpeed, limitRotationSpeed } from './blend.ts';
+import { blendTransition, easeInOut, limitRootSpeed, limitRotationSpeed } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { lockFeet } from './feet.ts';
 import { liftSwingFeet, stepFeet } from './swing.ts';
@@ -88,7 +88,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     a && attackerPoses
       ? {
           pose: liftOutOfGround(def, a.state.pose), vel: a.state.vel, kp: o.attackerKp, kv: o.attackerKv,
-          targets: jointTargetsOf(attackerPoses, ticks1), passiveTicks: 0, gainScales: attackerLegs, massScales,
+          targets: jointTargetsOf(attackerPoses, ticks1), passiveTicks: 0, gainScales: attackerLegs, massScales, feedForward: true,
           rootServo: { poses: attackerPoses, omega: o.attackerRootOmega, zeta: o.attackerRootZeta },
           activeTicks: attackerTicks,
           stayTicks: Math.round((a.strikeAt + STRIKE_CONTACT_WINDOW) * CONTROL_RATE),
@@ -123,7 +123,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   // pushMargin farther from the attacker than the no-hit motion's. (Not simulation 1's: a held
   // pose in a narrow stance topples on its own within a second, hit or not.)
   const constraints = args.constraints ? { ...args.constraints, noHitDistance: args.constraints.noHitDistance + o.pushMargin } : undefined;
-  const m = constraints ? chooseMatch(def, ctx, [found.best, ...found.alternatives], constraints, o, { poses: rec1.recipientPoses, bodies: rec1.recipientBodies, frames: frames1 }) : found.best;
+  const m = constraints ? chooseMatch(def, ctx, [found.best, ...found.alternatives], constraints, o, { poses: rec1.recipientPoses, bodies: rec1.recipientBodies, frames: frames1 }, args.delay) : found.best;
   const mClip = resolveClip(ctx.library, m.clipName, 'match');
   const K = Math.max(1, Math.round(m.handoverTime * fps));
   const T = K / fps;
@@ -165,7 +165,8 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
  * How far the hit should carry the body over the search's REACH_HORIZON, world (x, z), metres:
  * the no-hit motion's reach (its centre of mass's farthest horizontal displacement over the
  * horizon, as reach.ts measures a clip's) plus the blow's horizontal velocity change (impulse
- * over the body's mass) carried for o.reachCarry seconds, that part at most o.maxBlowReach long.
+ * over the body's mass), less the o.reachStanceSpeed the stance absorbs in place, carried for
+ * o.reachCarry seconds, that part at most o.maxBlowReach long.
  * The search's reach target.
  */
 export function hitReach(def: CharacterDefinition, o: ResponseOptions, args: BurstStart, impulse: readonly number[]): [number, number] {
@@ -185,7 +186,10 @@ export function hitReach(def: CharacterDefinition, o: ResponseOptions, args: Bur
       far = x * x + z * z; rx = x; rz = z;
     }
   }
-  let bx = o.reachCarry * impulse[0]! / mass, bz = o.reachCarry * impulse[2]! / mass;
+  // The part of the velocity change the stance absorbs in place (options.ts reachStanceSpeed) carries nothing.
+  const vx = impulse[0]! / mass, vz = impulse[2]! / mass, v = Math.hypot(vx, vz);
+  const carried = v > 0 ? (o.reachCarry * Math.max(0, v - o.reachStanceSpeed)) / v : 0;
+  let bx = carried * vx, bz = carried * vz;
   const bl = Math.hypot(bx, bz);
   if (bl > o.maxBlowReach) {
     bx *= o.maxBlowReach / bl; bz *= o.maxBlowReach / bl;
@@ -314,6 +318,7 @@ export const RISE_TIME = 0.6;
  */
 function chooseMatch(
   def: CharacterDefinition, ctx: ResponseContext, candidates: SearchMatch[], k: MatchConstraints, o: ResponseOptions, sim1: { poses: Float32Array; bodies: Float32Array; frames: number },
+  delay: number,
 ): SearchMatch {
   const fps = RECORD_RATE;
   let choice = candidates[0]!, least = Infinity;
@@ -332,6 +337,21 @@ function chooseMatch(
     const cy = _c[1]!;
     centreOfMass(def, sim1.bodies, _c, K * BODY_FRAME_STRIDE);
     miss += Math.max(0, Math.abs(cy - _c[1]!) - HEIGHT_TOLERANCE);
+    // (3b) Simulation 2's controller tracks the clip's frames that lead into the match, from the
+    // delay on, its weight easing to 1 at the hand-over (desired.ts): a match whose lead-in lies
+    // low (the end of a get-up, whose earlier frames are on the floor) drives a body the blow left
+    // standing down into a crouch (a 30 N s kick in the side: the pelvis 0.87 -> 0.37 m in 0.8 s).
+    const T = K / fps;
+    let sag = 0;
+    for (let t = delay; t <= T + 1e-9; t += 1 / CHOICE_RATE) {
+      samplePose(clip, Math.max(0, c.clipTime - T + t), _pr);
+      computeBodyTransforms(def, _pr, 1, _bb);
+      centreOfMass(def, _bb, _c);
+      const lead = _c[1]!;
+      centreOfMass(def, sim1.bodies, _c, Math.min(K, Math.round(t * fps)) * BODY_FRAME_STRIDE);
+      sag = Math.max(sag, easeInOut((t - delay) / Math.max(1e-9, T - delay)) * (_c[1]! - lead));
+    }
+    miss += Math.max(0, sag - HEIGHT_TOLERANCE);
     // (4) A struck body does not jump: the clip's centre of mass rising more than RISE_TOLERANCE
     // within RISE_TIME of the hand-over (a backflip's take-off, 0.39 m) is energy the blow never gave.
     let rise = 0;

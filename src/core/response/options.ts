@@ -77,14 +77,24 @@ export interface ResponseOptions {
   /**
    * The search's reach term (search/reach.ts): a match costs more the farther the reach of its
    * motion (how far its centre of mass goes over the next 2 s) is from the hit's (burst.ts
-   * hitReach: the no-hit motion's reach plus the blow's velocity change carried for reachCarry
-   * seconds, that part at most maxBlowReach metres): reachWeight (units of the search distance)
+   * hitReach: the no-hit motion's reach plus the blow's velocity change beyond reachStanceSpeed
+   * carried for reachCarry seconds, that part at most maxBlowReach metres): reachWeight (units of the search distance)
    * per target length (at least 1 m) beyond reachTolerance of it. reachWeight 0: the paper's pose
    * distance alone.
    */
   reachWeight: number;
   reachTolerance: number;
   reachCarry: number;
+  /**
+   * The part of the blow's velocity change a stance absorbs without being carried off, m/s: the
+   * reach target counts only what is beyond it. A standing body whose centre of mass is h = 0.9 m
+   * up recovers in place while its capture point (velocity / sqrt(g / h)) stays within its
+   * support, about 0.1 m from the centre of the feet: 0.1 * 3.3 = 0.33 m/s. Measured on the
+   * reaction grid of 72 (strength-1 hits, the attacker's strike landing as captured): with the
+   * whole velocity change carried, 8 of 24 light hits recover and 5 bob more than 12 cm down into
+   * a get-up's crouch; with 0.3 m/s absorbed, 17 and 2.
+   */
+  reachStanceSpeed: number;
   maxBlowReach: number;
   /**
    * The two characters may come into each other by at most this much, metres: beyond it the
@@ -143,6 +153,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   reachWeight: 20,
   reachTolerance: 0.25,
   reachCarry: 1.5,
+  reachStanceSpeed: 0.3,
   maxBlowReach: 2,
   maxCharacterOverlap: 0.01,
   pushMargin: 0.03,

@@ -56,6 +56,12 @@ export interface PassCharacter {
    * `scale` times the momentum into the contact.
    */
   massScales?: Float32Array;
+  /**
+   * Whether each joint is also given its targets' angular velocity (from one control tick's target
+   * to the next), so the PD follows a moving target without lagging it: a clip played back as
+   * captured (the attacker's strike). Default false: the paper's PD toward a target at rest.
+   */
+  feedForward?: boolean;
 }
 
 export interface PassSpec {
@@ -134,11 +140,43 @@ function rootServo(c: Character, servo: RootServo, tick: number): void {
   c.setRootTarget(_target, servo.omega, servo.zeta);
 }
 
-function setTick(c: Character, spec: PassCharacter, tick: number): void {
+/**
+ * Each control tick's target angular velocities (3 * JOINT_COUNT per tick, child frame, rad/s):
+ * the rotation from one tick's target to the next, as an axis-angle, times CONTROL_RATE; the last
+ * tick's is zero.
+ */
+export function targetVelocities(targets: Float32Array): Float64Array {
+  const stride = 4 * JOINT_COUNT;
+  const n = targets.length / stride;
+  const out = new Float64Array(n * 3 * JOINT_COUNT);
+  for (let i = 0; i + 1 < n; i++) {
+    for (let j = 0; j < JOINT_COUNT; j++) {
+      const a = i * stride + 4 * j, b = a + stride;
+      const ax = targets[a]!, ay = targets[a + 1]!, az = targets[a + 2]!, aw = targets[a + 3]!;
+      const bx = targets[b]!, by = targets[b + 1]!, bz = targets[b + 2]!, bw = targets[b + 3]!;
+      // conj(qa) * qb: the step in qa's (the child's) frame.
+      let x = aw * bx - ax * bw - ay * bz + az * by;
+      let y = aw * by - ay * bw - az * bx + ax * bz;
+      let z = aw * bz - az * bw - ax * by + ay * bx;
+      const w = aw * bw + ax * bx + ay * by + az * bz;
+      if (w < 0) {
+        x = -x; y = -y; z = -z;
+      }
+      const sn = Math.hypot(x, y, z);
+      const k = (sn > 1e-12 ? 2 * Math.atan2(sn, Math.abs(w)) / sn : 2) * CONTROL_RATE;
+      const o = (i * JOINT_COUNT + j) * 3;
+      out[o] = x * k; out[o + 1] = y * k; out[o + 2] = z * k;
+    }
+  }
+  return out;
+}
+
+function setTick(c: Character, spec: PassCharacter, tick: number, velocities: Float64Array | null): void {
   const stride = 4 * JOINT_COUNT;
   const n = spec.targets.length / stride;
   const i = Math.min(tick, n - 1);
   c.setTargets(spec.targets, i * stride);
+  if (velocities) c.setTargetVelocities(velocities, i * 3 * JOINT_COUNT);
   if (tick === 0) c.set({ passive: spec.passiveTicks > 0 });
   else if (tick === spec.passiveTicks) c.set({ passive: false });
 }
@@ -180,9 +218,11 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
     let coarse = false;
     const coarseSteps = spec.coarseSteps ?? SUBSTEPS_PER_TICK;
     const heldTargets = spec.recipient.targets.length === 4 * JOINT_COUNT;
+    const rVel = spec.recipient.feedForward ? targetVelocities(spec.recipient.targets) : null;
+    const aVel = spec.attacker?.feedForward ? targetVelocities(spec.attacker.targets) : null;
     for (let tick = 0; tick < ticks; ) {
       const t = tick * SUBSTEPS_PER_TICK * SIM_DT;
-      setTick(rc, spec.recipient, tick);
+      setTick(rc, spec.recipient, tick, rVel);
       if (ac && spec.attacker) {
         const leave = spec.attacker.activeTicks !== undefined && tick >= spec.attacker.activeTicks;
         const done = spec.attacker.leaveAfterContact !== undefined && rec.touched && tick >= (spec.attacker.stayTicks ?? 0) &&
@@ -191,7 +231,7 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
           ac.free();
           ac = null;
         } else {
-          setTick(ac, spec.attacker, tick);
+          setTick(ac, spec.attacker, tick, aVel);
           if (spec.attacker.rootServo) rootServo(ac, spec.attacker.rootServo, tick);
         }
       }

@@ -28,6 +28,7 @@
  * | reachWeight                | 0 to 1e3              | 20      |
  * | reachTolerance             | 0 to 10               | 0.25    |
  * | reachCarry                 | 0 to 10 s             | 1.5     |
+ * | reachStanceSpeed           | 0 to 5 m/s            | 0.3     |
  * | maxBlowReach               | 0 to 10 m             | 2       |
  * | maxCharacterOverlap        | 0 to 0.5 m            | 0.01    |
  * | pushMargin                 | 0 to 5 m              | 0.03    |
@@ -93,6 +94,7 @@ export const RESPONSE_OPTION_RANGES: Readonly<Record<Exclude<keyof ResponseOptio
   reachWeight: r(0, 1e3, ''),
   reachTolerance: r(0, 10, ''),
   reachCarry: r(0, 10, 's'),
+  reachStanceSpeed: r(0, 5, 'm/s'),
   maxBlowReach: r(0, 10, 'm'),
   maxCharacterOverlap: r(0, 0.5, 'm'),
   pushMargin: r(0, 5, 'm'),
