@@ -31,19 +31,19 @@ export interface Preset {
 
 export const PRESETS: readonly Preset[] = [
   {
-    // The shipped library has no fall, but it has the crawl: kicked hard in the side, a standing
-    // walker falls flat and goes on on hands and knees. With a reaction library (burst import,
+    // The shipped library has no fall, but it has the crawl: kicked hard from the front-left, a
+    // standing walker falls flat and goes on on hands and knees. With a reaction library (burst import,
     // --library) hard hits find real falls and get-ups.
-    id: 'knockdown', label: 'knockdown', title: 'a kick at 2.5x strength in a standing walker\'s right side: knocked flat, it goes on crawling (the shipped library has no falls; add your own reaction library for those)',
-    controls: { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: -90, strength: 2.5, delay: 0.15, distance: 0, hold: true },
+    id: 'knockdown', label: 'knockdown', title: 'a kick at 2.5x strength in a standing walker\'s front-left: knocked flat, it goes on crawling (the shipped library has no falls; add your own reaction library for those)',
+    controls: { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: 45, strength: 2.5, delay: 0.15, distance: 0, hold: true },
   },
   {
-    id: 'hard', label: 'hard hit', title: 'a spin kick at 2.5x strength on a walker\'s left side: thrown aside, low, on its feet',
+    id: 'hard', label: 'hard hit', title: 'a spin kick at 2.5x strength on a walker\'s left side: it reels back and spins away on its feet (the shipped pirouette)',
     controls: { attackerClip: 'humanoid3d_spinkick', recipientClip: 'humanoid3d_walk', facingDeg: 90, strength: 2.5, delay: 0.15, distance: 0, hold: false },
   },
   {
-    id: 'stumble', label: 'stumble', title: 'a kick on a walker\'s left side: it stumbles away and stays up',
-    controls: { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: 90, strength: 1, delay: 0.15, distance: 0, hold: false },
+    id: 'stumble', label: 'stumble', title: 'a kick on a walker\'s right side: it bends away from the kick, turns and walks off',
+    controls: { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', facingDeg: -90, strength: 1, delay: 0.15, distance: 0, hold: false },
   },
   {
     // The paper's own limit ("a one-two punch would likely lead to an undesirable behavior"):

@@ -169,7 +169,7 @@ export const HARD_HIT_QUERY = 'attacker=humanoid3d_spinkick&recipient=humanoid3d
 
 /**
  * The page's query for the knockdown preset's scenario (a kick at 2.5x strength in a standing
- * walker's right side, the Figure 2 strip off): the recipient falls flat and goes on in the
+ * walker's front-left, the Figure 2 strip off): the recipient falls flat and goes on in the
  * shipped crawl, for the layout tests' pictures.
  */
-export const KNOCKDOWN_QUERY = 'attacker=humanoid3d_kick&recipient=humanoid3d_walk&strength=2.5&facing=-90&hold=1&row=0';
+export const KNOCKDOWN_QUERY = 'attacker=humanoid3d_kick&recipient=humanoid3d_walk&strength=2.5&facing=45&hold=1&row=0';

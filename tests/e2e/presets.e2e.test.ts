@@ -23,9 +23,9 @@ test('each preset is one click: its controls, one recompute, and the response it
   await page.goto(`${inject('burstUrl')}?row=0`, { waitUntil: 'load' });
   let s = await waitReady(page, { responder: true });
   const cases = [
-    { id: 'knockdown', attacker: 'humanoid3d_kick', facing: -90 },
+    { id: 'knockdown', attacker: 'humanoid3d_kick', facing: 45 },
     { id: 'hard', attacker: 'humanoid3d_spinkick', facing: 90 },
-    { id: 'stumble', attacker: 'humanoid3d_kick', facing: 90 },
+    { id: 'stumble', attacker: 'humanoid3d_kick', facing: -90 },
     { id: 'behind', attacker: 'humanoid3d_kick', facing: 180 },
     { id: 'onetwo', attacker: 'humanoid3d_punch', facing: 0, second: true },
   ];
