@@ -32,7 +32,7 @@ test('the simulation ghosts show each pass from the impact to its end, apart fro
   const { page, context, errors } = session;
   await page.setViewportSize({ width: 1280, height: 800 });
   // simulation 1 on from the link, simulation 2 switched on below with its checkbox
-  await page.goto(`${inject('burstUrl')}?row=0&facing=45&sim1=1`, { waitUntil: 'load' });
+  await page.goto(`${inject('burstUrl')}?row=0&facing=0&sim1=1`, { waitUntil: 'load' });
   const s = await waitReady(page, { responder: true });
   expect(s.controls.showSim1).toBe(true);
   expect(s.controls.showSim2).toBe(false);
@@ -107,7 +107,7 @@ test('the simulation ghosts show each pass from the impact to its end, apart fro
   expect(params(page.url())).toMatchObject({ sim1: '0', sim2: '0' });
 
   // the link brings the toggles back
-  const link = `${inject('burstUrl')}?row=0&facing=45&sim1=1&sim2=0`;
+  const link = `${inject('burstUrl')}?row=0&facing=0&sim1=1&sim2=0`;
   const again = await context.newPage();
   again.on('pageerror', (e) => errors.push(String(e)));
   await again.goto(link, { waitUntil: 'load' });
