@@ -309,8 +309,9 @@ export const RISE_TIME = 0.6;
  * afterTime), with what overlap a push of MAX_ATTACKER_PUSH leaves, plus (2) how far short the
  * match's centre of mass falls, PUSH_CHECK_TIME after the impact, of the distance from the
  * attacker it must keep (noHitDistance), plus (3) how far its centre of mass at the hand-over
- * stands above or below simulation 1's, and (4) how far it then rises, beyond the allowances
- * above. A match that walks through the attacker, into the blow, down into a crouch the physics
+ * stands above or below simulation 1's, (3b) how far the clip frames leading into the match, which
+ * simulation 2's controller tracks after the delay, sink below simulation 1's, and (4) how far it
+ * then rises, beyond the allowances above. A match that walks through the attacker, into the blow, down into a crouch the physics
  * never made or up into a jump pays for it; a match that stays on its feet where it was struck
  * pays only for stopping the attacker's follow-through, not for the whole lunge the attacker's
  * clip carries on with (a light punch from the side: 0.29 m for a backward dodge, where charging
