@@ -29,6 +29,7 @@
  * Layout: see FeatureTree. Everything is owned by the database; the search only reads it.
  */
 import { BODY_COUNT, BODY_FRAME_STRIDE } from '../character/layout.ts';
+import { reachBoxes } from './reach.ts';
 import { buildWeightTables } from './weights.ts';
 import { ALIGN_STRIDE, localizeWindow } from './window.ts';
 
@@ -78,7 +79,10 @@ export interface FeatureTree {
   /** Each node's windows: tree-order positions begin .. end - 1. */
   begin: Int32Array;
   end: Int32Array;
-  /** nodeCount * 4: the box (min x, max x, min z, max z) of its windows' reaches (reach.ts). */
+  /**
+   * nodeCount * REACH_BOXES * 4: boxes (min x, max x, min z, max z) that hold each node's
+   * windows' reaches between them (reach.ts reachBoxes).
+   */
   reach: Float64Array;
   /**
    * Each node's extent: the bound's loss to its box, roughly (sum over bodies of the default
@@ -366,22 +370,7 @@ export function buildFeatureTree(lib: Library): FeatureTree {
       if (r > pointError[NB + b]!) pointError[NB + b] = r;
     }
   }
-  const reach = new Float64Array(count * 4);
-  for (let node = 0; node < count; node++) {
-    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
-    for (let k = begin[node]!; k < end[node]!; k++) {
-      const f = window[k]!;
-      const x = lib.reach[2 * f]!, z = lib.reach[2 * f + 1]!;
-      if (x < x0) x0 = x;
-      if (x > x1) x1 = x;
-      if (z < z0) z0 = z;
-      if (z > z1) z1 = z;
-    }
-    reach[4 * node] = x0;
-    reach[4 * node + 1] = x1;
-    reach[4 * node + 2] = z0;
-    reach[4 * node + 3] = z1;
-  }
+  const reach = reachBoxes(lib.reach, window, begin, end, count);
   return {
     window,
     point,

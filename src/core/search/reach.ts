@@ -150,16 +150,69 @@ export function reachTerm(q: LocalReach, reach: Float64Array, f: number, qi: num
 }
 
 /**
- * A lower bound on R over the windows of group u against hand-over start qi: the target's
- * distance to the box of their reaches (boxes: 4 floats a group, min x, max x, min z, max z; the
- * feature tree's nodes', feature-index.ts), a hair under the exact bound so that rounding never
- * prunes a window whose sum would be kept.
+ * Boxes per node of the feature tree over its windows' reaches (reachBoxes). A node groups
+ * windows by pose, and like poses go on to carry the body anywhere: one box over a leaf's 8
+ * reaches spans about a metre on the shipped library, and at the depths where the search stops
+ * its bound on R was about two thirds of the least R over the node's windows. The reaches fall in
+ * a few tight clusters, so 8 boxes bound R as well as that least does at the leaves (on the
+ * pipeline's queries on the paper-size library: leaves expanded 3,280 -> 1,270, node bounds
+ * 18,900 -> 11,600, as with the exact least; 4 boxes: 1,760 leaves).
+ */
+export const REACH_BOXES = 8;
+
+/**
+ * The reach boxes of every node of a tree whose nodes hold the windows window[begin[u] .. end[u])
+ * (first frames; their reaches in `reach`, 2 floats a frame): per node REACH_BOXES boxes (min x,
+ * max x, min z, max z), made by halving the node's reaches at the median of the box's longer side,
+ * a box repeated where the reaches run out. Deterministic (ties by position). Allocates the result.
+ */
+export function reachBoxes(reach: Float64Array, window: Int32Array, begin: Int32Array, end: Int32Array, count: number): Float64Array {
+  const K = REACH_BOXES;
+  const out = new Float64Array(count * K * 4);
+  let order: number[] = [];
+  const split = (lo: number, hi: number, slot: number, slots: number): void => {
+    let x0 = Infinity, x1 = -Infinity, z0 = Infinity, z1 = -Infinity;
+    for (let k = lo; k < hi; k++) {
+      const f = order[k]!;
+      const x = reach[2 * f]!, z = reach[2 * f + 1]!;
+      if (x < x0) x0 = x;
+      if (x > x1) x1 = x;
+      if (z < z0) z0 = z;
+      if (z > z1) z1 = z;
+    }
+    if (slots === 1 || hi - lo <= 1) {
+      for (let j = slot; j < slot + slots; j++) out.set([x0, x1, z0, z1], 4 * j);
+      return;
+    }
+    const c = x1 - x0 >= z1 - z0 ? 0 : 1;
+    const part = order.slice(lo, hi).sort((a, b) => reach[2 * a + c]! - reach[2 * b + c]! || a - b);
+    for (let k = lo; k < hi; k++) order[k] = part[k - lo]!;
+    const m = (lo + hi) >> 1;
+    split(lo, m, slot, slots >> 1);
+    split(m, hi, slot + (slots >> 1), slots >> 1);
+  };
+  for (let u = 0; u < count; u++) {
+    order = Array.from(window.subarray(begin[u]!, end[u]!));
+    split(0, order.length, u * K, K);
+  }
+  return out;
+}
+
+/**
+ * A lower bound on R over the windows of node u against hand-over start qi: the target's distance
+ * to the nearest of the node's reach boxes (reachBoxes), a hair under the exact bound so that
+ * rounding never prunes a window whose sum would be kept.
  */
 export function reachTermBound(q: LocalReach, boxes: Float64Array, u: number, qi: number): number {
   const x = q.target[2 * qi]!, z = q.target[2 * qi + 1]!;
-  const dx = x < boxes[4 * u]! ? boxes[4 * u]! - x : x > boxes[4 * u + 1]! ? x - boxes[4 * u + 1]! : 0;
-  const dz = z < boxes[4 * u + 2]! ? boxes[4 * u + 2]! - z : z > boxes[4 * u + 3]! ? z - boxes[4 * u + 3]! : 0;
-  const d = Math.sqrt(dx * dx + dz * dz) / q.scale - q.tolerance;
+  let near = Infinity;
+  for (let o = 4 * REACH_BOXES * u, e = o + 4 * REACH_BOXES; o < e && near > 0; o += 4) {
+    const dx = x < boxes[o]! ? boxes[o]! - x : x > boxes[o + 1]! ? x - boxes[o + 1]! : 0;
+    const dz = z < boxes[o + 2]! ? boxes[o + 2]! - z : z > boxes[o + 3]! ? z - boxes[o + 3]! : 0;
+    const d = dx * dx + dz * dz;
+    if (d < near) near = d;
+  }
+  const d = Math.sqrt(near) / q.scale - q.tolerance;
   return d > 0 ? q.weight * d * (1 - 1e-9) : 0;
 }
 

@@ -11,7 +11,8 @@
  *   1. Best first over (tree node, set of hand-over starts) pairs, by the least bound of the set:
  *      a node's box bounds every window under it for each start, so a whole subtree is dropped,
  *      for a start, as soon as its bound passes the cut-off; the starts that remain go down
- *      together (the node's box and the windows' features are read once for all of them).
+ *      together (the node's box and the windows' features are read once for all of them). With
+ *      a reach target, the node's reach boxes (reach.ts reachBoxes) bound R for it too.
  *   2. At a leaf, each window's own features bound it per start, with the reach term added exactly.
  *   3. Only pairs that survive both are evaluated: D with early exit at the cut-off (first frame,
  *      then the rest localised as far as the sum goes), the brute force's sum bit for bit.

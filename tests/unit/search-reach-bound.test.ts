@@ -1,0 +1,52 @@
+/**
+ * The reach term's node bound (reach.ts reachBoxes, reachTermBound) against the term itself: never
+ * above it for any window of the node (the search is exact only if so), for targets all round and
+ * from short to long, and at a leaf as tight as the least term over its windows (the reason the
+ * node keeps several boxes rather than one).
+ */
+import { describe, expect, it } from 'vitest';
+import { HUMANOID } from '../../src/core/character/humanoid.ts';
+import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
+import { buildSearchDatabase } from '../../src/core/search/database.ts';
+import { LEAF } from '../../src/core/search/feature-index.ts';
+import { seededRandom } from '../../src/core/search/paper-library.ts';
+import { REACH_BOXES, reachTerm, reachTermBound, type LocalReach } from '../../src/core/search/reach.ts';
+
+describe('reach bound', async () => {
+  const db = buildSearchDatabase(await loadShippedLibrary(), HUMANOID);
+  const tree = db.features;
+  const r = seededRandom(41);
+  const targets: LocalReach[] = [];
+  for (let k = 0; k < 12; k++) {
+    const a = 2 * Math.PI * r(), len = 3 * r();
+    const x = len * Math.cos(a), z = len * Math.sin(a);
+    targets.push({ target: Float64Array.of(x, z), weight: 20 * r(), tolerance: 0.3 * r(), scale: Math.max(1, Math.hypot(x, z)) });
+  }
+
+  it('is a lower bound on the term of every window of every node', () => {
+    let over = 0;
+    let positive = 0;
+    for (const q of targets) {
+      for (let u = 0; u < tree.nodeCount; u++) {
+        const b = reachTermBound(q, tree.reach, u, 0);
+        if (b > 0) positive++;
+        for (let k = tree.begin[u]!; k < tree.end[u]!; k++) if (b > reachTerm(q, db.reach, tree.window[k]!, 0)) over++;
+      }
+    }
+    expect(over).toBe(0);
+    // Not vacuous: most node bounds are above zero for these targets.
+    expect(positive).toBeGreaterThan(tree.nodeCount * targets.length * 0.3);
+  });
+
+  it('equals the least term over a leaf of at most REACH_BOXES windows, to rounding', () => {
+    expect(LEAF).toBeLessThanOrEqual(REACH_BOXES);
+    for (const q of targets) {
+      for (let u = 0; u < tree.nodeCount; u++) {
+        if (tree.child[u]! >= 0) continue;
+        let least = Infinity;
+        for (let k = tree.begin[u]!; k < tree.end[u]!; k++) least = Math.min(least, reachTerm(q, db.reach, tree.window[k]!, 0));
+        expect(reachTermBound(q, tree.reach, u, 0)).toBeCloseTo(least, 6);
+      }
+    }
+  });
+});
