@@ -19,7 +19,8 @@
  * The cut-off is the worst of the best few kept (best-few.ts), at most alternativeBand times the
  * best, and it falls fast: the pairs with the least bounds are evaluated first. Once the least
  * bound left passes it, the search is done.
- * Allocation: the result objects and a few per-query scratch buffers (reused), nothing per window.
+ * Allocation: the result objects and a few per-query scratch buffers (reused), nothing per window;
+ * a searcher keeps LOCALIZED_SLOTS localised library windows across queries.
  */
 import { BODY_FRAME_STRIDE } from '../character/layout.ts';
 import { BestFew } from './best-few.ts';
@@ -45,6 +46,13 @@ export type { CostBreakdown, SearchMatch } from './match.ts';
  * 0.5, 1 and 2; 1 costs a fifth more).
  */
 const SPLIT_RATIO = 0.25;
+
+/**
+ * Localised library windows a searcher keeps (a power of two; 128: 1.1 MB). The pairs a query
+ * evaluates fall on few windows, each met again for other hand-over starts: on the pipeline's
+ * queries, 200 to 1,600 evaluations on 60 to 150 windows.
+ */
+const LOCALIZED_SLOTS = 128;
 
 /** The tree of a query's hand-over starts (MotionSearcher.startTree); node 0 is all of them. */
 interface StartTree {
@@ -110,7 +118,14 @@ export class MotionSearcher {
   private readonly dist = new Float64Array(32);
   private readonly top = new BestFew();
   private readonly heap = new BoundHeap();
-  private readonly memHave = { have: 0 };
+  /**
+   * Library windows localised for the leaves' evaluations, kept across pairs and queries (the
+   * database does not change): slot f % LOCALIZED_SLOTS holds window f's frames as far as
+   * restCostLocalizing went (frame 0 is read from firstFrames).
+   */
+  private readonly slotWin: Float64Array[] = [];
+  private readonly slotHave: { have: number }[] = [];
+  private readonly slotFrame = new Int32Array(LOCALIZED_SLOTS).fill(-1);
   private readonly starts: StartTree = {
     rep: new Int32Array(0),
     child: new Int32Array(0),
@@ -128,6 +143,10 @@ export class MotionSearcher {
   constructor(db: SearchDatabase) {
     this.db = db;
     this.memWin = new Float64Array(db.windowFrames * BODY_FRAME_STRIDE);
+    for (let k = 0; k < LOCALIZED_SLOTS; k++) {
+      this.slotWin.push(new Float64Array(db.windowFrames * BODY_FRAME_STRIDE));
+      this.slotHave.push({ have: 1 });
+    }
   }
 
   /** The exact fast search (see the file comment). */
@@ -261,7 +280,6 @@ export class MotionSearcher {
     const w0 = win[0]!;
     const qWin = this.qWin;
     const QF = this.qFeatures;
-    const memHave = this.memHave;
     const s = p.support[qi]!;
     this.leaves++;
     for (let pos = tree.begin[node]!; pos < tree.end[node]!; pos++) {
@@ -277,8 +295,13 @@ export class MotionSearcher {
       this.evaluations++;
       let d = firstFrameCost(qWin, qi * W, db.firstFrames, f * BODY_FRAME_STRIDE, w0, T, to, dcut);
       if (d > dcut) continue;
-      memHave.have = 1;
-      d = restCostLocalizing(qWin, qi * W, db.frames, f, db.align, f * ALIGN_STRIDE, this.memWin, memHave, L, win, T, to, d, dcut);
+      const slot = f & (LOCALIZED_SLOTS - 1);
+      const have = this.slotHave[slot]!;
+      if (this.slotFrame[slot] !== f) {
+        this.slotFrame[slot] = f;
+        have.have = 1;
+      }
+      d = restCostLocalizing(qWin, qi * W, db.frames, f, db.align, f * ALIGN_STRIDE, this.slotWin[slot]!, have, L, win, T, to, d, dcut);
       if (d + r <= cut) this.top.offer(d + r, f, qi);
     }
   }
