@@ -33,10 +33,18 @@ test('moving the facing slider recomputes in the workers: the match or motion ch
 
   // drag the slider from 0 degrees (its middle) most of the way to +180
   await dragSlider(page, 'facingDeg', 0.85);
-  const r1 = await waitForResult(page, s0.recomputeCount);
+  await waitForResult(page, s0.recomputeCount);
   const facing = Number(new URL(page.url()).searchParams.get('facing'));
   expect(facing).toBeGreaterThan(90);
   expect(facing).toBeLessThanOrEqual(180);
+  // The drag's last value: a result for a value on the way may be shown first, between the end of
+  // its computation and the start of the one waiting its turn (a CI run showed 22 for 125; the
+  // drag test asserts the coalescing itself).
+  await page.waitForFunction((f) => {
+    const h = window.__burst;
+    return !!h && !h.busy && !!h.lastResult && JSON.parse(h.lastResult.key)[0] === f;
+  }, facing, { timeout: 90_000 });
+  const r1 = (await hookState(page)).lastResult!;
   expect(JSON.parse(r1.key)[0]).toBe(facing);
   expect(r1.key).not.toBe(r0.key);
   const matchChanged = JSON.stringify(r1.match) !== JSON.stringify(r0.match);
