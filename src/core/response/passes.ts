@@ -10,6 +10,7 @@
 import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { Character } from '../physics/character.ts';
+import { quatMulConjA, quatToRotationVector } from '../motion/quat.ts';
 import { CONTACT_BODY_A, CONTACT_BODY_B, CONTACT_CHAR_A, CONTACT_CHARACTER, CONTACT_IMPULSE, CONTACT_KIND, CONTACT_STRIDE, CONTACT_SUBSTEP } from '../physics/constants.ts';
 import { nameCharacters, type World } from '../physics/world.ts';
 
@@ -109,6 +110,7 @@ export interface PassRecord {
 }
 
 const _torque = new Float64Array(3 * JOINT_COUNT);
+const _step = new Float64Array(4);
 const _target = new Float64Array(13);
 
 /**
@@ -151,21 +153,11 @@ export function targetVelocities(targets: Float32Array): Float64Array {
   const out = new Float64Array(n * 3 * JOINT_COUNT);
   for (let i = 0; i + 1 < n; i++) {
     for (let j = 0; j < JOINT_COUNT; j++) {
-      const a = i * stride + 4 * j, b = a + stride;
-      const ax = targets[a]!, ay = targets[a + 1]!, az = targets[a + 2]!, aw = targets[a + 3]!;
-      const bx = targets[b]!, by = targets[b + 1]!, bz = targets[b + 2]!, bw = targets[b + 3]!;
-      // conj(qa) * qb: the step in qa's (the child's) frame.
-      let x = aw * bx - ax * bw - ay * bz + az * by;
-      let y = aw * by - ay * bw - az * bx + ax * bz;
-      let z = aw * bz - az * bw - ax * by + ay * bx;
-      const w = aw * bw + ax * bx + ay * by + az * bz;
-      if (w < 0) {
-        x = -x; y = -y; z = -z;
-      }
-      const sn = Math.hypot(x, y, z);
-      const k = (sn > 1e-12 ? 2 * Math.atan2(sn, Math.abs(w)) / sn : 2) * CONTROL_RATE;
-      const o = (i * JOINT_COUNT + j) * 3;
-      out[o] = x * k; out[o + 1] = y * k; out[o + 2] = z * k;
+      const a = i * stride + 4 * j, o = (i * JOINT_COUNT + j) * 3;
+      // conj(qa) * qb: the step in qa's (the child's) frame, as a rotation vector.
+      quatMulConjA(targets, a, targets, a + stride, _step, 0);
+      quatToRotationVector(_step, 0, out, o);
+      for (let c = 0; c < 3; c++) out[o + c]! *= CONTROL_RATE;
     }
   }
   return out;
