@@ -69,5 +69,6 @@ test('the strike list holds the clips with a strike: kicks and punches, not walk
   // shift-clicking a walk in the library does not make it the strike, and says why
   await page.locator('#library-list li[data-clip="humanoid3d_walk"]').click({ modifiers: ['Shift'] });
   expect((await hookState(page)).controls.attackerClip).toBe('humanoid3d_kick');
-  expect(await page.locator('#status').innerText()).toContain('walk has no strike');
+  // the status line says so once the page has handled the click (a CI run read it a moment before)
+  await expect.poll(() => page.locator('#status').innerText(), { timeout: 10_000 }).toContain('walk has no strike');
 });
