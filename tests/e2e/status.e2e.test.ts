@@ -59,7 +59,9 @@ test('a miss says why and suggests a distance, and that distance lands the strik
 test('the strike list holds the clips with a strike: kicks and punches, not walks, runs or crawls', async () => {
   const { page } = session;
   await page.goto(`${inject('burstUrl')}?row=0`, { waitUntil: 'load' });
-  const s = await waitReady(page);
+  // the first response must be shown before the shift-click: a result arriving after it writes the
+  // status line over the refusal (what failed a fresh-clone CI run twice)
+  const s = await waitReady(page, { responder: true });
   const options = await page.locator('[data-control="attackerClip"] select option').allTextContents();
   for (const name of ['humanoid3d_kick', 'humanoid3d_kick (mirrored)', 'humanoid3d_spinkick', 'humanoid3d_punch']) expect(options).toContain(name);
   for (const name of ['humanoid3d_walk', 'humanoid3d_run', 'humanoid3d_crawl', 'walker/0walk_forward', 'humanoid3d_getup_faceup']) expect(options).not.toContain(name);
@@ -69,6 +71,6 @@ test('the strike list holds the clips with a strike: kicks and punches, not walk
   // shift-clicking a walk in the library does not make it the strike, and says why
   await page.locator('#library-list li[data-clip="humanoid3d_walk"]').click({ modifiers: ['Shift'] });
   expect((await hookState(page)).controls.attackerClip).toBe('humanoid3d_kick');
-  // the status line says so once the page has handled the click (a CI run read it a moment before)
+  // the status line says so once the page has handled the click
   await expect.poll(() => page.locator('#status').innerText(), { timeout: 10_000 }).toContain('walk has no strike');
 });
