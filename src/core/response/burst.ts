@@ -22,6 +22,7 @@ import { STRIKE_CONTACT_WINDOW, trackPose, trackPoses, type Track } from './scen
 import { strikingLimb } from './strike.ts';
 import { ATTACKER_PUSH_TENT, pushAttacker } from './clearance.ts';
 import { dcos, dsin } from '../motion/dmath.ts';
+import { quatAngleBetween } from '../motion/quat.ts';
 
 /** Joints of the legs: hips, knees, ankles (layout.ts JOINT_NAMES). */
 export const LEG_JOINTS: readonly number[] = [9, 10, 11, 12, 13, 14];
@@ -123,37 +124,69 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   // pushMargin farther from the attacker than the no-hit motion's. (Not simulation 1's: a held
   // pose in a narrow stance topples on its own within a second, hit or not.)
   const constraints = args.constraints ? { ...args.constraints, noHitDistance: args.constraints.noHitDistance + o.pushMargin } : undefined;
-  const m = constraints ? chooseMatch(def, ctx, [found.best, ...found.alternatives], constraints, o, { poses: rec1.recipientPoses, bodies: rec1.recipientBodies, frames: frames1 }, args.delay) : found.best;
-  const mClip = resolveClip(ctx.library, m.clipName, 'match');
-  const K = Math.max(1, Math.round(m.handoverTime * fps));
-  const T = K / fps;
+  const sim1 = { poses: rec1.recipientPoses, bodies: rec1.recipientBodies, frames: frames1 };
+  const candidates = [found.best, ...found.alternatives];
+  let m = constraints ? chooseMatch(def, ctx, candidates, constraints, o, sim1, args.delay) : found.best;
 
-  // Simulation 2 (paper section 4): the controller keeps tracking the previous motion until the
-  // reaction delay has passed ("a deliberate delay before changing the desired values"), then the
-  // slerp from it to the found clip.
-  const ticks2 = K * TICKS_PER_FRAME + 1;
-  const prev = trackPoses(args.previous, args.previousStart, CONTROL_RATE, ticks2);
-  const next = new Float32Array(ticks2 * POSE_STRIDE);
-  for (let i = 0; i < ticks2; i++) samplePose(mClip, Math.max(0, m.clipTime - T + i / CONTROL_RATE), next, i * POSE_STRIDE);
-  const desired = new Float32Array(ticks2 * 4 * JOINT_COUNT);
-  desiredRotations(prev, next, ticks2, CONTROL_RATE, args.delay, T, desired);
-  const rec2 = await ctx.physics.run({
-    frames: K + 1,
-    friction: args.friction,
-    recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets: desired, passiveTicks: 0, gainScales: legs },
-    attacker: attackerSpec(),
-    impulse: args.impulse,
-    blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
-  });
-  const tD = now();
-
-  // Final blend: the found clip placed on simulation 2's last frame (clipPlacement).
-  const clipAt = new Float32Array(POSE_STRIDE);
-  samplePose(mClip, m.clipTime, clipAt);
-  const placement = clipPlacement(def, clipAt, rec2.recipientPoses, rec2.recipientBodies, K);
-  // The blend starts when the blow is over (options.contactHold).
-  const blendHold = Math.min(Math.ceil(rec2.contactEnd * fps - 1e-9), Math.floor(K * o.contactHold));
-  const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement, blendHold);
+  // Simulation 2 and the final blend for a match (the stage times count simulation 2's physics as its own).
+  let physics2Ms = 0;
+  const secondPass = async (m: SearchMatch) => {
+    const mClip = resolveClip(ctx.library, m.clipName, 'match');
+    const K = Math.max(1, Math.round(m.handoverTime * fps));
+    const T = K / fps;
+    // Simulation 2 (paper section 4): the controller keeps tracking the previous motion until the
+    // reaction delay has passed ("a deliberate delay before changing the desired values"), then the
+    // slerp from it to the found clip.
+    const ticks2 = K * TICKS_PER_FRAME + 1;
+    const prev = trackPoses(args.previous, args.previousStart, CONTROL_RATE, ticks2);
+    const next = new Float32Array(ticks2 * POSE_STRIDE);
+    for (let i = 0; i < ticks2; i++) samplePose(mClip, Math.max(0, m.clipTime - T + i / CONTROL_RATE), next, i * POSE_STRIDE);
+    const desired = new Float32Array(ticks2 * 4 * JOINT_COUNT);
+    desiredRotations(prev, next, ticks2, CONTROL_RATE, args.delay, T, desired);
+    const tP = now();
+    const rec2 = await ctx.physics.run({
+      frames: K + 1,
+      friction: args.friction,
+      recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets: desired, passiveTicks: 0, gainScales: legs },
+      attacker: attackerSpec(),
+      impulse: args.impulse,
+      blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
+    });
+    physics2Ms += now() - tP;
+    // Final blend: the found clip placed on simulation 2's last frame (clipPlacement).
+    const clipAt = new Float32Array(POSE_STRIDE);
+    samplePose(mClip, m.clipTime, clipAt);
+    const placement = clipPlacement(def, clipAt, rec2.recipientPoses, rec2.recipientBodies, K);
+    // The blend starts when the blow is over (options.contactHold).
+    const blendHold = Math.min(Math.ceil(rec2.contactEnd * fps - 1e-9), Math.floor(K * o.contactHold));
+    const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement, blendHold);
+    return { m, mClip, K, T, rec2, placement, blendHold, clipFrames, transition, feet, turn: handoverTurn(def, ctx, m, rec2.recipientPoses, rec2.recipientBodies, K) };
+  };
+  let pass = await secondPass(m);
+  // Simulation 2 can end a fall otherwise than simulation 1, which the search compared (its
+  // controller acts where simulation 1's only holds): on its back where simulation 1 lay on its
+  // side. The blend would then turn the whole body over to reach the clip, through upright (the
+  // knockdown preset: a walker kicked onto its back, blended into a crawl, stood up and dived
+  // forward; its pelvis turned 3.0 rad at the hand-over). Past o.maxHandoverTurn the search is asked
+  // again, on simulation 2's own frames, for the latest hand-over they hold a whole window for
+  // (earlier ones compare the body before it fell, and find a dance), and its match is kept if the
+  // blend's turn to it is smaller (that knockdown: 1.1 rad, onto the crawl from the floor).
+  if (pass.turn > o.maxHandoverTurn) {
+    const frames2 = pass.K + 1;
+    const at = Math.floor(((frames2 - 1) / fps - (ctx.searchWindowFrames - 1) / ctx.searchRate) * ctx.searchRate + 1e-9) / ctx.searchRate;
+    if (at >= searchOpts.earliest) {
+      const sim2 = { poses: pass.rec2.recipientPoses, bodies: pass.rec2.recipientBodies, frames: frames2 };
+      const again = await ctx.search.query({ bodies: sim2.bodies, rate: fps, contactEndTime: pass.rec2.contactEnd, reach }, { ...searchOpts, earliest: at, latest: at });
+      const m2 = constraints ? chooseMatch(def, ctx, [again.best, ...again.alternatives], constraints, o, sim2, args.delay) : again.best;
+      const p2 = await secondPass(m2);
+      if (p2.turn < pass.turn) {
+        pass = p2;
+        m = m2;
+      }
+    }
+  }
+  const { mClip, K, T, rec2, placement, blendHold, clipFrames, transition, feet } = pass;
+  const tD = tC + physics2Ms;
 
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
@@ -223,6 +256,18 @@ export function clipPlacement(def: CharacterDefinition, clipAt: Float32Array, si
   const c = dcos(yaw), sn = dsin(yaw);
   return { yaw, x: cSim[0]! - (c * cClip[0]! + sn * cClip[2]!), z: cSim[2]! - (-sn * cClip[0]! + c * cClip[2]!) };
 }
+
+/**
+ * How far (radians) the blend must turn the pelvis at the hand-over to join match `c`: the angle
+ * between simulation 2's pelvis at frame K and the match frame's, placed there by clipPlacement.
+ */
+export function handoverTurn(def: CharacterDefinition, ctx: ResponseContext, c: SearchMatch, sim2: Float32Array, sim2Bodies: Float32Array, K: number): number {
+  samplePose(resolveClip(ctx.library, c.clipName, 'match'), c.clipTime, _pt);
+  placePose(clipPlacement(def, _pt, sim2, sim2Bodies, K), _pt);
+  return quatAngleBetween(sim2, K * POSE_STRIDE + POSE_ROOT_ROT, _pt, POSE_ROOT_ROT);
+}
+
+const _pt = new Float32Array(POSE_STRIDE);
 
 /**
  * The final blend of simulation 2's K + 1 frames over the found clip placed by `placement`, its

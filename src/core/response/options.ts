@@ -75,6 +75,11 @@ export interface ResponseOptions {
    */
   minActiveTime: number;
   /**
+   * The largest turn of the pelvis the final blend may make at the hand-over to join the found
+   * clip (radians); past it the match is chosen again (burst.ts handoverTurn).
+   */
+  maxHandoverTurn: number;
+  /**
    * The search's reach term (search/reach.ts): a match costs more the farther the reach of its
    * motion (how far its centre of mass goes over the next 2 s) is from the hit's (burst.ts
    * hitReach: the no-hit motion's reach plus the blow's velocity change beyond reachStanceSpeed
@@ -150,6 +155,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   sim1FrictionRatio: 2,
   search: { alternatives: 10, alternativeBand: 3 },
   minActiveTime: 0.15,
+  maxHandoverTurn: 0.8,
   reachWeight: 20,
   reachTolerance: 0.25,
   reachCarry: 1.5,
