@@ -7,7 +7,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
 import { bodyLowestY } from '../../src/core/response/quality.ts';
-import { STEP_STEPPED_HEIGHT, stepFeet } from '../../src/core/response/swing.ts';
+import { liftSwingFeet, STEP_STEPPED_HEIGHT, stepFeet, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
 
 import { rng } from './search.fixture.ts';
 
@@ -590,5 +590,47 @@ describe('stepFeet', () => {
       if (high > 0.05) for (const i of legFloats(leg)) for (let k = 0; k < frames; k++) expect(w[k * POSE_STRIDE + i]).toBe(before[k * POSE_STRIDE + i]);
     }
     expect(n).toBeLessThanOrEqual(1);
+  });
+});
+
+describe('liftSwingFeet', () => {
+  const sole = (bodies: Float64Array, foot: number, k: number) => bodyLowestY(HUMANOID, bodies, k * BODY_FRAME_STRIDE, foot);
+
+  test('a foot the simulation keeps down is lifted only as far as the blend has gone toward the clip\'s swing', () => {
+    // The simulation: the walk's first frame held (both feet down). The clip: the walk's frame with
+    // the right foot highest in its swing, held. The blend's weight rises linearly over 21 frames.
+    const frames = 21;
+    const foot = LEG_PARTS.right.foot;
+    const wb = fk(walk.poses, walk.frameCount);
+    let high = 0;
+    for (let k = 1; k < walk.frameCount; k++) if (sole(wb, foot, k) > sole(wb, foot, high)) high = k;
+    const swing = sole(wb, foot, high);
+    expect(swing).toBeGreaterThan(SWING_HEIGHT + 0.03);
+    const sim = new Float32Array(frames * POSE_STRIDE), clip = new Float32Array(frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) {
+      sim.set(poseOf(walk, 0), k * POSE_STRIDE);
+      clip.set(poseOf(walk, high), k * POSE_STRIDE);
+      // the clip over the simulation's root, so only the leg differs
+      for (let i = 0; i < 3; i++) clip[k * POSE_STRIDE + i] = sim[k * POSE_STRIDE + i]!;
+    }
+    const weight = (k: number) => k / (frames - 1);
+    const poses = sim.slice();
+    const down = sole(fk(sim), foot, 0);
+    expect(down).toBeLessThan(0.02);
+    liftSwingFeet(HUMANOID, poses, clip, frames, sim, weight);
+    const b = fk(poses, frames);
+    const cb = fk(clip, frames);
+    for (let k = 1; k < frames - 1; k++) {
+      const want = (1 - weight(k)) * down + weight(k) * sole(cb, foot, k);
+      // never above where the blend takes it, and up to it once the rate limit lets the lift rise
+      expect(sole(b, foot, k)).toBeLessThan(Math.max(want, down) + 2 * MM);
+      if (k >= 4 && k <= frames - 5) expect(sole(b, foot, k)).toBeGreaterThan(Math.min(want, SWING_LIFT_RATE * (frames - 1 - k) + down) - 5 * MM);
+    }
+    // at the start the simulation's foot stays on the ground (it was lifted to the clip's whole swing at the rate limit)
+    expect(sole(b, foot, 1)).toBeLessThan(down + 0.01);
+    expect(sole(b, foot, 2)).toBeLessThan(down + 0.015);
+    // the other foot and the ends are untouched
+    expect(Array.from(poses.subarray(0, POSE_STRIDE))).toEqual(Array.from(sim.subarray(0, POSE_STRIDE)));
+    for (let k = 0; k < frames; k++) for (const i of legFloats('left')) expect(poses[k * POSE_STRIDE + i]).toBe(sim[k * POSE_STRIDE + i]);
   });
 });

@@ -71,6 +71,12 @@ export function easeInOut(u: number): number {
   return x * x * (3 - 2 * x);
 }
 
+/** The final blend's weight of the clip at frame k of K (blendTransition): 0 for the first `hold` frames (at most K - 1), then easing to 1 at K. */
+export function blendWeight(k: number, K: number, hold: number): number {
+  const h = Math.max(0, Math.min(K - 1, Math.floor(hold)));
+  return easeInOut(k <= h ? 0 : (k - h) / (K - h));
+}
+
 /**
  * Writes K + 1 blended poses into `out` (frame-major). `sim` and `clip` hold K + 1 poses each:
  * simulation 2 from the impact to the hand-over, and the found clip (already placed in the world)
@@ -93,9 +99,8 @@ export function blendTransition(def: CharacterDefinition, sim: Float32Array, cli
   alignSigns(s, c, frames, (k) => k / K);
   const ex = c[last + POSE_ROOT_POS]! - s[last + POSE_ROOT_POS]!;
   const ez = c[last + POSE_ROOT_POS + 2]! - s[last + POSE_ROOT_POS + 2]!;
-  const h = Math.max(0, Math.min(K - 1, Math.floor(hold)));
   for (let k = 0; k <= K; k++) {
-    const w = easeInOut(k <= h ? 0 : (k - h) / (K - h));
+    const w = blendWeight(k, K, hold);
     const o = k * POSE_STRIDE;
     for (const q of POSE_QUATS) quatSlerpArc(s, o + q, c, o + q, w, out, o + q);
     out[o + POSE_ROOT_POS] = s[o + POSE_ROOT_POS]! + w * ex;

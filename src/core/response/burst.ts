@@ -10,7 +10,7 @@ import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
 import { REACH_HORIZON } from '../search/reach.ts';
-import { blendTransition, easeInOut, limitRootSpeed, limitRotationSpeed } from './blend.ts';
+import { blendTransition, blendWeight, easeInOut, limitRootSpeed, limitRotationSpeed } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { lockFeet } from './feet.ts';
 import { liftSwingFeet, stepFeet } from './swing.ts';
@@ -287,7 +287,7 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   blendTransition(def, sim2, clipFrames, K + 1, transition, hold);
   // The blend drags feet the clip lifts along the ground, and slides the ones it plants (the root
   // error is spread over the transition): lift the first to the clip's swing, hold the others.
-  liftSwingFeet(def, transition, clipFrames, K + 1);
+  liftSwingFeet(def, transition, clipFrames, K + 1, sim2, (k) => blendWeight(k, K, hold));
   // Plants found in the clip first (its anchors at the end), then any slow plant left in the result.
   const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, detectFrom: clipFrames });
   lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });

@@ -18,32 +18,67 @@ export const SWING_HEIGHT = 0.03;
 /** Largest change of the lift between two frames, metres (1.5 m/s at 60 fps). */
 export const SWING_LIFT_RATE = 0.025;
 
+/** A foot the blend moves more than this from simulation 2's between two frames is dragged, metres (0.24 m/s at 60 fps). */
+export const DRAG_STEP = 0.004;
+
 const FEET: readonly { leg: Leg; foot: number }[] = [{ leg: 'right', foot: 12 }, { leg: 'left', foot: 15 }];
 const _target = new Float64Array(3);
 
 /**
- * Lifts, in place, each foot of `frames` poses whose sole is below the sole of the same foot in
- * `clip` (the found clip placed over the same frames) where the clip's foot swings (sole above
- * SWING_HEIGHT). Frames 0 and frames - 1 are not written. Returns the largest lift, metres.
+ * Lifts, in place, each foot of `frames` poses (the blend of `sim` into `clip`, the found clip
+ * placed over the same frames, at the clip's weight `weight(k)`) whose sole is below where the
+ * blend takes it, where the clip's foot swings (sole above SWING_HEIGHT): the sole's height blended
+ * as the posture is, (1 - w) of the simulation's plus w of the clip's. So a foot the simulation
+ * keeps on the ground stays there while the blend has hardly begun (lifted to the clip's full
+ * swing from the first frame, a planted foot rose 5 cm off the floor in two frames at the impact
+ * and hovered there), and follows the clip's step as the clip takes over; but a foot the blend
+ * moves away from simulation 2's faster than DRAG_STEP a frame is lifted to the clip's whole swing, as a
+ * step, one foot at a time (the clip's lower foot keeps the blended height where both swing). Frames
+ * 0 and frames - 1 are not written. Returns the largest lift, metres.
  */
-export function liftSwingFeet(def: CharacterDefinition, poses: Float32Array, clip: Float32Array, frames: number): number {
+export function liftSwingFeet(
+  def: CharacterDefinition, poses: Float32Array, clip: Float32Array, frames: number, sim: Float32Array, weight: (k: number) => number,
+): number {
   if (frames < 3) return 0;
   const pb = new Float32Array(frames * BODY_FRAME_STRIDE);
   const cb = new Float32Array(frames * BODY_FRAME_STRIDE);
+  const sb = new Float32Array(frames * BODY_FRAME_STRIDE);
   computeBodyTransforms(def, poses, frames, pb);
   computeBodyTransforms(def, clip, frames, cb);
-  const need = new Float64Array(frames);
+  computeBodyTransforms(def, sim, frames, sb);
+  // Per foot and frame: the lift to where the blend takes the sole, and to the clip's whole swing.
+  const blended = [new Float64Array(frames), new Float64Array(frames)];
+  const full = [new Float64Array(frames), new Float64Array(frames)];
+  const clipSole = [new Float64Array(frames), new Float64Array(frames)];
+  for (let f = 0; f < 2; f++) {
+    const foot = FEET[f]!.foot;
+    for (let k = 1; k < frames - 1; k++) {
+      const hc = (clipSole[f]![k] = bodyLowestY(def, cb, k * BODY_FRAME_STRIDE, foot));
+      if (!(hc > SWING_HEIGHT)) continue;
+      const hp = bodyLowestY(def, pb, k * BODY_FRAME_STRIDE, foot);
+      const w = weight(k);
+      blended[f]![k] = Math.max(0, (1 - w) * bodyLowestY(def, sb, k * BODY_FRAME_STRIDE, foot) + w * hc - hp);
+      // A foot the blend drags along the ground (away from simulation 2's) is lifted to the clip's
+      // whole swing, as the clip's step.
+      const o0 = (k - 1) * BODY_FRAME_STRIDE + foot * BODY_STRIDE, o1 = (k + 1) * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
+      const dx = pb[o1]! - sb[o1]! - (pb[o0]! - sb[o0]!), dz = pb[o1 + 2]! - sb[o1 + 2]! - (pb[o0 + 2]! - sb[o0 + 2]!);
+      full[f]![k] = Math.hypot(dx, dz) > 2 * DRAG_STEP ? Math.max(0, hc - hp) : blended[f]![k]!;
+    }
+  }
+  // A step lifts one foot: where the clip has both in the air (a jump) the one lower in the clip
+  // keeps the blended height, so the body does not hang above a floor that simulation 2 stands on.
+  for (let k = 1; k < frames - 1; k++) {
+    if (full[0]![k]! > blended[0]![k]! && full[1]![k]! > blended[1]![k]!) {
+      const stance = clipSole[0]![k]! <= clipSole[1]![k]! ? 0 : 1;
+      full[stance]![k] = blended[stance]![k]!;
+    }
+  }
   const lift = new Float64Array(frames);
   let most = 0;
-  for (const { leg, foot } of FEET) {
-    let any = false;
-    for (let k = 0; k < frames; k++) {
-      const hc = bodyLowestY(def, cb, k * BODY_FRAME_STRIDE, foot);
-      const hp = bodyLowestY(def, pb, k * BODY_FRAME_STRIDE, foot);
-      need[k] = hc > SWING_HEIGHT && k > 0 && k < frames - 1 ? Math.max(0, hc - hp) : 0;
-      if (need[k]! > 0) any = true;
-    }
-    if (!any) continue;
+  for (let f = 0; f < 2; f++) {
+    const { leg, foot } = FEET[f]!;
+    const need = full[f]!;
+    if (!need.some((v) => v > 0)) continue;
     // The smallest lift profile at or above the need that changes by at most the rate a frame and
     // is zero at both ends: a tent envelope, capped by the ramps from the ends.
     for (let k = 0; k < frames; k++) {
