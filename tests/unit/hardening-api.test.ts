@@ -184,6 +184,7 @@ describe('12. the API refuses bad input with Burst.Respond messages', () => {
       [{ afterTime: 11 }, 'afterTime: expected a number from 0 to 10 s, got 11'],
       [{ afterTime: -1 }, 'afterTime: expected a number from 0 to 10 s, got -1'],
       [{ coarseAfter: -Infinity }, 'coarseAfter: expected a number from 0 to 10 s, or Infinity, got -Infinity'],
+      [{ coarseStepsPerFrame: 5 }, 'coarseStepsPerFrame: expected an even whole number from 4 to 68, got 5'],
       [{ maxMove: 100 }, 'maxMove: expected a number from 0 to 2 m, got 100'],
       [{ kP: 600 }, 'unknown option "kP"'],
     ];

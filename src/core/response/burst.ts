@@ -105,7 +105,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp * o.holdScale, kv: o.kv * o.holdScale, targets: hold, passiveTicks: 0, gainScales: legs },
     attacker: attacker1,
     impulse: args.impulse,
-    coarseAfter: o.coarseAfter,
+    coarseAfter: a ? o.coarseAfter : Math.max(o.coarseAfter, IMPULSE_FINE_TIME),
     coarseSteps: o.coarseStepsPerFrame,
     blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
   });
@@ -143,6 +143,8 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets: desired, passiveTicks: 0, gainScales: legs },
     attacker: attackerSpec(),
     impulse: args.impulse,
+    coarseAfter: a ? o.coarseAfter : undefined,
+    coarseSteps: o.coarseStepsPerFrame,
     blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
   });
   const tD = now();
@@ -260,6 +262,13 @@ const _pa = new Float32Array(POSE_STRIDE);
 const _pr = new Float32Array(POSE_STRIDE);
 const _bb = new Float32Array(BODY_FRAME_STRIDE);
 const _c = [0, 0, 0];
+
+/**
+ * A game's impulse (no attacker) keeps simulation 1's fine step this long after it, seconds, and
+ * simulation 2's throughout, as before options.coarseAfter went to 0 for the attacker's passes:
+ * the quality and reactions grids that measured that have no impulse.
+ */
+export const IMPULSE_FINE_TIME = 0.1;
 
 /** The blow (ResponseResult.blow) is the contacts' impulse up to this long after the strike's moment, seconds. */
 export const BLOW_WINDOW = 0.2;

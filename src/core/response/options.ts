@@ -39,16 +39,29 @@ export interface ResponseOptions {
   /** In simulation 1 the attacker leaves this long after the characters last touched, seconds. */
   attackerLeaveAfterContact: number;
   /**
-   * Simulation 1 steps coarsely from this long after the last contact (seconds; Infinity: never).
-   * The paper needs the small step for good contact, not for the tail.
+   * Both simulations step coarsely from this long after the last contact (seconds; Infinity:
+   * never), in every control tick in which the attacker is gone or cannot reach the recipient
+   * (near.ts), and finely again when it can. The paper needs the small step for good contact, not
+   * for the bodies apart. Measured on the quality grid of 96 and the reactions grid of 72, 0 here
+   * against 0.1 s after the last contact in simulation 1 alone before: no coarse tick with the
+   * characters touching; diverged passes 1 -> 2, both simulation 1's coarse tail at half gains,
+   * the recipient's right wrist past 500 rad/s as its hand hits the ground 0.73 and 0.83 s into
+   * it (the one before is of that kind too); no rule's fails up (footSkate 8, strength 8, delay 8,
+   * friction 36 -> 32), the reactions' hard hits falling or staggering the expected way 14 -> 16
+   * (front and back one more each), within 60 degrees of the blow 15 -> 16, the rest the same;
+   * the respond grid's substeps (a two-character one counted 2.24 single ones, as bench/physics
+   * measures) 3,505 -> 2,761 a response. 0.1 s with the rule: 2,844, friction 37.
    */
   coarseAfter: number;
   /**
-   * Steps a frame (1/60 s) in that tail: 6, steps of 2.8 ms (the small step is 0.49 ms). The tail
-   * holds the pose at half gains, its attacker gone; measured on the quality grid of 96 and the
-   * reactions grid of 72 against 17 a frame (0.98 ms): no divergence, every rule's fails within
-   * one of before, the reactions summary the same (25 of its 72 rows changed match), and
-   * simulation 1 about a quarter cheaper.
+   * Steps a frame (1/60 s) when stepping coarsely, even (each control tick takes half): 6, steps
+   * of 2.8 ms (the small step is 0.49 ms). Measured for simulation 1's tail, which holds the pose
+   * at half gains, its attacker gone, on the quality grid of 96 and the reactions grid of 72
+   * against 17 a frame (0.98 ms): no divergence, every rule's fails within one of before, the
+   * reactions summary the same (25 of its 72 rows changed match), and simulation 1 about a
+   * quarter cheaper. With coarseAfter's rule, 4 a frame: substeps 2,761 -> 2,621 a response, but
+   * within 60 degrees of the blow 16 -> 14, and the kick at 270 degrees gets a second hit inside
+   * its first transition (tests/wasm/response.test.ts).
    */
   coarseStepsPerFrame: number;
   /** The attacker follows its simulation for this long after the impact, then blends back over attackerBlendTime. */
@@ -142,7 +155,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   attackerSimTime: 0.5,
   attackerSimAfterStrike: 0.3,
   attackerLeaveAfterContact: 0.05,
-  coarseAfter: 0.1,
+  coarseAfter: 0,
   coarseStepsPerFrame: 6,
   attackerFollowTime: 4 / 30,
   attackerBlendTime: 0.25,

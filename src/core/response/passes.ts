@@ -13,6 +13,7 @@ import type { Character } from '../physics/character.ts';
 import { quatMulConjA, quatToRotationVector } from '../motion/quat.ts';
 import { CONTACT_BODY_A, CONTACT_BODY_B, CONTACT_CHAR_A, CONTACT_CHARACTER, CONTACT_IMPULSE, CONTACT_KIND, CONTACT_STRIDE, CONTACT_SUBSTEP } from '../physics/constants.ts';
 import { nameCharacters, type World } from '../physics/world.ts';
+import { Nearness } from './near.ts';
 
 /** The simulation's fixed step, seconds: the paper's 0.5 ms, as 1/2040 s so that 1/60 s is exactly 34 substeps. */
 export const SIM_DT = 1 / 2040;
@@ -73,11 +74,14 @@ export interface PassSpec {
   recipient: PassCharacter;
   attacker: PassCharacter | null;
   /**
-   * Seconds after the last contact (and once the attacker has left, with the recipient's targets
-   * held) after which the pass takes coarseSteps steps a frame (default SUBSTEPS_PER_TICK, twice
-   * SIM_DT): pass one's long tail after the burst.
+   * Seconds after the last contact between the characters (or the pass's start) from which a
+   * control tick takes coarseSteps / 2 steps instead of SUBSTEPS_PER_TICK, whenever there is no
+   * attacker or it cannot touch the recipient within the tick (near.ts Nearness): the small step
+   * is for the contact (paper section 4), not for the bodies apart (simulation 1's long tail,
+   * either simulation between the blows and after them). Undefined: fine steps throughout.
    */
   coarseAfter?: number;
+  /** Steps a frame (1/60 s) in a coarse tick's place, even (default 6: two ticks of 3, 2.8 ms each). */
   coarseSteps?: number;
   /** A game's hit: an impulse on a recipient body at the first substep. */
   impulse?: { body: number; point: [number, number, number]; impulse: [number, number, number] };
@@ -208,10 +212,12 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
     const ticks = (frames - 1) * TICKS_PER_FRAME;
     let lastGood = 0;
     let coarse = false;
-    const coarseSteps = spec.coarseSteps ?? SUBSTEPS_PER_TICK;
-    const heldTargets = spec.recipient.targets.length === 4 * JOINT_COUNT;
+    const coarseTickSteps = (spec.coarseSteps ?? 6) / TICKS_PER_FRAME;
+    if (!Number.isInteger(coarseTickSteps) || coarseTickSteps < 1) throw new Error(`Burst.Pass: coarseSteps: expected an even whole number of steps a frame, got ${spec.coarseSteps}`);
+    const coarseDt = 1 / (CONTROL_RATE * coarseTickSteps);
     const rVel = spec.recipient.feedForward ? targetVelocities(spec.recipient.targets) : null;
     const aVel = spec.attacker?.feedForward ? targetVelocities(spec.attacker.targets) : null;
+    const nearness = spec.attacker && spec.coarseAfter !== undefined ? new Nearness(def) : null;
     for (let tick = 0; tick < ticks; ) {
       const t = tick * SUBSTEPS_PER_TICK * SIM_DT;
       setTick(rc, spec.recipient, tick, rVel);
@@ -227,14 +233,17 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
           if (spec.attacker.rootServo) rootServo(ac, spec.attacker.rootServo, tick);
         }
       }
-      // Once the contact is over, the attacker gone and the targets held, the rest of the pass
-      // needs no fine step: a frame becomes one tick of coarseSteps steps.
-      if (!coarse && spec.coarseAfter !== undefined && ac === null && heldTargets && tick % TICKS_PER_FRAME === 0 && t - rec.contactEnd >= spec.coarseAfter) {
-        coarse = true;
-        world.set({ dt: 1 / (RECORD_RATE * coarseSteps) });
+      // Once the contact is over, a tick with the attacker gone or out of reach needs no fine step.
+      if (spec.coarseAfter !== undefined) {
+        const near = ac !== null && nearness!.near(rc, ac);
+        const c = !near && t - rec.contactEnd >= spec.coarseAfter;
+        if (c !== coarse) {
+          coarse = c;
+          world.set({ dt: coarse ? coarseDt : SIM_DT });
+        }
       }
-      const stepTicks = coarse ? TICKS_PER_FRAME : 1;
-      const r = world.step(coarse ? coarseSteps : SUBSTEPS_PER_TICK);
+      const dt = coarse ? coarseDt : SIM_DT;
+      const r = world.step(coarse ? coarseTickSteps : SUBSTEPS_PER_TICK);
       if (!r.ok) {
         rec.diverged = `${nameCharacters(r.message, new Map(ac ? [[rc.handle, 'the recipient'], [ac.handle, 'the attacker']] : [[rc.handle, 'the recipient']]))} (at ${t.toFixed(4)} s into the pass)`;
         break;
@@ -244,14 +253,14 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
         for (let i = 0; i < cs.length; i += CONTACT_STRIDE) {
           if (cs[i + CONTACT_KIND] !== CONTACT_CHARACTER) continue;
           rec.touched = true;
-          rec.contactEnd = Math.max(rec.contactEnd, t + (cs[i + CONTACT_SUBSTEP]! + 1) * SIM_DT * stepTicks);
+          rec.contactEnd = Math.max(rec.contactEnd, t + (cs[i + CONTACT_SUBSTEP]! + 1) * dt);
           const sign = cs[i + CONTACT_CHAR_A] === rc.handle ? 1 : -1;
           for (let a = 0; a < 3; a++) rec.impulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
           const by = cs[i + (sign > 0 ? CONTACT_BODY_B : CONTACT_BODY_A)]!;
           if (spec.blow && t < spec.blow.window && spec.blow.bodies.includes(by)) for (let a = 0; a < 3; a++) rec.blowImpulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
         }
       }
-      tick += stepTicks;
+      tick++;
       if (tick % TICKS_PER_FRAME === 0) {
         const f = tick / TICKS_PER_FRAME;
         record(f);

@@ -18,8 +18,8 @@
  * | attackerSimTime            | 0 to 5 s              | 0.5     |
  * | attackerSimAfterStrike     | 0 to 5 s              | 0.3     |
  * | attackerLeaveAfterContact  | 0 to 5 s              | 0.05    |
- * | coarseAfter                | 0 to 10 s, or Infinity (never) | 0.1 |
- * | coarseStepsPerFrame        | whole, 4 to 68        | 6       |
+ * | coarseAfter                | 0 to 10 s, or Infinity (never) | 0 |
+ * | coarseStepsPerFrame        | even, 4 to 68         | 6       |
  * | attackerFollowTime         | 0 to 2 s              | 4/30    |
  * | attackerBlendTime          | 0 to 2 s              | 0.25    |
  * | afterTime                  | 0 to 10 s             | 2       |
@@ -64,6 +64,8 @@ interface Range {
   /** The low bound itself is refused (a gain of 0). */
   above?: boolean;
   integer?: boolean;
+  /** Even whole numbers only (coarseStepsPerFrame: a control tick takes half). */
+  even?: boolean;
   /** Infinity is allowed as well (coarseAfter: never). */
   infinite?: boolean;
   unit: string;
@@ -85,7 +87,7 @@ export const RESPONSE_OPTION_RANGES: Readonly<Record<Exclude<keyof ResponseOptio
   attackerSimAfterStrike: r(0, 5, 's'),
   attackerLeaveAfterContact: r(0, 5, 's'),
   coarseAfter: r(0, 10, 's', { infinite: true }),
-  coarseStepsPerFrame: r(4, 68, '', { integer: true }),
+  coarseStepsPerFrame: r(4, 68, '', { integer: true, even: true }),
   attackerFollowTime: r(0, 2, 's'),
   attackerBlendTime: r(0, 2, 's'),
   afterTime: r(0, 10, 's'),
@@ -130,7 +132,7 @@ const shownKey = (k: string) => (k.length <= 80 ? k : `${k.slice(0, 80)}... (${k
 
 function describe(g: Range): string {
   const lo = g.above ? `more than ${g.lo}` : `${g.lo}`;
-  const kind = g.integer ? 'a whole number' : 'a number';
+  const kind = g.even ? 'an even whole number' : g.integer ? 'a whole number' : 'a number';
   const unit = g.unit ? ` ${g.unit}` : '';
   return `${kind} from ${lo} to ${g.hi}${unit}${g.infinite ? ', or Infinity' : ''}`;
 }
@@ -139,7 +141,7 @@ function checkRange(name: string, v: unknown, g: Range): void {
   const ok =
     typeof v === 'number' &&
     ((g.infinite && v === Infinity) ||
-      (Number.isFinite(v) && (g.above ? v > g.lo : v >= g.lo) && v <= g.hi && (!g.integer || Number.isInteger(v))));
+      (Number.isFinite(v) && (g.above ? v > g.lo : v >= g.lo) && v <= g.hi && (!g.integer || Number.isInteger(v)) && (!g.even || v % 2 === 0)));
   if (!ok) throw new Error(`${E}: ${name}: expected ${describe(g)}, got ${shown(v)}`);
 }
 
