@@ -35,6 +35,8 @@ export const RULES = {
   maxFootSkateMedianCm: 5,
   /** The output's centre of mass leaves simulation 2's by no more over the transition, cm. */
   maxDepartureCm: 15,
+  /** Where simulation 2's body touches the ground (its lowest point under 1 cm), the output's lowest point is no higher, cm. */
+  maxFloatCm: 3,
   /** Delay 0.1 vs 0.3 and friction 0.2 vs 1.0 differ by more than this in displacement or foot slip, cm. */
   minVariantDifferenceCm: 5,
   /** The low friction of the friction pair (its Coulomb bound, FrameAudit.frictionBoundCm). */
@@ -95,6 +97,12 @@ export interface FrameAudit {
    * simulations, respond(s, { simulations: true })).
    */
   departureCm: number;
+  /**
+   * How high the output hangs above the floor where simulation 2's body touches it (its lowest
+   * point under 1 cm): the output's lowest point there, the largest over the transition's inner
+   * frames, cm (a body held up by nothing; NaN without the result's simulations).
+   */
+  floatCm: number;
   /**
    * The most friction RULES.lowFriction could move the centre of mass beyond simulation 2's over the
    * transition, by Coulomb's law, cm: the ground's horizontal force (the centre of mass's
@@ -382,6 +390,24 @@ function departure(def: CharacterDefinition, rb: Float32Array, s2: Sim2Bodies | 
   return worst;
 }
 
+/** Lowest world y of a frame's bodies, metres. */
+function frameLowest(def: CharacterDefinition, bodies: ArrayLike<number>, k: number): number {
+  let low = Infinity;
+  for (let b = 0; b < BODY_COUNT; b++) low = Math.min(low, lowestOf(def, bodies, k * BODY_FRAME_STRIDE, b));
+  return low;
+}
+
+/** FrameAudit.floatCm of a result, metres (NaN without simulations). */
+function floating(def: CharacterDefinition, rb: Float32Array, s2: Sim2Bodies | undefined, n: number): number {
+  if (!s2) return NaN;
+  let worst = 0;
+  for (let j = 1; j < s2.frames - 1 && s2.from + j < n; j++) {
+    if (frameLowest(def, s2.bodies, j) > 0.01) continue;
+    worst = Math.max(worst, frameLowest(def, rb, s2.from + j));
+  }
+  return worst;
+}
+
 /** Audits one result from its frames (and the no-hit counterfactual rebuilt from its resolved scenario). */
 export function auditResponse(def: CharacterDefinition, library: MotionLibrary, r: ResponseResult): FrameAudit {
   const n = r.frameCount, fps = r.fps;
@@ -417,7 +443,7 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     return {
       ...common, t0: -1, t1: -1, transitionTime: 0, activeTime: 0, pushAwayRoot: NaN, pushAwayCom: NaN, pushSpeedCom: NaN,
       rootAtPush: [NaN, NaN], comAtPush: [NaN, NaN], peakJointSpeed: 0, peakJoint: 'none', peakRootSpeed: 0,
-      clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSlipCm: 0, footSkateCm: 0, departureCm: NaN, frictionBoundCm: NaN, attackerShiftCm: 0, attackerFootSkateCm: 0,
+      clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSlipCm: 0, footSkateCm: 0, departureCm: NaN, floatCm: NaN, frictionBoundCm: NaN, attackerShiftCm: 0, attackerFootSkateCm: 0,
       beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, n), attacker: maxAbsDiff(ap, cf.attacker, n) },
       beforeLift: { recipient: liftRange(rp, cf.recipient, n), attacker: liftRange(ap, cf.attacker, n) },
     };
@@ -471,6 +497,7 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     footSlipCm: plantedSlide(def, rb, t0, t1, fps) * 100,
     footSkateCm: plantedSlide(def, rb, t0, t1, fps, s2) * 100,
     departureCm: departure(def, rb, s2, t0, t1) * 100,
+    floatCm: floating(def, rb, s2, n) * 100,
     frictionBoundCm: frictionBound(def, s2, fps) * 100,
     attackerShiftCm: rootShift(ap, cf.attacker, t0, n) * 100,
     attackerFootSkateCm: Math.max(0, plantedSlide(def, ab, t0, n - 1, fps) - plantedSlide(def, cfAttackerBodies(def, cf.attacker, n), t0, n - 1, fps)) * 100,

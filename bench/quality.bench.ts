@@ -126,6 +126,11 @@ export default async function qualityBench(): Promise<object> {
           ...stats(contact.map((a) => a.departureCm)),
           ...failCount(contact, (a) => a.departureCm > RULES.maxDepartureCm),
         },
+        floating: {
+          rule: `where simulation 2's body touches the ground, the output's lowest point is at most ${RULES.maxFloatCm} cm above it over the transition (cm; a body held up by nothing)`,
+          ...stats(contact.map((a) => a.floatCm)),
+          ...failCount(contact, (a) => a.floatCm > RULES.maxFloatCm),
+        },
         attackerShift: {
           rule: "no rule: how far the attacker's root comes from where its own clip puts it after the impact (its simulation, and the push back out of the recipient), cm",
           ...stats(contact.map((a) => a.attackerShiftCm)),
