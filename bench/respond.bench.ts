@@ -35,7 +35,14 @@ function placementMs(ctx: ResponseContext, scenario: Scenario): number {
   return performance.now() - t0;
 }
 
-type Stages = Timings & { placementMs: number; clearanceMs: number };
+type Stages = Omit<Timings, 'physicsSteps'> & { placementMs: number; clearanceMs: number; steps: number };
+
+/**
+ * A step with both characters in the world counted as this many with the recipient alone, for the
+ * counted cost (bench/physics's usPerStepTwoCharactersWasm over usPerStepWasm: 1.9 and 2.06 on two
+ * runs of 2026-12-24).
+ */
+const PAIR_STEP_COST = 2;
 
 export default async function respondBench(): Promise<object> {
   const library = await loadShippedLibrary();
@@ -46,7 +53,7 @@ export default async function respondBench(): Promise<object> {
   const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
   const strikes = ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick'];
   const out: Record<string, unknown> = { databaseMs: round(databaseMs), recipient: 'humanoid3d_walk held at 0 s', facings: [0, 45, 90, 135, 180, 225, 270, 315] };
-  const all: number[] = [], allPlacement: number[] = [], allClearance: number[] = [];
+  const all: number[] = [], allPlacement: number[] = [], allClearance: number[] = [], allSteps: number[] = [];
   try {
     // Warm-up: the first response pays for JIT compilation.
     await computeResponse(ctx, { attackerClip: strikes[0]!, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 0 });
@@ -58,17 +65,20 @@ export default async function respondBench(): Promise<object> {
         const placement = placementMs(ctx, scenario);
         const clear0 = clearanceClock.ms;
         const r = await computeResponse(ctx, scenario);
-        timings.push({ ...r.timings, placementMs: placement, clearanceMs: clearanceClock.ms - clear0 });
+        const { physicsSteps, ...ms } = r.timings;
+        timings.push({ ...ms, placementMs: placement, clearanceMs: clearanceClock.ms - clear0, steps: physicsSteps.one + PAIR_STEP_COST * physicsSteps.two });
         if (r.warnings.some((w) => w.includes('diverged'))) diverged++;
         if (r.laterHits.length) withLaterHits++;
       }
       const stage = (k: keyof Stages) => ({ p50: round(quantile(timings.map((t) => t[k]), 0.5)), p95: round(quantile(timings.map((t) => t[k]), 0.95)) });
       all.push(...timings.map((t) => t.totalMs));
+      allSteps.push(...timings.map((t) => t.steps));
       allPlacement.push(...timings.map((t) => t.placementMs));
       allClearance.push(...timings.map((t) => t.clearanceMs));
       out[strike.replace('humanoid3d_', '')] = {
         p50Ms: stage('totalMs').p50,
         p95Ms: stage('totalMs').p95,
+        physicsSteps: stage('steps'),
         responsesWithADivergedPass: diverged,
         responsesWithLaterHits: withLaterHits,
         stages: {
@@ -85,6 +95,9 @@ export default async function respondBench(): Promise<object> {
   out.p95Ms = round(quantile(all, 0.95));
   out.placementMs = { p50: round(quantile(allPlacement, 0.5)), p95: round(quantile(allPlacement, 0.95)) };
   out.clearanceMs = { p50: round(quantile(allClearance, 0.5)), p95: round(quantile(allClearance, 0.95)) };
+  // The counted cost: the physics steps a response took (a two-character one as PAIR_STEP_COST), what
+  // issue 15's targets of 2,000 / 4,000 native substeps measure without the machine's noise.
+  out.physicsSteps = { p50: Math.round(quantile(allSteps, 0.5)), p95: Math.round(quantile(allSteps, 0.95)), pairStepCost: PAIR_STEP_COST, target: { p50: 2000, p95: 4000 } };
   out.targets = { p50Ms: 50, p95Ms: 100 };
   return out;
 }

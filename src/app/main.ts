@@ -321,7 +321,7 @@ function onResult(key: string, r: ResponseResult, ms: number): void {
       statusLine.textContent = `${text}\ncomputed in ${(ms / 1000).toFixed(1)} s (hover for the figures)`;
       statusLine.title =
         `response in ${ms.toFixed(0)} ms (simulation 1 ${t.sim1Ms.toFixed(0)}, search ${t.searchMs.toFixed(0)}, ` +
-        `simulation 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms)` +
+        `simulation 2 ${t.sim2Ms.toFixed(0)}, blend ${t.blendMs.toFixed(0)} ms; physics steps ${t.physicsSteps.one + t.physicsSteps.two}, ${t.physicsSteps.two} with both characters)` +
         (r.match ? `; found ${r.match.clip} at ${r.match.clipTime.toFixed(2)} s` : '') +
         (r.quality ? `\n${qualityLine(r.quality)}` : '');
       const warnings = r.warnings ?? [];

@@ -70,8 +70,8 @@ describe('a pass with coarseAfter', () => {
     return { frames: 13, friction: 1, recipient: character(0), attacker: character(attackerX), coarseAfter, coarseSteps: 6 };
   }
 
-  /** Substeps a pass takes (the sum of World.step's arguments). */
-  function substepsOf(s: ReturnType<typeof spec>): { substeps: number; time: number } {
+  /** A new world (in `world`) that counts the steps asked of it (the sum of World.step's arguments). */
+  function countingWorld(): () => number {
     world = p.createWorld({ dt: SIM_DT });
     let substeps = 0;
     const step = world.step.bind(world);
@@ -79,11 +79,20 @@ describe('a pass with coarseAfter', () => {
       substeps += n;
       return step(n);
     };
-    const t0 = world.time;
-    runPass(world, HUMANOID, s);
-    const time = world.time - t0;
-    expect(world.dt).toBe(SIM_DT);
-    world.free();
+    return () => substeps;
+  }
+
+  /** Substeps a pass takes; the record's own count must agree. */
+  function substepsOf(s: ReturnType<typeof spec>): { substeps: number; time: number } {
+    const count = countingWorld();
+    const t0 = world!.time;
+    const rec = runPass(world!, HUMANOID, s);
+    const time = world!.time - t0;
+    const substeps = count();
+    expect(world!.dt).toBe(SIM_DT);
+    // every step here had both characters in the world (the attacker never leaves these passes)
+    expect(rec.steps).toEqual({ one: 0, two: substeps });
+    world!.free();
     world = null;
     return { substeps, time };
   }
@@ -97,6 +106,13 @@ describe('a pass with coarseAfter', () => {
     expect(substepsOf(spec(3, undefined)).substeps).toBe(ticks * SUBSTEPS_PER_TICK);
     // Side by side, 0.5 m apart: always within reach.
     expect(substepsOf(spec(0.5, 0)).substeps).toBe(ticks * SUBSTEPS_PER_TICK);
+  });
+
+  test('counts the steps taken alone once the attacker has left the world', () => {
+    const count = countingWorld();
+    // the attacker leaves after 4 control ticks
+    const rec = runPass(world!, HUMANOID, { ...spec(3, undefined), attacker: { ...spec(3, undefined).attacker, activeTicks: 4 } });
+    expect(rec.steps).toEqual({ one: count() - 4 * SUBSTEPS_PER_TICK, two: 4 * SUBSTEPS_PER_TICK });
   });
 
   test('refuses an odd number of coarse steps a frame', () => {

@@ -232,11 +232,14 @@ export function afterFramesOf(o: ResponseOptions, b: Burst): number {
  */
 export function stageTimes(t0: number, tEnd: number, bursts: Burst[]): Timings {
   let sim1Ms = 0, searchMs = 0, sim2Ms = 0;
+  const physicsSteps = { one: 0, two: 0 };
   for (const b of bursts) {
     sim1Ms += b.times.tB - b.times.tA;
     searchMs += b.times.tC - b.times.tB;
     sim2Ms += b.times.tD - b.times.tC;
+    physicsSteps.one += b.steps.one;
+    physicsSteps.two += b.steps.two;
   }
   const totalMs = tEnd - t0;
-  return { sim1Ms, searchMs, sim2Ms, blendMs: totalMs - sim1Ms - searchMs - sim2Ms, totalMs };
+  return { sim1Ms, searchMs, sim2Ms, blendMs: totalMs - sim1Ms - searchMs - sim2Ms, totalMs, physicsSteps };
 }

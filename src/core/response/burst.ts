@@ -130,6 +130,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
 
   // Simulation 2 and the final blend for a match (the stage times count simulation 2's physics as its own).
   let physics2Ms = 0;
+  const steps = { one: rec1.steps.one, two: rec1.steps.two };
   const secondPass = async (m: SearchMatch) => {
     const mClip = resolveClip(ctx.library, m.clipName, 'match');
     const K = Math.max(1, Math.round(m.handoverTime * fps));
@@ -155,6 +156,8 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
       blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
     });
     physics2Ms += now() - tP;
+    steps.one += rec2.steps.one;
+    steps.two += rec2.steps.two;
     // Final blend: the found clip placed on simulation 2's last frame (clipPlacement).
     const clipAt = new Float32Array(POSE_STRIDE);
     samplePose(mClip, m.clipTime, clipAt);
@@ -193,7 +196,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
-  return { K, T, m, mClip, placement, blendHold, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD } };
+  return { K, T, m, mClip, placement, blendHold, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD }, steps };
 }
 
 /**

@@ -100,7 +100,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     transition: { start: 0, end: b.T },
     blow: null,
     trajectories: out.trajectories,
-    timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0 },
+    timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0, physicsSteps: { ...b.steps } },
     quality: measureResponseQuality(ctx.character, { recipientPoses: out.poses, fps: RECORD_RATE, t0: 0, t1: b.K, delay, recipientBodies: out.bodies }),
     laterHits: [],
     warnings: b.warnings,

@@ -111,6 +111,8 @@ export interface PassRecord {
   blowImpulse: [number, number, number];
   /** Null, or the divergence message; frames after it repeat the last good frame. */
   diverged: string | null;
+  /** Physics steps the pass took with the recipient alone in the world, and with both characters (the machine-independent cost). */
+  steps: { one: number; two: number };
 }
 
 const _torque = new Float64Array(3 * JOINT_COUNT);
@@ -191,6 +193,7 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
     impulse: [0, 0, 0],
     blowImpulse: [0, 0, 0],
     diverged: null,
+    steps: { one: 0, two: 0 },
   };
   world.set({ friction: spec.friction });
   const rc = world.addCharacter(scaledDefinition(def, spec.recipient.massScales), { kp: spec.recipient.kp, kv: spec.recipient.kv });
@@ -243,7 +246,10 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
         }
       }
       const dt = coarse ? coarseDt : SIM_DT;
-      const r = world.step(coarse ? coarseTickSteps : SUBSTEPS_PER_TICK);
+      const n = coarse ? coarseTickSteps : SUBSTEPS_PER_TICK;
+      if (ac) rec.steps.two += n;
+      else rec.steps.one += n;
+      const r = world.step(n);
       if (!r.ok) {
         rec.diverged = `${nameCharacters(r.message, new Map(ac ? [[rc.handle, 'the recipient'], [ac.handle, 'the attacker']] : [[rc.handle, 'the recipient']]))} (at ${t.toFixed(4)} s into the pass)`;
         break;

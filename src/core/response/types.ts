@@ -145,6 +145,11 @@ export interface Timings {
   sim2Ms: number;
   blendMs: number;
   totalMs: number;
+  /**
+   * The physics steps the response took (every pass of every burst), with the recipient alone in
+   * the world and with both characters: its cost in units no machine changes.
+   */
+  physicsSteps: { one: number; two: number };
 }
 
 /** One character's motion at the display rate. */
