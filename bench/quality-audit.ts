@@ -190,9 +190,16 @@ function lowestOf(def: CharacterDefinition, bodies: ArrayLike<number>, frameOffs
   return low;
 }
 
+/** Lowest world y of frame k's bodies, metres. */
+function frameLowest(def: CharacterDefinition, bodies: ArrayLike<number>, k: number): number {
+  let low = Infinity;
+  for (let b = 0; b < BODY_COUNT; b++) low = Math.min(low, lowestOf(def, bodies, k * BODY_FRAME_STRIDE, b));
+  return low;
+}
+
 function deepestBelowGround(def: CharacterDefinition, bodies: Float32Array, frames: number): number {
   let low = 0;
-  for (let k = 0; k < frames; k++) for (let b = 0; b < BODY_COUNT; b++) low = Math.min(low, lowestOf(def, bodies, k * BODY_FRAME_STRIDE, b));
+  for (let k = 0; k < frames; k++) low = Math.min(low, frameLowest(def, bodies, k));
   return -low;
 }
 
@@ -388,13 +395,6 @@ function departure(def: CharacterDefinition, rb: Float32Array, s2: Sim2Bodies | 
     worst = Math.max(worst, Math.hypot(a[0]! - b[0]!, a[2]! - b[2]!));
   }
   return worst;
-}
-
-/** Lowest world y of a frame's bodies, metres. */
-function frameLowest(def: CharacterDefinition, bodies: ArrayLike<number>, k: number): number {
-  let low = Infinity;
-  for (let b = 0; b < BODY_COUNT; b++) low = Math.min(low, lowestOf(def, bodies, k * BODY_FRAME_STRIDE, b));
-  return low;
 }
 
 /** FrameAudit.floatCm of a result, metres (NaN without simulations). */

@@ -128,7 +128,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const candidates = [found.best, ...found.alternatives];
   let m = constraints ? chooseMatch(def, ctx, candidates, constraints, o, sim1, args.delay) : found.best;
 
-  // Simulation 2 and the final blend for a match (the stage times count simulation 2's physics as its own).
+  // Simulation 2 for a match, and where its found clip goes (the stage times count simulation 2's physics as its own).
   let physics2Ms = 0;
   const steps = { one: rec1.steps.one, two: rec1.steps.two };
   const secondPass = async (m: SearchMatch) => {
@@ -158,14 +158,14 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     physics2Ms += now() - tP;
     steps.one += rec2.steps.one;
     steps.two += rec2.steps.two;
-    // Final blend: the found clip placed on simulation 2's last frame (clipPlacement).
+    // The found clip placed on simulation 2's last frame (clipPlacement), and the turn of the pelvis
+    // the final blend must make to join it there.
     const clipAt = new Float32Array(POSE_STRIDE);
     samplePose(mClip, m.clipTime, clipAt);
     const placement = clipPlacement(def, clipAt, rec2.recipientPoses, rec2.recipientBodies, K);
-    // The blend starts when the blow is over (options.contactHold).
-    const blendHold = Math.min(Math.ceil(rec2.contactEnd * fps - 1e-9), Math.floor(K * o.contactHold));
-    const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement, blendHold);
-    return { m, mClip, K, T, rec2, placement, blendHold, clipFrames, transition, feet, turn: handoverTurn(def, ctx, m, rec2.recipientPoses, rec2.recipientBodies, K) };
+    placePose(placement, clipAt);
+    const turn = quatAngleBetween(rec2.recipientPoses, K * POSE_STRIDE + POSE_ROOT_ROT, clipAt, POSE_ROOT_ROT);
+    return { m, mClip, K, T, rec2, placement, turn };
   };
   let pass = await secondPass(m);
   // Simulation 2 can end a fall otherwise than simulation 1, which the search compared (its
@@ -190,8 +190,12 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
       }
     }
   }
-  const { mClip, K, T, rec2, placement, blendHold, clipFrames, transition, feet } = pass;
+  const { mClip, K, T, rec2, placement } = pass;
   const tD = tC + physics2Ms;
+
+  // Final blend; it starts when the blow is over (options.contactHold).
+  const blendHold = Math.min(Math.ceil(rec2.contactEnd * fps - 1e-9), Math.floor(K * o.contactHold));
+  const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement, blendHold);
 
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
@@ -261,18 +265,6 @@ export function clipPlacement(def: CharacterDefinition, clipAt: Float32Array, si
   const c = dcos(yaw), sn = dsin(yaw);
   return { yaw, x: cSim[0]! - (c * cClip[0]! + sn * cClip[2]!), z: cSim[2]! - (-sn * cClip[0]! + c * cClip[2]!) };
 }
-
-/**
- * How far (radians) the blend must turn the pelvis at the hand-over to join match `c`: the angle
- * between simulation 2's pelvis at frame K and the match frame's, placed there by clipPlacement.
- */
-export function handoverTurn(def: CharacterDefinition, ctx: ResponseContext, c: SearchMatch, sim2: Float32Array, sim2Bodies: Float32Array, K: number): number {
-  samplePose(resolveClip(ctx.library, c.clipName, 'match'), c.clipTime, _pt);
-  placePose(clipPlacement(def, _pt, sim2, sim2Bodies, K), _pt);
-  return quatAngleBetween(sim2, K * POSE_STRIDE + POSE_ROOT_ROT, _pt, POSE_ROOT_ROT);
-}
-
-const _pt = new Float32Array(POSE_STRIDE);
 
 /**
  * The final blend of simulation 2's K + 1 frames over the found clip placed by `placement`, its

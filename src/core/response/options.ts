@@ -89,7 +89,8 @@ export interface ResponseOptions {
   minActiveTime: number;
   /**
    * The largest turn of the pelvis the final blend may make at the hand-over to join the found
-   * clip (radians); past it the match is chosen again (burst.ts handoverTurn).
+   * clip (radians): the angle between simulation 2's pelvis at the hand-over and the placed match
+   * frame's. Past it the match is chosen again (burst.ts runBurst).
    */
   maxHandoverTurn: number;
   /**
