@@ -7,7 +7,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
 import { bodyLowestY } from '../../src/core/response/quality.ts';
-import { liftSwingFeet, STEP_STEPPED_HEIGHT, stepFeet, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
+import { liftSwingFeet, STEP_STEPPED_HEIGHT, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
 
 import { rng } from './search.fixture.ts';
 
@@ -570,6 +570,46 @@ describe('stepFeet', () => {
       // (the hop stretches the standing leg past its reach for a few frames: a centimetre or two)
       expect(slid).toBeLessThan(0.03);
     }
+  });
+
+  /** A dragged stance whose right foot the blend has in the air over `up` (frame indices): 12 cm up, by IK. */
+  const swingingRight = (frames: number, up: (k: number) => boolean) => {
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.015, 0, 0]);
+    const b = fk(poses, frames);
+    const foot = LEG_PARTS.right.foot;
+    for (let k = 0; k < frames; k++) {
+      if (!up(k)) continue;
+      const [x, y, z] = at(b, foot, k);
+      twoBoneIk(HUMANOID, poses, k * POSE_STRIDE, 'right', new Float64Array([x, y + 0.12, z]));
+    }
+    return poses;
+  };
+
+  test.each([
+    ['down at frame 0', (k: number, K: number) => k > 0 && k < K],
+    ['in the air at frame 0', (k: number, K: number) => k < K],
+    ['in the air at both ends', () => true],
+  ])('a foot steps only while the other supports the body: the other foot %s', (_, up) => {
+    const frames = 19, K = frames - 1;
+    const poses = swingingRight(frames, (k) => up(k, K));
+    const b0 = fk(poses, frames);
+    const left = LEG_PARTS.left.foot, right = LEG_PARTS.right.foot;
+    // Before: the left foot slides along the ground while the right one is in the air.
+    let dragged = 0;
+    for (let k = 1; k < frames; k++) if (sole(b0, left, k - 1) < 0.05 && sole(b0, left, k) < 0.05) dragged += contactSlide(b0, left, k);
+    expect(dragged).toBeGreaterThan(0.2);
+    expect(stepFeet(HUMANOID, poses, frames)).toBeGreaterThan(1);
+    const b = fk(poses, frames);
+    let slid = 0, lifted = 0;
+    for (let k = 1; k < frames; k++) {
+      // Always a foot on the ground (a leg stretched toward a held foot falls a few millimetres short).
+      expect(Math.min(sole(b, left, k), sole(b, right, k))).toBeLessThan(SUPPORT_HEIGHT + 0.005);
+      if (sole(b, left, k - 1) < 0.05 && sole(b, left, k) < 0.05) slid += contactSlide(b, left, k);
+      lifted = Math.max(lifted, sole(b, left, k));
+    }
+    expect(slid).toBeLessThan(0.03);
+    expect(lifted).toBeGreaterThan(0.05);
+    expectUnitQuats(poses, frames);
   });
 
   test('leaves alone feet that stand still, and a foot that steps already', () => {

@@ -110,9 +110,20 @@ export const STEP_STEPPED_HEIGHT = 0.08;
 /** Fewest frames a step takes: a shorter transition leaves its feet to lockFeet. */
 export const STEP_MIN_FRAMES = 6;
 
+/** A foot supports the body while its sole is lower than this, metres (the quality audit's floating rule allows 3 cm). */
+export const SUPPORT_HEIGHT = 0.025;
+
 const _p0 = new Float64Array(7);
-const _pK = new Float64Array(7);
+const _p1 = new Float64Array(7);
 const _rot = new Float64Array(4);
+
+/**
+ * One foot's move in stepFeet, over frames a..b (held at `from` before a if `hold`, at `to` after
+ * b if `to` is a place): from a place (the foot body's position and rotation, 7 floats) to a place or
+ * onto the foot's own track; a foot on the ground lifts by `height` on the way, one in the air
+ * comes down along the whole move.
+ */
+interface Move { leg: Leg; foot: number; a: number; b: number; from: Float64Array; to: Float64Array | 'track'; height: number; air: boolean; hold: boolean }
 
 /**
  * Steps, in place, each foot of `frames` poses (the final blend's transition, frame 0 simulation
@@ -124,23 +135,44 @@ const _rot = new Float64Array(4);
  * of the attacker), which a viewer reads as skating. Instead the foot stays where it stood at
  * frame 0, lifts (STEP_HEIGHT at its highest), travels while in the air, and stays where it stands
  * at the last frame, by two-bone IK (ik.ts) on its leg: a stagger step. Two such feet step one
- * after the other (the one with farther to go first), each over half the transition. The root and
- * the other joints are untouched, and frames 0 and frames - 1 are not written. Returns the number
- * of feet stepped.
+ * after the other (the one with farther to go first), each over half the transition.
+ *
+ * A step lifts a foot only while the other one supports the body (its sole under SUPPORT_HEIGHT).
+ * Stepped alone over the whole transition under a leg that the blend has in the air (a walk's
+ * swing at the impact, a spin's or a kick's leg in the found clip), the body hung with both feet
+ * off a floor that simulation 2 stood on: 45 of the 96 responses of the quality grid floated by
+ * more than 3 cm from this step alone. So where the other foot is in the air somewhere over the
+ * transition, the feet take turns:
+ * - the other foot down at frame 0: it stays where it stood while the first foot steps, over the
+ *   transition's first half, then goes onto its own track over the second half;
+ * - the other foot in the air at frame 0: it comes down early (by a third of the transition, or
+ *   where its own track lands if sooner), where it stands at the last frame (or below that, on the
+ *   ground, if it is in the air there), then the first foot steps, and then, if it ends in the
+ *   air, the other foot goes onto its own track over the last third of what is left.
+ *
+ * The root and the other joints are untouched, and frames 0 and frames - 1 are not written.
+ * Returns the number of feet moved.
  */
 export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: number): number {
   const K = frames - 1;
   if (K < STEP_MIN_FRAMES + 1) return 0;
   const bodies = new Float32Array(frames * BODY_FRAME_STRIDE);
   computeBodyTransforms(def, poses, frames, bodies);
+  const sole = (k: number, foot: number) => bodyLowestY(def, bodies, k * BODY_FRAME_STRIDE, foot);
+  const place = (k: number, foot: number, drop = 0) => {
+    const p = new Float64Array(7);
+    for (let c = 0; c < 7; c++) p[c] = bodies[k * BODY_FRAME_STRIDE + foot * BODY_STRIDE + c]!;
+    p[1]! -= drop;
+    return p;
+  };
   const steps: { leg: Leg; foot: number; d: number }[] = [];
   for (const { leg, foot } of FEET) {
     const o0 = foot * BODY_STRIDE, oK = K * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
-    if (!(bodyLowestY(def, bodies, 0, foot) < STEP_DOWN_HEIGHT) || !(bodyLowestY(def, bodies, K * BODY_FRAME_STRIDE, foot) < STEP_DOWN_HEIGHT)) continue;
+    if (!(sole(0, foot) < STEP_DOWN_HEIGHT) || !(sole(K, foot) < STEP_DOWN_HEIGHT)) continue;
     const d = Math.hypot(bodies[oK]! - bodies[o0]!, bodies[oK + 2]! - bodies[o0 + 2]!);
     if (!(d > STEP_DISTANCE)) continue;
     let high = 0;
-    for (let k = 1; k < K; k++) high = Math.max(high, bodyLowestY(def, bodies, k * BODY_FRAME_STRIDE, foot));
+    for (let k = 1; k < K; k++) high = Math.max(high, sole(k, foot));
     // It steps already if it rises as high as a step (a walk's swing lifts the sole 11-12 cm); a
     // foot the blend drags along the ground and then lifts a few centimetres still slides (a kick's
     // blend dragged one 30 cm in 5 frames, then lifted it 5 cm).
@@ -149,25 +181,54 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
   }
   if (steps.length === 0) return 0;
   steps.sort((a, b) => b.d - a.d);
-  const mid = steps.length === 2 ? Math.round(K / 2) : K - 1;
-  steps.forEach(({ leg, foot }, i) => {
-    const a = i === 0 ? 1 : mid, b = i === 0 ? mid : K - 1;
-    if (b - a < STEP_MIN_FRAMES / (steps.length === 2 ? 2 : 1)) return;
-    for (let c = 0; c < 7; c++) {
-      _p0[c] = bodies[foot * BODY_STRIDE + c]!;
-      _pK[c] = bodies[K * BODY_FRAME_STRIDE + foot * BODY_STRIDE + c]!;
+  const mid = Math.round(K / 2);
+  const moves: Move[] = [];
+  const step = (f: { leg: Leg; foot: number }, a: number, b: number): Move => ({ ...f, a, b, from: place(0, f.foot), to: place(K, f.foot), height: STEP_HEIGHT, air: false, hold: true });
+  if (steps.length === 2) {
+    moves.push(step(steps[0]!, 1, mid), step(steps[1]!, mid, K - 1));
+  } else {
+    const first = steps[0]!;
+    const other = FEET.find((f) => f.foot !== first.foot)!;
+    const down = (k: number) => sole(k, other.foot) < SUPPORT_HEIGHT;
+    let always = true;
+    for (let k = 1; k < K && always; k++) always = down(k);
+    if (always) {
+      moves.push(step(first, 1, K - 1));
+    } else if (sole(0, other.foot) < STEP_DOWN_HEIGHT) {
+      const held = place(0, other.foot);
+      const travel = Math.hypot(bodies[(K - 1) * BODY_FRAME_STRIDE + other.foot * BODY_STRIDE]! - held[0]!, bodies[(K - 1) * BODY_FRAME_STRIDE + other.foot * BODY_STRIDE + 2]! - held[2]!);
+      moves.push(step(first, 1, mid), { ...other, a: mid, b: K - 1, from: held, to: 'track', height: travel > STEP_DISTANCE ? STEP_HEIGHT : 0, air: false, hold: true });
+    } else {
+      let land = 1;
+      while (land < K && !down(land)) land++;
+      land = Math.min(land, Math.max(STEP_MIN_FRAMES / 2, Math.round(K / 3)));
+      const endsDown = sole(K, other.foot) < STEP_DOWN_HEIGHT;
+      const stand = place(K, other.foot, endsDown ? 0 : sole(K, other.foot));
+      const stepEnd = endsDown ? K - 1 : land + Math.round((2 * (K - 1 - land)) / 3);
+      if (stepEnd - land >= STEP_MIN_FRAMES / 2) {
+        moves.push({ ...other, a: 1, b: land, from: place(0, other.foot), to: stand, height: 0, air: true, hold: true }, step(first, land, stepEnd));
+        if (!endsDown) moves.push({ ...other, a: stepEnd, b: K - 1, from: stand, to: 'track', height: 0, air: false, hold: false });
+      }
     }
-    if (_p0[3]! * _pK[3]! + _p0[4]! * _pK[4]! + _p0[5]! * _pK[5]! + _p0[6]! * _pK[6]! < 0) for (let c = 3; c < 7; c++) _pK[c] = -_pK[c]!;
+  }
+  for (const { leg, foot, a, b, from, to, height, air, hold } of moves) {
+    if (b - a < STEP_MIN_FRAMES / 2 && !air) continue;
     for (let k = 1; k < K; k++) {
+      if (k < a && !hold) continue;
       const u = k <= a ? 0 : k >= b ? 1 : (k - a) / (b - a);
-      // Up first, across while in the air, down last.
-      const x = Math.min(1, Math.max(0, (u - 0.25) / 0.5)), g = x * x * (3 - 2 * x);
-      const lift = k > a && k < b ? STEP_HEIGHT * Math.min(1, 3 * Math.min(u, 1 - u)) : 0;
-      for (let c = 0; c < 3; c++) _target[c] = (1 - g) * _p0[c]! + g * _pK[c]!;
+      if (to === 'track' && u === 1) break;
+      for (let c = 0; c < 7; c++) _p0[c] = from[c]!;
+      if (to === 'track') for (let c = 0; c < 7; c++) _p1[c] = bodies[k * BODY_FRAME_STRIDE + foot * BODY_STRIDE + c]!;
+      else _p1.set(to);
+      if (_p0[3]! * _p1[3]! + _p0[4]! * _p1[4]! + _p0[5]! * _p1[5]! + _p0[6]! * _p1[6]! < 0) for (let c = 3; c < 7; c++) _p1[c] = -_p1[c]!;
+      // Up first, across while in the air, down last (a foot already in the air comes down along the whole move).
+      const x = air ? u : Math.min(1, Math.max(0, (u - 0.25) / 0.5)), g = x * x * (3 - 2 * x);
+      const lift = k > a && k < b ? height * Math.min(1, 3 * Math.min(u, 1 - u)) : 0;
+      for (let c = 0; c < 3; c++) _target[c] = (1 - g) * _p0[c]! + g * _p1[c]!;
       _target[1]! += lift;
-      quatSlerp(_p0, 3, _pK, 3, g, _rot, 0);
+      quatSlerp(_p0, 3, _p1, 3, g, _rot, 0);
       twoBoneIk(def, poses, k * POSE_STRIDE, leg, _target, 0, _rot, 0);
     }
-  });
-  return steps.length;
+  }
+  return moves.length;
 }
