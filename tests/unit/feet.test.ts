@@ -7,7 +7,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
 import { bodyLowestY } from '../../src/core/response/quality.ts';
-import { liftSwingFeet, STEP_STEPPED_HEIGHT, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
+import { liftSwingFeet, SETTLE_FRAMES, STEP_STEPPED_HEIGHT, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
 
 import { rng } from './search.fixture.ts';
 
@@ -610,6 +610,32 @@ describe('stepFeet', () => {
     expect(slid).toBeLessThan(0.03);
     expect(lifted).toBeGreaterThan(0.05);
     expectUnitQuats(poses, frames);
+  });
+
+  test('a foot that lands where the last frame holds it a little above the ground stands on the ground until the end', () => {
+    const frames = 19, K = frames - 1;
+    // Both feet dragged 27 cm, and the last frame (the found clip's) 3.3 cm up: its soles hover there.
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.015, 0, 0]);
+    const left = LEG_PARTS.left.foot, right = LEG_PARTS.right.foot;
+    // (the walk's frame 0 has one sole 1.8 cm above the other: set it level first)
+    const level = fk(poses, frames);
+    const [high, leg] = sole(level, left, 0) > sole(level, right, 0) ? [left, 'left' as const] : [right, 'right' as const];
+    const dy = Math.abs(sole(level, left, 0) - sole(level, right, 0));
+    for (let k = 0; k < frames; k++) {
+      const [x, y, z] = at(level, high, k);
+      twoBoneIk(HUMANOID, poses, k * POSE_STRIDE, leg, new Float64Array([x, y - dy, z]));
+    }
+    poses[K * POSE_STRIDE + 1]! += 0.033;
+    const b0 = fk(poses, frames);
+    for (const f of [left, right]) {
+      expect(sole(b0, f, K)).toBeGreaterThan(SUPPORT_HEIGHT);
+      expect(sole(b0, f, K)).toBeLessThan(0.04);
+    }
+    expect(stepFeet(HUMANOID, poses, frames)).toBe(2);
+    const b = fk(poses, frames);
+    for (let k = 1; k < K; k++) expect(Math.min(sole(b, left, k), sole(b, right, k))).toBeLessThan(SUPPORT_HEIGHT);
+    // ... and rises to the last frame's height over the settling frames, not in one.
+    for (const f of [left, right]) for (let k = K - SETTLE_FRAMES + 1; k <= K; k++) expect(Math.abs(sole(b, f, k) - sole(b, f, k - 1))).toBeLessThan(0.033 / 2);
   });
 
   test('leaves alone feet that stand still, and a foot that steps already', () => {

@@ -110,6 +110,8 @@ export const STEP_STEPPED_HEIGHT = 0.08;
 /** Fewest frames a step takes: a shorter transition leaves its feet to lockFeet. */
 export const STEP_MIN_FRAMES = 6;
 
+/** Frames over which a foot held on the ground settles from, and back to, the first and last frames' height, where that is above the ground. */
+export const SETTLE_FRAMES = 3;
 /** A foot supports the body while its sole is lower than this, metres (the quality audit's floating rule allows 3 cm). */
 export const SUPPORT_HEIGHT = 0.025;
 
@@ -121,9 +123,10 @@ const _rot = new Float64Array(4);
  * One foot's move in stepFeet, over frames a..b (held at `from` before a if `hold`, at `to` after
  * b if `to` is a place): from a place (the foot body's position and rotation, 7 floats) to a place or
  * onto the foot's own track; a foot on the ground lifts by `height` on the way, one in the air
- * comes down along the whole move.
+ * comes down along the whole move. fromSole and toSole: how high the sole is above the ground at
+ * either place, which the foot settles onto the ground away from the ends (SETTLE_FRAMES).
  */
-interface Move { leg: Leg; foot: number; a: number; b: number; from: Float64Array; to: Float64Array | 'track'; height: number; air: boolean; hold: boolean }
+interface Move { leg: Leg; foot: number; a: number; b: number; from: Float64Array; to: Float64Array | 'track'; height: number; air: boolean; hold: boolean; fromSole: number; toSole: number }
 
 /**
  * Steps, in place, each foot of `frames` poses (the final blend's transition, frame 0 simulation
@@ -183,9 +186,12 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
   steps.sort((a, b) => b.d - a.d);
   const mid = Math.round(K / 2);
   const moves: Move[] = [];
-  const step = (f: { leg: Leg; foot: number }, a: number, b: number): Move => ({ ...f, a, b, from: place(0, f.foot), to: place(K, f.foot), height: STEP_HEIGHT, air: false, hold: true });
+  const above = (k: number, foot: number) => Math.max(0, sole(k, foot));
+  const step = (f: { leg: Leg; foot: number }, a: number, b: number): Move => ({ ...f, a, b, from: place(0, f.foot), to: place(K, f.foot), height: STEP_HEIGHT, air: false, hold: true, fromSole: above(0, f.foot), toSole: above(K, f.foot) });
+  // The last step lands before the feet settle back to the found clip's last frame.
+  const lastLanding = (a: number) => (K - SETTLE_FRAMES - a >= STEP_MIN_FRAMES / 2 ? K - SETTLE_FRAMES : K - 1);
   if (steps.length === 2) {
-    moves.push(step(steps[0]!, 1, mid), step(steps[1]!, mid, K - 1));
+    moves.push(step(steps[0]!, 1, mid), step(steps[1]!, mid, lastLanding(mid)));
   } else {
     const first = steps[0]!;
     const other = FEET.find((f) => f.foot !== first.foot)!;
@@ -193,25 +199,25 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
     let always = true;
     for (let k = 1; k < K && always; k++) always = down(k);
     if (always) {
-      moves.push(step(first, 1, K - 1));
+      moves.push(step(first, 1, lastLanding(1)));
     } else if (sole(0, other.foot) < STEP_DOWN_HEIGHT) {
       const held = place(0, other.foot);
       const travel = Math.hypot(bodies[(K - 1) * BODY_FRAME_STRIDE + other.foot * BODY_STRIDE]! - held[0]!, bodies[(K - 1) * BODY_FRAME_STRIDE + other.foot * BODY_STRIDE + 2]! - held[2]!);
-      moves.push(step(first, 1, mid), { ...other, a: mid, b: K - 1, from: held, to: 'track', height: travel > STEP_DISTANCE ? STEP_HEIGHT : 0, air: false, hold: true });
+      moves.push(step(first, 1, mid), { ...other, a: mid, b: K - 1, from: held, to: 'track', height: travel > STEP_DISTANCE ? STEP_HEIGHT : 0, air: false, hold: true, fromSole: above(0, other.foot), toSole: 0 });
     } else {
       let land = 1;
       while (land < K && !down(land)) land++;
       land = Math.min(land, Math.max(STEP_MIN_FRAMES / 2, Math.round(K / 3)));
       const endsDown = sole(K, other.foot) < STEP_DOWN_HEIGHT;
       const stand = place(K, other.foot, endsDown ? 0 : sole(K, other.foot));
-      const stepEnd = endsDown ? K - 1 : land + Math.round((2 * (K - 1 - land)) / 3);
+      const stepEnd = endsDown ? lastLanding(land) : land + Math.round((2 * (K - 1 - land)) / 3);
       if (stepEnd - land >= STEP_MIN_FRAMES / 2) {
-        moves.push({ ...other, a: 1, b: land, from: place(0, other.foot), to: stand, height: 0, air: true, hold: true }, step(first, land, stepEnd));
-        if (!endsDown) moves.push({ ...other, a: stepEnd, b: K - 1, from: stand, to: 'track', height: 0, air: false, hold: false });
+        moves.push({ ...other, a: 1, b: land, from: place(0, other.foot), to: stand, height: 0, air: true, hold: true, fromSole: 0, toSole: endsDown ? above(K, other.foot) : 0 }, step(first, land, stepEnd));
+        if (!endsDown) moves.push({ ...other, a: stepEnd, b: K - 1, from: stand, to: 'track', height: 0, air: false, hold: false, fromSole: 0, toSole: 0 });
       }
     }
   }
-  for (const { leg, foot, a, b, from, to, height, air, hold } of moves) {
+  for (const { leg, foot, a, b, from, to, height, air, hold, fromSole, toSole } of moves) {
     if (b - a < STEP_MIN_FRAMES / 2 && !air) continue;
     for (let k = 1; k < K; k++) {
       if (k < a && !hold) continue;
@@ -225,7 +231,9 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
       const x = air ? u : Math.min(1, Math.max(0, (u - 0.25) / 0.5)), g = x * x * (3 - 2 * x);
       const lift = k > a && k < b ? height * Math.min(1, 3 * Math.min(u, 1 - u)) : 0;
       for (let c = 0; c < 3; c++) _target[c] = (1 - g) * _p0[c]! + g * _p1[c]!;
-      _target[1]! += lift;
+      // Settled onto the ground away from the ends, where the first and the last frame hold it a little above.
+      const e = Math.min(1, k / SETTLE_FRAMES, (K - k) / SETTLE_FRAMES);
+      _target[1]! += lift - ((1 - g) * fromSole + g * toSole) * e * e * (3 - 2 * e);
       quatSlerp(_p0, 3, _p1, 3, g, _rot, 0);
       twoBoneIk(def, poses, k * POSE_STRIDE, leg, _target, 0, _rot, 0);
     }
