@@ -149,9 +149,8 @@ interface Move { leg: Leg; foot: number; a: number; b: number; from: Float64Arra
  * - the other foot down at frame 0: it stays where it stood while the first foot steps, over the
  *   transition's first half, then goes onto its own track over the second half;
  * - the other foot in the air at frame 0: it comes down early (by a third of the transition, or
- *   where its own track lands if sooner), where it stands at the last frame (or below that, on the
- *   ground, if it is in the air there), then the first foot steps, and then, if it ends in the
- *   air, the other foot goes onto its own track over the last third of what is left.
+ *   where its own track lands if sooner) on the ground under where it is at the last frame, then
+ *   the first foot steps, and the other rises to its last frame's place as the feet settle.
  *
  * The root and the other joints are untouched, and frames 0 and frames - 1 are not written.
  * Returns the number of feet moved.
@@ -208,12 +207,9 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
       let land = 1;
       while (land < K && !down(land)) land++;
       land = Math.min(land, Math.max(STEP_MIN_FRAMES / 2, Math.round(K / 3)));
-      const endsDown = sole(K, other.foot) < STEP_DOWN_HEIGHT;
-      const stand = place(K, other.foot, endsDown ? 0 : sole(K, other.foot));
-      const stepEnd = endsDown ? lastLanding(land) : land + Math.round((2 * (K - 1 - land)) / 3);
+      const stepEnd = lastLanding(land);
       if (stepEnd - land >= STEP_MIN_FRAMES / 2) {
-        moves.push({ ...other, a: 1, b: land, from: place(0, other.foot), to: stand, height: 0, air: true, hold: true, fromSole: 0, toSole: endsDown ? above(K, other.foot) : 0 }, step(first, land, stepEnd));
-        if (!endsDown) moves.push({ ...other, a: stepEnd, b: K - 1, from: stand, to: 'track', height: 0, air: false, hold: false, fromSole: 0, toSole: 0 });
+        moves.push({ ...other, a: 1, b: land, from: place(0, other.foot), to: place(K, other.foot), height: 0, air: true, hold: true, fromSole: 0, toSole: above(K, other.foot) }, step(first, land, stepEnd));
       }
     }
   }
@@ -227,13 +223,16 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
       if (to === 'track') for (let c = 0; c < 7; c++) _p1[c] = bodies[k * BODY_FRAME_STRIDE + foot * BODY_STRIDE + c]!;
       else _p1.set(to);
       if (_p0[3]! * _p1[3]! + _p0[4]! * _p1[4]! + _p0[5]! * _p1[5]! + _p0[6]! * _p1[6]! < 0) for (let c = 3; c < 7; c++) _p1[c] = -_p1[c]!;
-      // Up first, across while in the air, down last (a foot already in the air comes down along the whole move).
-      const x = air ? u : Math.min(1, Math.max(0, (u - 0.25) / 0.5)), g = x * x * (3 - 2 * x);
+      // Up first, across while in the air, down last; a foot already in the air goes across over the
+      // first three quarters of the move and down over the last three, so it lands where it stays.
+      const x = air ? Math.min(1, u / 0.75) : Math.min(1, Math.max(0, (u - 0.25) / 0.5)), g = x * x * (3 - 2 * x);
+      const v = air ? Math.max(0, (u - 0.25) / 0.75) : x, gy = v * v * (3 - 2 * v);
       const lift = k > a && k < b ? height * Math.min(1, 3 * Math.min(u, 1 - u)) : 0;
-      for (let c = 0; c < 3; c++) _target[c] = (1 - g) * _p0[c]! + g * _p1[c]!;
+      for (let c = 0; c < 3; c += 2) _target[c] = (1 - g) * _p0[c]! + g * _p1[c]!;
+      _target[1] = (1 - gy) * _p0[1]! + gy * _p1[1]!;
       // Settled onto the ground away from the ends, where the first and the last frame hold it a little above.
       const e = Math.min(1, k / SETTLE_FRAMES, (K - k) / SETTLE_FRAMES);
-      _target[1]! += lift - ((1 - g) * fromSole + g * toSole) * e * e * (3 - 2 * e);
+      _target[1]! += lift - ((1 - gy) * fromSole + gy * toSole) * e * e * (3 - 2 * e);
       quatSlerp(_p0, 3, _p1, 3, g, _rot, 0);
       twoBoneIk(def, poses, k * POSE_STRIDE, leg, _target, 0, _rot, 0);
     }
