@@ -8,7 +8,8 @@
  *
  * Library folders after the step (burst import's output) are added to the shipped clips.
  * BURST_OPTIONS (JSON) sets response options, e.g. BURST_OPTIONS='{"minActiveTime":0.35}'.
- * FILM_FROM (seconds) starts the strip there instead of 0.1 s before the impact.
+ * FILM_FROM (seconds) starts the strip there instead of 0.1 s before the impact; FILM_ZOOM magnifies
+ * the bodies (2: each panel spans 2 m instead of 4).
  */
 import { writeFileSync } from 'node:fs';
 import { chromium } from 'playwright-core';
@@ -38,7 +39,8 @@ const A = r.scenario.attackerRootAtImpact, B = r.scenario.recipientRootAtImpact;
 let ux = B[0] - A[0], uz = B[2] - A[2];
 const n = Math.hypot(ux, uz) || 1; ux /= n; uz /= n;
 const cx = (A[0] + B[0]) / 2, cz = (A[2] + B[2]) / 2;
-const W = 220, H = 230, TOP = 170, S = 55; // px per metre: each panel spans 4 m along the strike
+// px per metre: each panel spans 4 m along the strike, or 4 / FILM_ZOOM m.
+const W = 220, H = 230, TOP = 170, S = 55 * (Number(process.env.FILM_ZOOM) || 1);
 const t0 = process.env.FILM_FROM ? Number(process.env.FILM_FROM) : Math.max(0, r.impactTime - 0.1);
 const segs = (poses: Float32Array, k: number) => {
   const b = new Float64Array(BODY_FRAME_STRIDE), s = new Float64Array(96);
