@@ -345,6 +345,9 @@ const CHOICE_RATE = 30;
  * their duck within 0.6 s, a backflip's take-off 0.39 m.
  */
 export const HEIGHT_TOLERANCE = 0.05;
+/** A body stands on the ground where its lowest point is under this, metres; and a match may hold it this far above there, metres (the quality audit's floating rule). */
+export const STANDS_ON_GROUND = 0.01;
+export const FLOAT_TOLERANCE = 0.03;
 export const RISE_TOLERANCE = 0.25;
 export const RISE_TIME = 0.6;
 
@@ -359,9 +362,12 @@ export const RISE_TIME = 0.6;
  * match's centre of mass falls, PUSH_CHECK_TIME after the impact, of the distance from the
  * attacker it must keep (noHitDistance), plus (3) how far its centre of mass at the hand-over
  * stands above or below simulation 1's, (3b) how far the clip frames leading into the match, which
- * simulation 2's controller tracks after the delay, sink below simulation 1's, and (4) how far it
- * then rises, beyond the allowances above. A match that walks through the attacker, into the blow, down into a crouch the physics
- * never made or up into a jump pays for it; a match that stays on its feet where it was struck
+ * simulation 2's controller tracks after the delay, sink below simulation 1's, (4) how far it
+ * then rises, beyond the allowances above, and (5) how high the clip frames leading into it hold
+ * the body off the ground where simulation 1 stands on it, beyond FLOAT_TOLERANCE. A match that
+ * walks through the attacker, into the blow, down into a crouch the physics never made, up into a
+ * jump, or down from one (a jump's landing: the blend's swing feet follow the clip's up to 20 cm off
+ * the floor) pays for it; a match that stays on its feet where it was struck
  * pays only for stopping the attacker's follow-through, not for the whole lunge the attacker's
  * clip carries on with (a light punch from the side: 0.29 m for a backward dodge, where charging
  * the lunge in full made a get-up's crouch the cheapest).
@@ -402,6 +408,19 @@ function chooseMatch(
       sag = Math.max(sag, easeInOut((t - delay) / Math.max(1e-9, T - delay)) * (_c[1]! - lead));
     }
     miss += Math.max(0, sag - HEIGHT_TOLERANCE);
+    // (5) Where simulation 1 stands on the ground, a clip with both feet in the air (a jump's
+    // flight, a dance's or a spin's hop) holds the body up off a floor the physics stands on: the
+    // blend lifts feet that it drags to the clip's whole swing, so the clip's height counts in full
+    // (weighted by the blend's weight, a jump's landing that floated 20 cm was charged 4 cm).
+    let float = 0;
+    for (let t = delay; t < T - 1e-9; t += 1 / CHOICE_RATE) {
+      const j = Math.min(K, Math.round(t * fps));
+      if (!(frameLowestY(def, sim1.bodies, j * BODY_FRAME_STRIDE) < STANDS_ON_GROUND)) continue;
+      samplePose(clip, Math.max(0, c.clipTime - T + t), _pr);
+      computeBodyTransforms(def, _pr, 1, _bb);
+      float = Math.max(float, frameLowestY(def, _bb, 0));
+    }
+    miss += Math.max(0, float - FLOAT_TOLERANCE);
     // (4) A struck body does not jump: the clip's centre of mass rising more than RISE_TOLERANCE
     // within RISE_TIME of the hand-over (a backflip's take-off, 0.39 m) is energy the blow never gave.
     let rise = 0;
