@@ -43,6 +43,9 @@ const ANKLE_SCALE = 200;
 const START_HEIGHT = HUMANOID_STANDING_ROOT_HEIGHT + 0.0005;
 const BURST_SUBSTEPS = [0.0005, 0.00075, 0.001, 0.002, 0.004];
 const HAVOK_STEPS_PER_FRAME = [1, 2, 4];
+/** Burst's two foot-contact models (WorldOptions.contactMass): the foot's own mass, and the character's through its joints. */
+const CONTACT_MASSES = ['foot', 'articulated'] as const;
+type ContactMass = (typeof CONTACT_MASSES)[number];
 
 interface Run {
   us: number;
@@ -54,8 +57,8 @@ interface Run {
 
 const gainScales = Array.from({ length: 15 }, (_, j) => (j === 11 || j === 14 ? ANKLE_SCALE : 1));
 
-function burstRun(p: Physics, dt: number): Run {
-  const w = p.createWorld({ dt });
+function burstRun(p: Physics, dt: number, contactMass: ContactMass): Run {
+  const w = p.createWorld({ dt, contactMass });
   try {
     const c = w.addCharacter(HUMANOID, { kp: KP, kv: KV });
     const pose = new Float64Array(POSE_STRIDE);
@@ -222,28 +225,39 @@ export default async function gameStepBench(): Promise<Record<string, unknown>> 
   const wasmBinary = readFileSync(hkPath);
   const hk = await HavokPhysics({ wasmBinary: wasmBinary.buffer.slice(wasmBinary.byteOffset, wasmBinary.byteOffset + wasmBinary.byteLength) });
   for (const n of HAVOK_STEPS_PER_FRAME) havokRun(hk, n);
-  for (const dt of BURST_SUBSTEPS) burstRun(physics, dt);
+  for (const cm of CONTACT_MASSES) for (const dt of BURST_SUBSTEPS) burstRun(physics, dt, cm);
   const havok = new Map<number, Run[]>(HAVOK_STEPS_PER_FRAME.map((n) => [n, []]));
-  const burst = new Map<number, Run[]>(BURST_SUBSTEPS.map((dt) => [dt, []]));
+  const key = (cm: ContactMass, dt: number) => `${cm} ${dt}`;
+  const runs = new Map<string, Run[]>(CONTACT_MASSES.flatMap((cm) => BURST_SUBSTEPS.map((dt) => [key(cm, dt), []] as [string, Run[]])));
   for (let r = 0; r < REPEATS; r++) {
     for (const n of HAVOK_STEPS_PER_FRAME) havok.get(n)!.push(havokRun(hk, n));
-    for (const dt of BURST_SUBSTEPS) burst.get(dt)!.push(burstRun(physics, dt));
+    for (const cm of CONTACT_MASSES) for (const dt of BURST_SUBSTEPS) runs.get(key(cm, dt))!.push(burstRun(physics, dt, cm));
     const line = [...HAVOK_STEPS_PER_FRAME.map((n) => `havok x${n} ${havok.get(n)![r]!.us.toFixed(0)}`),
-      ...BURST_SUBSTEPS.map((dt) => `burst ${dt * 1000} ms ${burst.get(dt)![r]!.us.toFixed(0)}`)];
+      ...CONTACT_MASSES.flatMap((cm) => BURST_SUBSTEPS.map((dt) => `burst ${cm} ${dt * 1000} ms ${runs.get(key(cm, dt))![r]!.us.toFixed(0)}`))];
     process.stderr.write(`bench game-step: repeat ${r + 1}/${REPEATS}: us per frame: ${line.join(', ')}\n`);
   }
   const havokOut = HAVOK_STEPS_PER_FRAME.map((n) => ({ stepsPerFrame: n, stepS: Number((FRAME / n).toPrecision(4)), ...summary(havok.get(n)!) }));
-  const burstOut = BURST_SUBSTEPS.map((dt) => ({ substepS: dt, substepsPerFrame: Number((FRAME / dt).toFixed(3)), ...summary(burst.get(dt)!) }));
-  const largest = [...burstOut].reverse().find((b) => b.stands) ?? null;
+  const outOf = (cm: ContactMass) => BURST_SUBSTEPS.map((dt) => ({ substepS: dt, substepsPerFrame: Number((FRAME / dt).toFixed(3)), ...summary(runs.get(key(cm, dt))!) }));
+  const byModel = Object.fromEntries(CONTACT_MASSES.map((cm) => [cm, outOf(cm)])) as Record<ContactMass, ReturnType<typeof outOf>>;
+  // Each model at its largest substep that stands; the comparison takes the cheaper of the two per frame.
+  const largestOf = (cm: ContactMass) => [...byModel[cm]].reverse().find((b) => b.stands) ?? null;
+  const standing = CONTACT_MASSES.map((cm) => ({ cm, at: largestOf(cm) })).filter((x) => x.at !== null);
+  const best = standing.sort((a, b) => a.at!.usPerFrame - b.at!.usPerFrame)[0] ?? null;
+  const burstOut = byModel.foot;
+  const largest = best?.at ?? null;
+  const burst = new Map<number, Run[]>(BURST_SUBSTEPS.map((dt) => [dt, runs.get(key(best?.cm ?? 'foot', dt))!]));
   const havokFrame = havokOut.find((h) => h.stands) ?? null;
   return {
     scenario: `HUMANOID standing in its rest pose on the ground, ${SECONDS} s of 1/60 s frames per run, ${REPEATS} repeats after one untimed run; stands: pelvis height within ${TOLERANCE} m of its start at every frame. PD kp ${KP} s^-2, kv ${KV} s^-1 (times the subtree inertia), ankles x${ANKLE_SCALE}`,
     havokVersion: hkVersion,
     havokModel: 'free rigid bodies, 6-DOF constraints (linear locked, angular SPRING_FORCE motors to 0 at kp I and kv I, I the diagonal of the rest-pose subtree inertia), rigid contacts, one solver step per HP_World_Step, bodies ALWAYS_ACTIVE',
-    burstModel: 'btMultiBody, stable PD with the full 3x3 subtree inertias, penalty foot contacts',
+    burstModel: 'btMultiBody, stable PD with the full 3x3 subtree inertias, penalty foot contacts (contactMass foot: integrated against the foot\'s own mass; articulated: against the character\'s through its joints)',
     havokShapeInertiaVsHumanoid: Number(havokInertiaAgreement(hk).toExponential(2)),
     havok: havokOut,
     burst: burstOut,
+    burstArticulated: byModel.articulated,
+    burstLargestStableSubstepSByContactMass: Object.fromEntries(CONTACT_MASSES.map((cm) => [cm, largestOf(cm)?.substepS ?? null])),
+    burstContactMassCompared: best?.cm ?? null,
     burstLargestStableSubstepS: largest?.substepS ?? null,
     burstUsPerFrameAtLargestStable: largest?.usPerFrame ?? null,
     havokStepsPerFrameCompared: havokFrame?.stepsPerFrame ?? null,

@@ -57,6 +57,7 @@ enum {
 	BW_W_TIME,               // read only: simulated seconds since creation or the last restore
 	BW_W_TANGENT_RATIO,      // ground friction springs: tangential stiffness and damping / normal, default 0.3
 	BW_W_MOMENTUM_PROJECTION,  // 1: exact momentum balance in flight (bw_momentum.cpp), 0: off; default 1
+	BW_W_CONTACT_MASS,       // the mass a foot's ground contact is integrated against: 0 the foot's own (default), 1 the character's through its joints (bw_contact.cpp)
 	BW_W_PARAM_COUNT
 };
 

@@ -207,6 +207,10 @@ BW_EXPORT int bw_world_set_param(int h, int param, double v) {
 		set_error("%s: param %d: expected a finite number, got %g", fn, param, v);
 		return BW_ERROR;
 	}
+	if (param == BW_W_CONTACT_MASS && v != 0 && v != 1) {
+		set_error("%s: contactMass: expected 0 (the foot's own) or 1 (articulated), got %g", fn, v);
+		return BW_ERROR;
+	}
 	if (param == BW_W_TANGENT_RATIO && !(v > 0 && v <= 1)) {
 		set_error("%s: tangentRatio: expected a ratio in (0, 1], got %g", fn, v);
 		return BW_ERROR;

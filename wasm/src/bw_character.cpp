@@ -49,6 +49,7 @@ bool character_build(Character *c, World *w, const BodyDef *defs, int count) {
 		                   d.jointOffset - p.com, d.com, true);
 	}
 	mb->finalizeMultiDof();
+	for (int b = 0; b < count; b++) c->supportInvMass[b] = c->supportInvMassT[b] = NAN;
 	for (int j = 0; j < count - 1; j++) {
 		for (int k = 0; k < 9; k++) c->implicitD[j][k] = 0;
 		c->implicitScale[j] = 0;
@@ -152,6 +153,7 @@ void character_free(Character *c) {
 
 void character_set_state(Character *c, const double *pose, const double *vel) {
 	btMultiBody *mb = c->mb;
+	for (int b = 0; b < c->bodyCount; b++) c->supportInvMass[b] = c->supportInvMassT[b] = NAN;
 	const BodyDef &root = c->defs[0];
 	btQuaternion q(pose[3], pose[4], pose[5], pose[6]);
 	q.normalize();
@@ -382,6 +384,37 @@ void character_add_forces(Character *c, bool firstSubstep, int substepIndex) {
 	}
 	character_root_servo(c);
 	character_ground_contacts(c, substepIndex);
+}
+
+}  // namespace bw
+
+namespace bw {
+
+// After a substep's articulated-body pass (its factors still cached in the multibody, the servo's
+// implicit terms in them) and the step of the positions: for each support body, the inverse
+// effective mass of the whole character for a vertical and for a horizontal force at that body's
+// centre of mass, J M^-1 J^T with M the joint-space inertia the pass solved against
+// (M + dt B + dt^2 K, so a stiff ankle carries the leg and the body above it). Three Jacobians and
+// three solves per foot.
+void character_support_inverse_mass(Character *c) {
+	btMultiBody *mb = c->mb;
+	const int n = 6 + mb->getNumDofs();
+	c->jac.resize(n);
+	c->jacAcc.resize(n);
+	const btVector3 axes[3] = {btVector3(0, 1, 0), btVector3(1, 0, 0), btVector3(0, 0, 1)};
+	for (int b = 0; b < c->bodyCount; b++) {
+		if (!c->defs[b].support) continue;
+		double inv[3];
+		for (int a = 0; a < 3; a++) {
+			mb->fillContactJacobianMultiDof(b - 1, c->pos[b], axes[a], &c->jac[0], c->scratchR, c->scratchV, c->scratchM);
+			mb->calcAccelerationDeltasMultiDof(&c->jac[0], &c->jacAcc[0], c->scratchR, c->scratchV);
+			double s = 0;
+			for (int k = 0; k < n; k++) s += c->jac[k] * c->jacAcc[k];
+			inv[a] = s > 0 && std::isfinite(s) ? s : NAN;
+		}
+		c->supportInvMass[b] = inv[0];
+		c->supportInvMassT[b] = inv[1] > inv[2] ? inv[1] : inv[2];
+	}
 }
 
 }  // namespace bw

@@ -57,6 +57,7 @@ void character_ground_contacts(Character *c, int substepIndex) {
 	const double dt = P[BW_W_DT];
 	const bool enabled = P[BW_W_GROUND_ENABLED] != 0;
 	const double tr = P[BW_W_TANGENT_RATIO];
+	const bool articulated = P[BW_W_CONTACT_MASS] != 0;
 	for (int b = 0; b < c->bodyCount; b++) {
 		Anchor *anchors = c->anchors[b];
 		if (!enabled || c->aabbMin[b].y() >= groundY) {
@@ -92,7 +93,12 @@ void character_ground_contacts(Character *c, int substepIndex) {
 			// along the normal): the stiffness is capped where dt^2 k s would reach 1, so that
 			// omega dt stays below 1 for any setting, and the velocity terms are implicit. A
 			// static load still sees the (capped) stiffness: the feet stay stiff under the body.
-			double sh = active * inv_effective_mass(c, b, r, btVector3(0, 1, 0));
+			// A support body may count the character's mass behind it, through its joints
+			// (BW_W_CONTACT_MASS): a foot under a stiff ankle carries the body, and against the
+			// foot's own mass alone the cap and the implicit damping soften it so much at steps of
+			// 1 ms and more that a standing character sinks, rocks and topples within 2 s.
+			const bool whole = support && articulated && std::isfinite(c->supportInvMass[b]) && std::isfinite(c->supportInvMassT[b]);
+			double sh = active * (whole ? c->supportInvMass[b] : inv_effective_mass(c, b, r, btVector3(0, 1, 0)));
 			double ke = k / (1 + k * dt * dt * sh);
 			double cv = damp + ke * dt;
 			double fn = ke * depth - cv * v.y() / (1 + cv * dt * sh);
@@ -104,7 +110,10 @@ void character_ground_contacts(Character *c, int substepIndex) {
 				a.y = groundY;
 				a.z = cp.z();
 			}
-			const double kt = ke * tr, cvt = cv * tr, dv = 1 + cvt * dt * sh;
+			// (Integrated against the whole character, the friction spring has a cap of its own, from
+			// the horizontal mass: a foot moves sideways more freely than it sinks.)
+			const double sht = whole ? active * c->supportInvMassT[b] : sh;
+			const double kt = whole ? ke * tr / (1 + ke * tr * dt * dt * sht) : ke * tr, cvt = cv * tr, dv = 1 + cvt * dt * sht;
 			double fx = -kt * (cp.x() - a.x) - cvt * v.x() / dv;
 			double fz = -kt * (cp.z() - a.z) - cvt * v.z() / dv;
 			double ft = std::sqrt(fx * fx + fz * fz);

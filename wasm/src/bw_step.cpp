@@ -17,6 +17,9 @@
 
 namespace bw {
 
+// How often the support bodies' articulated inverse masses are computed again (BW_W_CONTACT_MASS), s.
+static const double kContactMassPeriod = 0.008;
+
 void world_init(World *w) {
 	for (int i = 0; i < 32; i++) w->params[i] = 0;
 	double *P = w->params;
@@ -99,6 +102,7 @@ int world_step(World *w, int substeps) {
 	// the end of each substep keep them so).
 	btVector3 P0[kMaxCharacters], H0[kMaxCharacters];
 	const bool project = w->params[BW_W_MOMENTUM_PROJECTION] != 0;
+	const bool articulatedContact = w->params[BW_W_CONTACT_MASS] != 0;
 	for (int s = 0; s < substeps; s++) {
 		for (int i = 0; i < w->charCount; i++) {
 			Character *c = w->chars[i];
@@ -121,6 +125,8 @@ int world_step(World *w, int substeps) {
 			if (w->chars[i]->selfCollision) characters_collide(w->chars[i], w->chars[i], s);
 			for (int j = i + 1; j < w->charCount; j++) characters_collide(w->chars[i], w->chars[j], s);
 		}
+		const long long period = kContactMassPeriod > dt ? std::llround(kContactMassPeriod / dt) : 1;
+		const bool refresh = std::llround(w->substep) % period == 0;
 		for (int i = 0; i < w->charCount; i++) {
 			Character *c = w->chars[i];
 			// The momentum at the start of the substep, only where it will be projected (the
@@ -132,6 +138,14 @@ int world_step(World *w, int substeps) {
 			character_finish_torques(c);
 			c->mb->stepPositionsMultiDof(dt);
 			character_kinematics(c);
+			// (refreshed every CONTACT_MASS_PERIOD of simulated time, on the substep count the
+			// snapshot carries, and whenever unknown: a posture's masses change slowly)
+			if (articulatedContact) {
+				bool known = true;
+				for (int b = 0; b < c->bodyCount; b++)
+					if (c->defs[b].support && !std::isfinite(c->supportInvMass[b])) known = false;
+				if (refresh || !known) character_support_inverse_mass(c);
+			}
 			if (project && !c->rootFixed && !c->inContact) character_project_momentum(c, P0[i] + c->sumForce * dt, H0[i] + c->sumTorque * dt);
 		}
 		w->time += dt;
@@ -157,13 +171,14 @@ int world_step(World *w, int substeps) {
 
 // Snapshot layout, doubles: magic, version, character count, time, substep; then per character:
 // body count, base position (3), world-to-base quaternion (4), velocities (6 + 3 * joints),
-// joint quaternions (4 * joints), anchors (bodies * kMaxPoints * 4), loads (bodies * 12).
+// joint quaternions (4 * joints), anchors (bodies * kMaxPoints * 4), loads (bodies * 12), the
+// support bodies' articulated inverse masses (bodies * 2).
 static const double kMagic = 1112757072.0;  // "BWSP"
-static const double kVersion = 1;
+static const double kVersion = 2;
 
 static int character_snapshot_size(const Character *c) {
 	int n = c->bodyCount, j = n - 1;
-	return 1 + 3 + 4 + (6 + 3 * j) + 4 * j + n * kMaxPoints * 4 + n * 12;
+	return 1 + 3 + 4 + (6 + 3 * j) + 4 * j + n * kMaxPoints * 4 + n * 12 + 2 * n;
 }
 
 int world_snapshot_size(const World *w) {
@@ -211,6 +226,10 @@ void world_snapshot(const World *w, double *o) {
 			put3(o, c->extTorque[b]);
 			put3(o, c->impForce[b]);
 			put3(o, c->impTorque[b]);
+		}
+		for (int b = 0; b < c->bodyCount; b++) {
+			*o++ = c->supportInvMass[b];
+			*o++ = c->supportInvMassT[b];
 		}
 	}
 }
@@ -266,6 +285,10 @@ bool world_restore(World *w, const double *p) {
 			c->extTorque[b] = get3(p);
 			c->impForce[b] = get3(p);
 			c->impTorque[b] = get3(p);
+		}
+		for (int b = 0; b < c->bodyCount; b++) {
+			c->supportInvMass[b] = *p++;
+			c->supportInvMassT[b] = *p++;
 		}
 		character_kinematics(c);
 	}

@@ -91,6 +91,13 @@ struct Character {
 	// through the link's m_userPtr (see wasm/build.sh): the servo is integrated implicitly.
 	btScalar implicitD[kMaxBodies][9];  // btScalar: the hook reads it as btScalar
 	double implicitScale[kMaxBodies];
+	// Per support body: the character's inverse effective mass for a vertical force at its centre of
+	// mass, through the joints as the last substep's articulated-body pass left them (1 / kg; NaN
+	// until a substep has run since the state was set). See BW_W_CONTACT_MASS.
+	double supportInvMass[kMaxBodies];
+	// ... and for a horizontal force there, the larger of the x and z ones.
+	double supportInvMassT[kMaxBodies];
+	btAlignedObjectArray<btScalar> jac, jacAcc;
 
 	RootServo rootServo;
 
@@ -137,6 +144,7 @@ void world_init(World *w);
 void world_free(World *w);
 // Builds the multibody; defs already validated. Returns false with bw::error set on failure.
 bool character_build(Character *c, World *w, const BodyDef *defs, int count);
+void character_support_inverse_mass(Character *c);
 void character_free(Character *c);
 void character_set_state(Character *c, const double *pose, const double *vel);
 void character_read_state(const Character *c, double *pose, double *vel);

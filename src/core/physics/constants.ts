@@ -48,6 +48,7 @@ export const W = {
   time: 19,
   tangentRatio: 20,
   momentumProjection: 21,
+  contactMass: 22,
 } as const;
 
 /** Character parameter ids (bw_character_set_param). */

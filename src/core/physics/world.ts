@@ -52,6 +52,15 @@ export interface WorldOptions {
    * external impulses (a rigid-twist correction of the integrator's first-order drift).
    */
   momentumProjection?: boolean;
+  /**
+   * The mass a foot's ground contact is integrated against (its stiffness cap and implicit
+   * damping): 'foot' (default) the foot's own; 'articulated' the whole character's through its
+   * joints, as the last substep's articulated-body pass solved it (a foot under a stiff ankle
+   * carries the leg and the body above it). 'articulated' keeps a standing character up at steps of
+   * 1-4 ms, where against the foot's own mass the contact softens until it topples within 2 s
+   * (bench/game-step.bench.ts); it costs one Jacobian and one solve per foot a substep.
+   */
+  contactMass?: 'foot' | 'articulated';
   /** Divergence bounds: a body faster than these stops the step (defaults 100 m/s, 500 rad/s). */
   maxLinearSpeed?: number;
   maxAngularSpeed?: number;
@@ -154,6 +163,10 @@ export class World {
     set(W.characterFriction, o.character?.friction, 'character.friction');
     set(W.tangentRatio, o.tangentRatio, 'tangentRatio');
     set(W.momentumProjection, o.momentumProjection, 'momentumProjection');
+    if (o.contactMass !== undefined && o.contactMass !== 'foot' && o.contactMass !== 'articulated') {
+      throw new Error(`Burst.Physics: World.set: contactMass: expected 'foot' or 'articulated', got ${String(o.contactMass)}`);
+    }
+    set(W.contactMass, o.contactMass === undefined ? undefined : o.contactMass === 'articulated' ? 1 : 0, 'contactMass');
     set(W.maxLinearSpeed, o.maxLinearSpeed, 'maxLinearSpeed');
     set(W.maxAngularSpeed, o.maxAngularSpeed, 'maxAngularSpeed');
     set(W.recordContacts, o.recordContacts, 'recordContacts');
