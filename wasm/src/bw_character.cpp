@@ -49,7 +49,8 @@ bool character_build(Character *c, World *w, const BodyDef *defs, int count) {
 		                   d.jointOffset - p.com, d.com, true);
 	}
 	mb->finalizeMultiDof();
-	for (int b = 0; b < count; b++) c->supportInvMass[b] = c->supportInvMassT[b] = NAN;
+	for (int b = 0; b < count; b++) c->supportLambda[b][0] = NAN;
+	c->supportInvMassAge = 0;
 	for (int j = 0; j < count - 1; j++) {
 		for (int k = 0; k < 9; k++) c->implicitD[j][k] = 0;
 		c->implicitScale[j] = 0;
@@ -153,7 +154,8 @@ void character_free(Character *c) {
 
 void character_set_state(Character *c, const double *pose, const double *vel) {
 	btMultiBody *mb = c->mb;
-	for (int b = 0; b < c->bodyCount; b++) c->supportInvMass[b] = c->supportInvMassT[b] = NAN;
+	for (int b = 0; b < c->bodyCount; b++) c->supportLambda[b][0] = NAN;
+	c->supportInvMassAge = 0;
 	const BodyDef &root = c->defs[0];
 	btQuaternion q(pose[3], pose[4], pose[5], pose[6]);
 	q.normalize();
@@ -391,30 +393,48 @@ void character_add_forces(Character *c, bool firstSubstep, int substepIndex) {
 namespace bw {
 
 // After a substep's articulated-body pass (its factors still cached in the multibody, the servo's
-// implicit terms in them) and the step of the positions: for each support body, the inverse
-// effective mass of the whole character for a vertical and for a horizontal force at that body's
-// centre of mass, J M^-1 J^T with M the joint-space inertia the pass solved against
-// (M + dt B + dt^2 K, so a stiff ankle carries the leg and the body above it). Three Jacobians and
-// three solves per foot.
+// implicit terms in them) and the step of the positions: for each support body, the whole
+// character's apparent inverse inertia at that body's centre of mass, J M^-1 J^T over its three
+// linear and three angular velocities, with M the joint-space inertia the pass solved against
+// (M + dt B + dt^2 K: a stiff ankle carries the leg and the body above it, and holds the foot's
+// rocking). Six Jacobians and six solves per foot.
 void character_support_inverse_mass(Character *c) {
 	btMultiBody *mb = c->mb;
 	const int n = 6 + mb->getNumDofs();
-	c->jac.resize(n);
-	c->jacAcc.resize(n);
-	const btVector3 axes[3] = {btVector3(0, 1, 0), btVector3(1, 0, 0), btVector3(0, 0, 1)};
+	c->jac.resize(6 * n);
+	c->jacAcc.resize(6 * n);
+	const btVector3 zero(0, 0, 0);
 	for (int b = 0; b < c->bodyCount; b++) {
 		if (!c->defs[b].support) continue;
-		double inv[3];
-		for (int a = 0; a < 3; a++) {
-			mb->fillContactJacobianMultiDof(b - 1, c->pos[b], axes[a], &c->jac[0], c->scratchR, c->scratchV, c->scratchM);
-			mb->calcAccelerationDeltasMultiDof(&c->jac[0], &c->jacAcc[0], c->scratchR, c->scratchV);
-			double s = 0;
-			for (int k = 0; k < n; k++) s += c->jac[k] * c->jacAcc[k];
-			inv[a] = s > 0 && std::isfinite(s) ? s : NAN;
+		for (int a = 0; a < 6; a++) {
+			btVector3 axis(a % 3 == 0, a % 3 == 1, a % 3 == 2);
+			btScalar *j = &c->jac[a * n];
+			if (a < 3) mb->fillConstraintJacobianMultiDof(b - 1, c->pos[b], zero, axis, j, c->scratchR, c->scratchV, c->scratchM);
+			else mb->fillConstraintJacobianMultiDof(b - 1, c->pos[b], axis, zero, j, c->scratchR, c->scratchV, c->scratchM);
+			mb->calcAccelerationDeltasMultiDof(j, &c->jacAcc[a * n], c->scratchR, c->scratchV);
 		}
-		c->supportInvMass[b] = inv[0];
-		c->supportInvMassT[b] = inv[1] > inv[2] ? inv[1] : inv[2];
+		bool finite = true;
+		for (int r = 0; r < 6; r++)
+			for (int k = r; k < 6; k++) {
+				double s = 0;
+				for (int i = 0; i < n; i++) s += c->jac[r * n + i] * c->jacAcc[k * n + i];
+				c->supportLambda[b][6 * r + k] = c->supportLambda[b][6 * k + r] = s;
+				if (!std::isfinite(s)) finite = false;
+			}
+		if (!finite) c->supportLambda[b][0] = NAN;
 	}
+}
+
+// The inverse effective mass of a support body's character for a force along unit n at r (from
+// the body's centre of mass, world), from its apparent inverse inertia: u^T L u, u = (n, r x n).
+double character_support_inverse_mass_at(const Character *c, int b, const btVector3 &r, const btVector3 &n) {
+	const double *L = c->supportLambda[b];
+	btVector3 m = r.cross(n);
+	const double u[6] = {n.x(), n.y(), n.z(), m.x(), m.y(), m.z()};
+	double s = 0;
+	for (int i = 0; i < 6; i++)
+		for (int k = 0; k < 6; k++) s += u[i] * L[6 * i + k] * u[k];
+	return s;
 }
 
 }  // namespace bw

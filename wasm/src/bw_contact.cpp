@@ -9,6 +9,7 @@
 // - Character against character: a bounding-box test of the two characters, then of body pairs,
 //   then Bullet's narrowphase (capsule and box algorithms) for the pairs that overlap; each point
 //   gets a spring-damper normal force and a Coulomb-capped viscous friction force.
+#include <algorithm>
 #include <cmath>
 
 #include "BulletCollision/BroadphaseCollision/btDispatcher.h"
@@ -97,8 +98,8 @@ void character_ground_contacts(Character *c, int substepIndex) {
 			// (BW_W_CONTACT_MASS): a foot under a stiff ankle carries the body, and against the
 			// foot's own mass alone the cap and the implicit damping soften it so much at steps of
 			// 1 ms and more that a standing character sinks, rocks and topples within 2 s.
-			const bool whole = support && articulated && std::isfinite(c->supportInvMass[b]) && std::isfinite(c->supportInvMassT[b]);
-			double sh = active * (whole ? c->supportInvMass[b] : inv_effective_mass(c, b, r, btVector3(0, 1, 0)));
+			const bool whole = support && articulated && std::isfinite(c->supportLambda[b][0]);
+			double sh = active * (whole ? character_support_inverse_mass_at(c, b, r, btVector3(0, 1, 0)) : inv_effective_mass(c, b, r, btVector3(0, 1, 0)));
 			double ke = k / (1 + k * dt * dt * sh);
 			double cv = damp + ke * dt;
 			double fn = ke * depth - cv * v.y() / (1 + cv * dt * sh);
@@ -111,8 +112,8 @@ void character_ground_contacts(Character *c, int substepIndex) {
 				a.z = cp.z();
 			}
 			// (Integrated against the whole character, the friction spring has a cap of its own, from
-			// the horizontal mass: a foot moves sideways more freely than it sinks.)
-			const double sht = whole ? active * c->supportInvMassT[b] : sh;
+			// the horizontal mass at the point: a foot moves sideways more freely than it sinks.)
+			const double sht = whole ? active * std::max(character_support_inverse_mass_at(c, b, r, btVector3(1, 0, 0)), character_support_inverse_mass_at(c, b, r, btVector3(0, 0, 1))) : sh;
 			const double kt = whole ? ke * tr / (1 + ke * tr * dt * dt * sht) : ke * tr, cvt = cv * tr, dv = 1 + cvt * dt * sht;
 			double fx = -kt * (cp.x() - a.x) - cvt * v.x() / dv;
 			double fz = -kt * (cp.z() - a.z) - cvt * v.z() / dv;

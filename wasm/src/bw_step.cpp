@@ -18,7 +18,7 @@
 namespace bw {
 
 // How often the support bodies' articulated inverse masses are computed again (BW_W_CONTACT_MASS), s.
-static const double kContactMassPeriod = 0.008;
+static const double kContactMassPeriod = 0.016;
 
 void world_init(World *w) {
 	for (int i = 0; i < 32; i++) w->params[i] = 0;
@@ -126,7 +126,6 @@ int world_step(World *w, int substeps) {
 			for (int j = i + 1; j < w->charCount; j++) characters_collide(w->chars[i], w->chars[j], s);
 		}
 		const long long period = kContactMassPeriod > dt ? std::llround(kContactMassPeriod / dt) : 1;
-		const bool refresh = std::llround(w->substep) % period == 0;
 		for (int i = 0; i < w->charCount; i++) {
 			Character *c = w->chars[i];
 			// The momentum at the start of the substep, only where it will be projected (the
@@ -138,13 +137,17 @@ int world_step(World *w, int substeps) {
 			character_finish_torques(c);
 			c->mb->stepPositionsMultiDof(dt);
 			character_kinematics(c);
-			// (refreshed every CONTACT_MASS_PERIOD of simulated time, on the substep count the
-			// snapshot carries, and whenever unknown: a posture's masses change slowly)
+			// (refreshed every kContactMassPeriod of simulated time, counted by the character, and
+			// whenever unknown: a posture's masses change slowly)
 			if (articulatedContact) {
 				bool known = true;
 				for (int b = 0; b < c->bodyCount; b++)
-					if (c->defs[b].support && !std::isfinite(c->supportInvMass[b])) known = false;
-				if (refresh || !known) character_support_inverse_mass(c);
+					if (c->defs[b].support && !std::isfinite(c->supportLambda[b][0])) known = false;
+				c->supportInvMassAge += 1;
+				if (!known || c->supportInvMassAge >= period) {
+					character_support_inverse_mass(c);
+					c->supportInvMassAge = 0;
+				}
 			}
 			if (project && !c->rootFixed && !c->inContact) character_project_momentum(c, P0[i] + c->sumForce * dt, H0[i] + c->sumTorque * dt);
 		}
@@ -172,13 +175,13 @@ int world_step(World *w, int substeps) {
 // Snapshot layout, doubles: magic, version, character count, time, substep; then per character:
 // body count, base position (3), world-to-base quaternion (4), velocities (6 + 3 * joints),
 // joint quaternions (4 * joints), anchors (bodies * kMaxPoints * 4), loads (bodies * 12), the
-// support bodies' articulated inverse masses (bodies * 2).
+// support bodies' articulated apparent inverse inertias (bodies * 36) and their age.
 static const double kMagic = 1112757072.0;  // "BWSP"
 static const double kVersion = 2;
 
 static int character_snapshot_size(const Character *c) {
 	int n = c->bodyCount, j = n - 1;
-	return 1 + 3 + 4 + (6 + 3 * j) + 4 * j + n * kMaxPoints * 4 + n * 12 + 2 * n;
+	return 1 + 3 + 4 + (6 + 3 * j) + 4 * j + n * kMaxPoints * 4 + n * 12 + 36 * n + 1;
 }
 
 int world_snapshot_size(const World *w) {
@@ -227,10 +230,9 @@ void world_snapshot(const World *w, double *o) {
 			put3(o, c->impForce[b]);
 			put3(o, c->impTorque[b]);
 		}
-		for (int b = 0; b < c->bodyCount; b++) {
-			*o++ = c->supportInvMass[b];
-			*o++ = c->supportInvMassT[b];
-		}
+		for (int b = 0; b < c->bodyCount; b++)
+			for (int k = 0; k < 36; k++) *o++ = c->supportLambda[b][k];
+		*o++ = c->supportInvMassAge;
 	}
 }
 
@@ -286,10 +288,9 @@ bool world_restore(World *w, const double *p) {
 			c->impForce[b] = get3(p);
 			c->impTorque[b] = get3(p);
 		}
-		for (int b = 0; b < c->bodyCount; b++) {
-			c->supportInvMass[b] = *p++;
-			c->supportInvMassT[b] = *p++;
-		}
+		for (int b = 0; b < c->bodyCount; b++)
+			for (int k = 0; k < 36; k++) c->supportLambda[b][k] = *p++;
+		c->supportInvMassAge = *p++;
 		character_kinematics(c);
 	}
 	w->diverged = false;

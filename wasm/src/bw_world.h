@@ -91,13 +91,15 @@ struct Character {
 	// through the link's m_userPtr (see wasm/build.sh): the servo is integrated implicitly.
 	btScalar implicitD[kMaxBodies][9];  // btScalar: the hook reads it as btScalar
 	double implicitScale[kMaxBodies];
-	// Per support body: the character's inverse effective mass for a vertical force at its centre of
-	// mass, through the joints as the last substep's articulated-body pass left them (1 / kg; NaN
-	// until a substep has run since the state was set). See BW_W_CONTACT_MASS.
-	double supportInvMass[kMaxBodies];
-	// ... and for a horizontal force there, the larger of the x and z ones.
-	double supportInvMassT[kMaxBodies];
+	// Per support body: the character's apparent inverse inertia at the body's centre of mass, 6x6
+	// row-major over (linear x y z, angular x y z), J M^-1 J^T through the joints as the last
+	// substep's articulated-body pass left them (NaN until computed since the state was set); any
+	// point's inverse effective mass along any direction follows from it. See BW_W_CONTACT_MASS.
+	double supportLambda[kMaxBodies][36];
 	btAlignedObjectArray<btScalar> jac, jacAcc;
+	// Substeps since it was computed (each character counts its own, so a pass's result does not
+	// depend on what the world ran before it).
+	double supportInvMassAge = 0;
 
 	RootServo rootServo;
 
@@ -145,6 +147,7 @@ void world_free(World *w);
 // Builds the multibody; defs already validated. Returns false with bw::error set on failure.
 bool character_build(Character *c, World *w, const BodyDef *defs, int count);
 void character_support_inverse_mass(Character *c);
+double character_support_inverse_mass_at(const Character *c, int b, const btVector3 &r, const btVector3 &n);
 void character_free(Character *c);
 void character_set_state(Character *c, const double *pose, const double *vel);
 void character_read_state(const Character *c, double *pose, double *vel);

@@ -53,12 +53,14 @@ export interface WorldOptions {
    */
   momentumProjection?: boolean;
   /**
-   * The mass a foot's ground contact is integrated against (its stiffness cap and implicit
-   * damping): 'foot' (default) the foot's own; 'articulated' the whole character's through its
-   * joints, as the last substep's articulated-body pass solved it (a foot under a stiff ankle
-   * carries the leg and the body above it). 'articulated' keeps a standing character up at steps of
-   * 1-4 ms, where against the foot's own mass the contact softens until it topples within 2 s
-   * (bench/game-step.bench.ts); it costs one Jacobian and one solve per foot a substep.
+   * The mass a foot's ground contact is integrated against (its stiffness caps, implicit damping
+   * and friction spring): 'foot' (default) the foot's own; 'articulated' the whole character's
+   * through its joints, at each contact point, from the character's apparent inverse inertia at the
+   * foot (J M^-1 J^T, M as the last articulated-body pass solved it, the stable PD's terms in it: a
+   * foot under a stiff ankle carries the leg and the body above it, and does not rock freely on its
+   * corners). 'articulated' keeps a standing character up at steps of 1 to 4 ms, where against the
+   * foot's own mass the contact softens until it topples within 2 s (bench/game-step.bench.ts); it
+   * costs six Jacobians and six solves per foot every 8 ms of simulated time. Snapshots carry it.
    */
   contactMass?: 'foot' | 'articulated';
   /** Divergence bounds: a body faster than these stops the step (defaults 100 m/s, 500 rad/s). */

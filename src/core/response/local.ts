@@ -21,6 +21,15 @@ import { Responder, type ResponderConfig, type ResponderServices } from './respo
  */
 export const CHARACTER_CONTACT = { stiffness: 2e5, damping: 600 };
 
+/**
+ * The feet's ground contact in both passes: integrated against the foot's own mass (the world's
+ * default), not the character's through its joints (WorldOptions.contactMass 'articulated', which
+ * a game's 2-4 ms steps need). Measured side by side on the quality grid of 96 at the passes' 0.5 ms
+ * step, 'articulated' failed more of every rule (foot skate 6 -> 8, floating 19 -> 27, strength
+ * 9 -> 12, delay 6 -> 7, friction 32 -> 34; the reactions grid's backward falls from behind 6 -> 5).
+ */
+export const FOOT_CONTACT_MASS = 'foot' as const;
+
 export class LocalPhysics implements PhysicsService {
   readonly physics: Physics;
   readonly character: CharacterDefinition;
@@ -29,7 +38,7 @@ export class LocalPhysics implements PhysicsService {
   constructor(physics: Physics, character: CharacterDefinition) {
     this.physics = physics;
     this.character = character;
-    this.#world = physics.createWorld({ dt: SIM_DT, character: CHARACTER_CONTACT });
+    this.#world = physics.createWorld({ dt: SIM_DT, character: CHARACTER_CONTACT, contactMass: FOOT_CONTACT_MASS });
   }
 
   static async load(character: CharacterDefinition, source?: PhysicsSource): Promise<LocalPhysics> {
