@@ -150,7 +150,8 @@ interface Move { leg: Leg; foot: number; a: number; b: number; from: Float64Arra
  *   transition's first half, then goes onto its own track over the second half;
  * - the other foot in the air at frame 0: it comes down early (by a third of the transition, or
  *   where its own track lands if sooner) on the ground under where it is at the last frame, then
- *   the first foot steps, and the other rises to its last frame's place as the feet settle.
+ *   the first foot steps, and the other rises to its last frame's place as the feet settle (where
+ *   the transition is too short for both, neither moves).
  *
  * The root and the other joints are untouched, and frames 0 and frames - 1 are not written.
  * Returns the number of feet moved.
@@ -161,10 +162,9 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
   const bodies = new Float32Array(frames * BODY_FRAME_STRIDE);
   computeBodyTransforms(def, poses, frames, bodies);
   const sole = (k: number, foot: number) => bodyLowestY(def, bodies, k * BODY_FRAME_STRIDE, foot);
-  const place = (k: number, foot: number, drop = 0) => {
+  const place = (k: number, foot: number) => {
     const p = new Float64Array(7);
     for (let c = 0; c < 7; c++) p[c] = bodies[k * BODY_FRAME_STRIDE + foot * BODY_STRIDE + c]!;
-    p[1]! -= drop;
     return p;
   };
   const steps: { leg: Leg; foot: number; d: number }[] = [];
