@@ -7,7 +7,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
 import { bodyLowestY } from '../../src/core/response/quality.ts';
-import { liftSwingFeet, SETTLE_FRAMES, STEP_STEPPED_HEIGHT, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
+import { liftSwingFeet, SETTLE_FRAMES, standOnGround, STEP_STEPPED_HEIGHT, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
 
 import { rng } from './search.fixture.ts';
 
@@ -698,5 +698,54 @@ describe('liftSwingFeet', () => {
     // the other foot and the ends are untouched
     expect(Array.from(poses.subarray(0, POSE_STRIDE))).toEqual(Array.from(sim.subarray(0, POSE_STRIDE)));
     for (let k = 0; k < frames; k++) for (const i of legFloats('left')) expect(poses[k * POSE_STRIDE + i]).toBe(sim[k * POSE_STRIDE + i]);
+  });
+});
+
+describe('standOnGround', () => {
+  const sole = (bodies: Float64Array, foot: number, k: number) => bodyLowestY(HUMANOID, bodies, k * BODY_FRAME_STRIDE, foot);
+  const lowest = (bodies: Float64Array, k: number) => Math.min(sole(bodies, LEG_PARTS.left.foot, k), sole(bodies, LEG_PARTS.right.foot, k));
+
+  /** The walk's first frame held (simulation 2 standing), and the same with the whole body raised by `up(k)` (a hop the blend made). */
+  const hop = (frames: number, up: (k: number) => number, drift = 0) => {
+    const sim = slidingRun(poseOf(walk, 0), frames, [0, 0, 0]);
+    const poses = sim.slice();
+    for (let k = 0; k < frames; k++) {
+      poses[k * POSE_STRIDE + 1]! += up(k);
+      poses[k * POSE_STRIDE]! += drift * k;
+    }
+    return { sim, poses };
+  };
+
+  test('a body the blend lifts off the floor where simulation 2 stands comes down onto a foot, the ends exact', () => {
+    const frames = 19, K = frames - 1;
+    // 8 cm up over the middle frames, easing in and out over 4 frames.
+    const up = (k: number) => 0.08 * Math.min(1, k / 4, (K - k) / 4);
+    const { sim, poses } = hop(frames, up);
+    const input = poses.slice();
+    const b0 = fk(poses, frames);
+    expect(Math.max(...Array.from({ length: K - 1 }, (_, i) => lowest(b0, i + 1)))).toBeGreaterThan(0.07);
+    expect(standOnGround(HUMANOID, poses, frames, sim)).toBeGreaterThan(0.05);
+    const b = fk(poses, frames);
+    for (let k = 1; k < K; k++) expect(lowest(b, k)).toBeLessThan(SUPPORT_HEIGHT + 0.005);
+    for (const k of [0, K]) expect(Array.from(poses.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE))).toEqual(Array.from(input.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE)));
+    // No body below the floor either.
+    for (let k = 0; k < frames; k++) expect(lowest(b, k)).toBeGreaterThan(-0.005);
+    expectUnitQuats(poses, frames);
+  });
+
+  test('leaves alone a hop over a body that is in the air in simulation 2 too, and feet that sweep through', () => {
+    const frames = 19, K = frames - 1;
+    const up = (k: number) => 0.08 * Math.min(1, k / 4, (K - k) / 4);
+    // Simulation 2 in the air as well: nothing to stand on.
+    const a = hop(frames, up);
+    for (let k = 0; k < frames; k++) a.sim[k * POSE_STRIDE + 1]! += 0.1;
+    const before = a.poses.slice();
+    expect(standOnGround(HUMANOID, a.poses, frames, a.sim)).toBe(0);
+    expect(Array.from(a.poses)).toEqual(Array.from(before));
+    // The feet moving 2 cm a frame while up: they stay in the air rather than skate.
+    const b = hop(frames, up, 0.02);
+    const beforeB = b.poses.slice();
+    expect(standOnGround(HUMANOID, b.poses, frames, b.sim)).toBe(0);
+    expect(Array.from(b.poses)).toEqual(Array.from(beforeB));
   });
 });

@@ -13,7 +13,7 @@ import { REACH_HORIZON } from '../search/reach.ts';
 import { blendTransition, blendWeight, easeInOut, limitRootSpeed, limitRotationSpeed } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { lockFeet } from './feet.ts';
-import { liftSwingFeet, stepFeet } from './swing.ts';
+import { liftSwingFeet, standOnGround, stepFeet } from './swing.ts';
 import { resolveClip, type ResponseContext, type ResponseOptions } from './options.ts';
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
 import { headingOf, placePose, wrapAngle, type Placement } from './placement.ts';
@@ -293,6 +293,8 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, holdFromStart: true, slideWith: sim2 });
   // A foot down at both ends in different places could only slide between them: it steps.
   stepFeet(def, transition, K + 1);
+  // Where simulation 2 stands and the blend holds both feet off the floor, a foot that hardly moves stands.
+  standOnGround(def, transition, K + 1, sim2);
   limitRotationSpeed(transition, K + 1, MAX_ROTATION_SPEED / fps);
   limitRootSpeed(transition, K + 1, MAX_ROOT_SPEED / fps);
   return { clipFrames, transition, feet };

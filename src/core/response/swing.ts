@@ -11,7 +11,7 @@ import type { CharacterDefinition } from '../character/types.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
 import { quatSlerp } from '../motion/quat.ts';
 import { twoBoneIk, type Leg } from './ik.ts';
-import { bodyLowestY } from './quality.ts';
+import { bodyLowestY, frameLowestY } from './quality.ts';
 
 /** A clip's foot is in its swing while its sole is higher than this above the ground, metres. */
 export const SWING_HEIGHT = 0.03;
@@ -238,4 +238,69 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
     }
   }
   return moves.length;
+}
+
+/** Simulation 2's body stands on the ground in a frame whose lowest point is lower than this, metres (the quality audit's floating rule). */
+const SIM_GROUND = 0.01;
+/** A foot that moves less than this a frame may be brought down to stand, metres (0.24 m/s at 60 fps, under the audit's planted speed). */
+const STAND_STEP = 0.004;
+
+/**
+ * Brings, in place, a foot down to the ground by two-bone IK wherever simulation 2 (`sim`, the same
+ * frames) stands on the ground while every body of `poses` is above SUPPORT_HEIGHT (both feet in
+ * the air: the found clip's hop or a dance's step mixed into a body the physics keeps standing),
+ * the lower foot of the frame if it hardly moves there (STAND_STEP; a foot sweeping through stays
+ * in the air rather than skate), and the body with it where that leg is too short to reach (by
+ * what it falls short). Each pull, and the body's, is the smallest envelope over the frames' needs
+ * that changes by at most SWING_LIFT_RATE a frame and is zero at both ends, so frames 0 and
+ * frames - 1 are not written. Returns the largest pull of a foot, metres.
+ */
+export function standOnGround(def: CharacterDefinition, poses: Float32Array, frames: number, sim: Float32Array): number {
+  if (frames < 3) return 0;
+  const pb = new Float32Array(frames * BODY_FRAME_STRIDE);
+  const sb = new Float32Array(frames * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, poses, frames, pb);
+  computeBodyTransforms(def, sim, frames, sb);
+  const need = [new Float64Array(frames), new Float64Array(frames)];
+  let any = false;
+  for (let k = 1; k < frames - 1; k++) {
+    const o = k * BODY_FRAME_STRIDE;
+    if (!(frameLowestY(def, sb, o) < SIM_GROUND) || !(frameLowestY(def, pb, o) > SUPPORT_HEIGHT)) continue;
+    const h0 = bodyLowestY(def, pb, o, FEET[0]!.foot), h1 = bodyLowestY(def, pb, o, FEET[1]!.foot);
+    const f = h0 <= h1 ? 0 : 1;
+    const a = (k - 1) * BODY_FRAME_STRIDE + FEET[f]!.foot * BODY_STRIDE, b = (k + 1) * BODY_FRAME_STRIDE + FEET[f]!.foot * BODY_STRIDE;
+    if (!(Math.hypot(pb[b]! - pb[a]!, pb[b + 2]! - pb[a + 2]!) < 2 * STAND_STEP)) continue;
+    need[f]![k] = Math.min(h0, h1) - SUPPORT_HEIGHT / 2;
+    any = true;
+  }
+  if (!any) return 0;
+  // The smallest envelope at or above a need that changes by at most SWING_LIFT_RATE a frame and is zero at both ends.
+  const envelope = (n: Float64Array, k: number) => {
+    let l = 0;
+    for (let j = 1; j < frames - 1; j++) if (n[j]! > 0) l = Math.max(l, n[j]! - SWING_LIFT_RATE * Math.abs(j - k));
+    return Math.min(l, SWING_LIFT_RATE * k, SWING_LIFT_RATE * (frames - 1 - k));
+  };
+  let most = 0;
+  // Where the leg is too short to reach the floor (straight under a high pelvis), the body comes
+  // down by what it falls short (the other foot is in the air, so nothing is pushed into the floor).
+  const short = new Float64Array(frames);
+  for (let f = 0; f < 2; f++) {
+    const { leg, foot } = FEET[f]!;
+    for (let k = 1; k < frames - 1; k++) {
+      const l = envelope(need[f]!, k);
+      if (!(l > 0)) continue;
+      const o = k * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
+      _target[0] = pb[o]!;
+      _target[1] = pb[o + 1]! - l;
+      _target[2] = pb[o + 2]!;
+      const s = twoBoneIk(def, poses, k * POSE_STRIDE, leg, _target);
+      if (need[f]![k]! > 0 && s > 0) short[k] = Math.max(short[k]!, s);
+      most = Math.max(most, l);
+    }
+  }
+  for (let k = 1; k < frames - 1; k++) {
+    const d = envelope(short, k);
+    if (d > 0) poses[k * POSE_STRIDE + 1]! -= d;
+  }
+  return most;
 }
