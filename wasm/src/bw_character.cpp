@@ -388,9 +388,6 @@ void character_add_forces(Character *c, bool firstSubstep, int substepIndex) {
 	character_ground_contacts(c, substepIndex);
 }
 
-}  // namespace bw
-
-namespace bw {
 
 // After a substep's articulated-body pass (its factors still cached in the multibody, the servo's
 // implicit terms in them) and the step of the positions: for each support body, the whole

@@ -13,7 +13,7 @@ import { REACH_HORIZON } from '../search/reach.ts';
 import { blendTransition, blendWeight, easeInOut, limitRootSpeed, limitRotationSpeed } from './blend.ts';
 import { desiredRotations } from './desired.ts';
 import { lockFeet } from './feet.ts';
-import { liftSwingFeet, standOnGround, stepFeet } from './swing.ts';
+import { liftSwingFeet, STANDS_ON_GROUND, standOnGround, stepFeet } from './swing.ts';
 import { resolveClip, type ResponseContext, type ResponseOptions } from './options.ts';
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
 import { headingOf, placePose, wrapAngle, type Placement } from './placement.ts';
@@ -347,8 +347,7 @@ const CHOICE_RATE = 30;
  * their duck within 0.6 s, a backflip's take-off 0.39 m.
  */
 export const HEIGHT_TOLERANCE = 0.05;
-/** A body stands on the ground where its lowest point is under this, metres; and a match may hold it this far above there, metres (the quality audit's floating rule). */
-export const STANDS_ON_GROUND = 0.01;
+/** A match may hold the body this far above the ground where simulation 1 stands on it (swing.ts STANDS_ON_GROUND), metres (the quality audit's floating rule). */
 export const FLOAT_TOLERANCE = 0.03;
 export const RISE_TOLERANCE = 0.25;
 export const RISE_TIME = 0.6;
@@ -399,29 +398,24 @@ function chooseMatch(
     // delay on, its weight easing to 1 at the hand-over (desired.ts): a match whose lead-in lies
     // low (the end of a get-up, whose earlier frames are on the floor) drives a body the blow left
     // standing down into a crouch (a 30 N s kick in the side: the pelvis 0.87 -> 0.37 m in 0.8 s).
+    // (5) Where simulation 1 stands on the ground, a clip with both feet in the air (a jump's
+    // flight, a dance's or a spin's hop) holds the body up off a floor the physics stands on: the
+    // blend lifts feet that it drags to the clip's whole swing, so the clip's height counts in full
+    // (weighted by the blend's weight, a jump's landing that floated 20 cm was charged 4 cm). Read
+    // from the same lead-in frames, before the hand-over.
     const T = K / fps;
-    let sag = 0;
+    let sag = 0, float = 0;
     for (let t = delay; t <= T + 1e-9; t += 1 / CHOICE_RATE) {
       samplePose(clip, Math.max(0, c.clipTime - T + t), _pr);
       computeBodyTransforms(def, _pr, 1, _bb);
       centreOfMass(def, _bb, _c);
       const lead = _c[1]!;
-      centreOfMass(def, sim1.bodies, _c, Math.min(K, Math.round(t * fps)) * BODY_FRAME_STRIDE);
+      const j = Math.min(K, Math.round(t * fps));
+      centreOfMass(def, sim1.bodies, _c, j * BODY_FRAME_STRIDE);
       sag = Math.max(sag, easeInOut((t - delay) / Math.max(1e-9, T - delay)) * (_c[1]! - lead));
+      if (t < T - 1e-9 && frameLowestY(def, sim1.bodies, j * BODY_FRAME_STRIDE) < STANDS_ON_GROUND) float = Math.max(float, frameLowestY(def, _bb, 0));
     }
     miss += Math.max(0, sag - HEIGHT_TOLERANCE);
-    // (5) Where simulation 1 stands on the ground, a clip with both feet in the air (a jump's
-    // flight, a dance's or a spin's hop) holds the body up off a floor the physics stands on: the
-    // blend lifts feet that it drags to the clip's whole swing, so the clip's height counts in full
-    // (weighted by the blend's weight, a jump's landing that floated 20 cm was charged 4 cm).
-    let float = 0;
-    for (let t = delay; t < T - 1e-9; t += 1 / CHOICE_RATE) {
-      const j = Math.min(K, Math.round(t * fps));
-      if (!(frameLowestY(def, sim1.bodies, j * BODY_FRAME_STRIDE) < STANDS_ON_GROUND)) continue;
-      samplePose(clip, Math.max(0, c.clipTime - T + t), _pr);
-      computeBodyTransforms(def, _pr, 1, _bb);
-      float = Math.max(float, frameLowestY(def, _bb, 0));
-    }
     miss += Math.max(0, float - FLOAT_TOLERANCE);
     // (4) A struck body does not jump: the clip's centre of mass rising more than RISE_TOLERANCE
     // within RISE_TIME of the hand-over (a backflip's take-off, 0.39 m) is energy the blow never gave.

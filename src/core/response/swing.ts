@@ -18,6 +18,20 @@ export const SWING_HEIGHT = 0.03;
 /** Largest change of the lift between two frames, metres (1.5 m/s at 60 fps). */
 export const SWING_LIFT_RATE = 0.025;
 
+/** A simulated body stands on the ground in a frame whose lowest point is lower than this, metres (the quality audit's floating rule). */
+export const STANDS_ON_GROUND = 0.01;
+
+/**
+ * The smallest profile at frame k of `frames` that is at or above every positive need[j] (j inner
+ * frames), changes by at most SWING_LIFT_RATE a frame and is zero at both ends: a tent envelope,
+ * capped by the ramps from the ends.
+ */
+function rateEnvelope(need: Float64Array, frames: number, k: number): number {
+  let l = 0;
+  for (let j = 1; j < frames - 1; j++) if (need[j]! > 0) l = Math.max(l, need[j]! - SWING_LIFT_RATE * Math.abs(j - k));
+  return Math.min(l, SWING_LIFT_RATE * k, SWING_LIFT_RATE * (frames - 1 - k));
+}
+
 /** A foot the blend moves more than this from simulation 2's between two frames is dragged, metres (0.24 m/s at 60 fps). */
 export const DRAG_STEP = 0.004;
 
@@ -79,13 +93,7 @@ export function liftSwingFeet(
     const { leg, foot } = FEET[f]!;
     const need = full[f]!;
     if (!need.some((v) => v > 0)) continue;
-    // The smallest lift profile at or above the need that changes by at most the rate a frame and
-    // is zero at both ends: a tent envelope, capped by the ramps from the ends.
-    for (let k = 0; k < frames; k++) {
-      let l = 0;
-      for (let j = 1; j < frames - 1; j++) if (need[j]! > 0) l = Math.max(l, need[j]! - SWING_LIFT_RATE * Math.abs(j - k));
-      lift[k] = Math.min(l, SWING_LIFT_RATE * k, SWING_LIFT_RATE * (frames - 1 - k));
-    }
+    for (let k = 0; k < frames; k++) lift[k] = rateEnvelope(need, frames, k);
     for (let k = 1; k < frames - 1; k++) {
       if (!(lift[k]! > 0)) continue;
       const o = k * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
@@ -240,8 +248,6 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
   return moves.length;
 }
 
-/** Simulation 2's body stands on the ground in a frame whose lowest point is lower than this, metres (the quality audit's floating rule). */
-const SIM_GROUND = 0.01;
 /** A foot that moves less than this a frame may be brought down to stand, metres (0.24 m/s at 60 fps, under the audit's planted speed). */
 const STAND_STEP = 0.004;
 
@@ -265,7 +271,7 @@ export function standOnGround(def: CharacterDefinition, poses: Float32Array, fra
   let any = false;
   for (let k = 1; k < frames - 1; k++) {
     const o = k * BODY_FRAME_STRIDE;
-    if (!(frameLowestY(def, sb, o) < SIM_GROUND) || !(frameLowestY(def, pb, o) > SUPPORT_HEIGHT)) continue;
+    if (!(frameLowestY(def, sb, o) < STANDS_ON_GROUND) || !(frameLowestY(def, pb, o) > SUPPORT_HEIGHT)) continue;
     const h0 = bodyLowestY(def, pb, o, FEET[0]!.foot), h1 = bodyLowestY(def, pb, o, FEET[1]!.foot);
     const f = h0 <= h1 ? 0 : 1;
     const a = (k - 1) * BODY_FRAME_STRIDE + FEET[f]!.foot * BODY_STRIDE, b = (k + 1) * BODY_FRAME_STRIDE + FEET[f]!.foot * BODY_STRIDE;
@@ -274,12 +280,6 @@ export function standOnGround(def: CharacterDefinition, poses: Float32Array, fra
     any = true;
   }
   if (!any) return 0;
-  // The smallest envelope at or above a need that changes by at most SWING_LIFT_RATE a frame and is zero at both ends.
-  const envelope = (n: Float64Array, k: number) => {
-    let l = 0;
-    for (let j = 1; j < frames - 1; j++) if (n[j]! > 0) l = Math.max(l, n[j]! - SWING_LIFT_RATE * Math.abs(j - k));
-    return Math.min(l, SWING_LIFT_RATE * k, SWING_LIFT_RATE * (frames - 1 - k));
-  };
   let most = 0;
   // Where the leg is too short to reach the floor (straight under a high pelvis), the body comes
   // down by what it falls short (the other foot is in the air, so nothing is pushed into the floor).
@@ -287,7 +287,7 @@ export function standOnGround(def: CharacterDefinition, poses: Float32Array, fra
   for (let f = 0; f < 2; f++) {
     const { leg, foot } = FEET[f]!;
     for (let k = 1; k < frames - 1; k++) {
-      const l = envelope(need[f]!, k);
+      const l = rateEnvelope(need[f]!, frames, k);
       if (!(l > 0)) continue;
       const o = k * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
       _target[0] = pb[o]!;
@@ -299,7 +299,7 @@ export function standOnGround(def: CharacterDefinition, poses: Float32Array, fra
     }
   }
   for (let k = 1; k < frames - 1; k++) {
-    const d = envelope(short, k);
+    const d = rateEnvelope(short, frames, k);
     if (d > 0) poses[k * POSE_STRIDE + 1]! -= d;
   }
   return most;
