@@ -14,6 +14,9 @@ import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
 import { computeResponse, resolveClip, resolveScenario, type ResponseContext } from '../src/core/response/pipeline.ts';
 import { placeSceneApart } from '../src/core/response/scene.ts';
 import type { Scenario, Timings } from '../src/core/response/types.ts';
+import { DEFAULT_DATABASE_OPTIONS } from '../src/core/search/database.ts';
+import { createNodeSearchClient } from '../src/core/search/node-worker.ts';
+import { createNodePhysicsClient } from '../src/workers/node-physics.ts';
 
 function quantile(xs: number[], q: number): number {
   const s = [...xs].sort((a, b) => a - b);
@@ -35,7 +38,7 @@ function placementMs(ctx: ResponseContext, scenario: Scenario): number {
   return performance.now() - t0;
 }
 
-type Stages = Omit<Timings, 'physicsSteps'> & { placementMs: number; clearanceMs: number; steps: number };
+type Stages = Omit<Timings, 'physicsSteps'> & { placementMs: number; clearanceMs: number; steps: number; criticalSteps: number };
 
 /**
  * A step with both characters in the world counted as this many with the recipient alone, for the
@@ -53,7 +56,7 @@ export default async function respondBench(): Promise<object> {
   const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
   const strikes = ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick'];
   const out: Record<string, unknown> = { databaseMs: round(databaseMs), recipient: 'humanoid3d_walk held at 0 s', facings: [0, 45, 90, 135, 180, 225, 270, 315] };
-  const all: number[] = [], allPlacement: number[] = [], allClearance: number[] = [], allSteps: number[] = [];
+  const all: number[] = [], allPlacement: number[] = [], allClearance: number[] = [], allSteps: number[] = [], allCritical: number[] = [];
   try {
     // Warm-up: the first response pays for JIT compilation.
     await computeResponse(ctx, { attackerClip: strikes[0]!, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 0 });
@@ -66,13 +69,15 @@ export default async function respondBench(): Promise<object> {
         const clear0 = clearanceClock.ms;
         const r = await computeResponse(ctx, scenario);
         const { physicsSteps, ...ms } = r.timings;
-        timings.push({ ...ms, placementMs: placement, clearanceMs: clearanceClock.ms - clear0, steps: physicsSteps.one + PAIR_STEP_COST * physicsSteps.two });
+        timings.push({ ...ms, placementMs: placement, clearanceMs: clearanceClock.ms - clear0, steps: physicsSteps.one + PAIR_STEP_COST * physicsSteps.two,
+          criticalSteps: physicsSteps.one + PAIR_STEP_COST * physicsSteps.two - (physicsSteps.besideSearch.one + PAIR_STEP_COST * physicsSteps.besideSearch.two) });
         if (r.warnings.some((w) => w.includes('diverged'))) diverged++;
         if (r.laterHits.length) withLaterHits++;
       }
       const stage = (k: keyof Stages) => ({ p50: round(quantile(timings.map((t) => t[k]), 0.5)), p95: round(quantile(timings.map((t) => t[k]), 0.95)) });
       all.push(...timings.map((t) => t.totalMs));
       allSteps.push(...timings.map((t) => t.steps));
+      allCritical.push(...timings.map((t) => t.criticalSteps));
       allPlacement.push(...timings.map((t) => t.placementMs));
       allClearance.push(...timings.map((t) => t.clearanceMs));
       out[strike.replace('humanoid3d_', '')] = {
@@ -91,6 +96,7 @@ export default async function respondBench(): Promise<object> {
   } finally {
     physics.free();
   }
+  out.workers = await workersSideBySide(library, strikes);
   out.p50Ms = round(quantile(all, 0.5));
   out.p95Ms = round(quantile(all, 0.95));
   out.placementMs = { p50: round(quantile(allPlacement, 0.5)), p95: round(quantile(allPlacement, 0.95)) };
@@ -98,6 +104,55 @@ export default async function respondBench(): Promise<object> {
   // The counted cost: the physics steps a response took (a two-character one as PAIR_STEP_COST), what
   // issue 15's targets of 2,000 / 4,000 native substeps measure without the machine's noise.
   out.physicsSteps = { p50: Math.round(quantile(allSteps, 0.5)), p95: Math.round(quantile(allSteps, 0.95)), pairStepCost: PAIR_STEP_COST, target: { p50: 2000, p95: 4000 } };
+  // The same without the steps that run beside the search where the physics and the search have a
+  // worker each (simulation 2's head): what the page waits for, if the search outlasts the head.
+  out.criticalPathSteps = { p50: Math.round(quantile(allCritical, 0.5)), p95: Math.round(quantile(allCritical, 0.95)) };
   out.targets = { p50Ms: 50, p95Ms: 100 };
   return out;
+}
+
+/**
+ * The page's arrangement in Node: the physics in a worker thread (physics.worker.ts), the search in
+ * another (search.worker.ts), the pipeline on this one, so that simulation 2's head runs while the
+ * search does (pass-head.ts). The same 24 responses as above, each computed in-process and in the
+ * workers in turn (interleaved, so the machine's load falls on both alike); the responses are the
+ * same bits either way (checked here).
+ */
+async function workersSideBySide(library: Awaited<ReturnType<typeof loadShippedLibrary>>, strikes: string[]): Promise<object> {
+  const physics = await LocalPhysics.load(HUMANOID);
+  const search = new LocalSearch(library, HUMANOID);
+  const local: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
+  const physicsThread = createNodePhysicsClient(HUMANOID);
+  const searchThread = createNodeSearchClient();
+  try {
+    await Promise.all([physicsThread.warm(), searchThread.setLibrary(library, HUMANOID, DEFAULT_DATABASE_OPTIONS, false)]);
+    const threads: ResponseContext = { ...local, physics: physicsThread, search: searchThread };
+    const inProcess: number[] = [], inWorkers: number[] = [], ratios: number[] = [];
+    let differ = 0;
+    const warm: Scenario = { attackerClip: strikes[0]!, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 0 };
+    await computeResponse(threads, warm);
+    for (const strike of strikes) {
+      for (let f = 0; f < 360; f += 45) {
+        const scenario: Scenario = { attackerClip: strike, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: f };
+        const a = await computeResponse(local, scenario);
+        const b = await computeResponse(threads, scenario);
+        inProcess.push(a.timings.totalMs);
+        inWorkers.push(b.timings.totalMs);
+        ratios.push(b.timings.totalMs / a.timings.totalMs);
+        const bits = (x: Float32Array) => Buffer.from(x.buffer, x.byteOffset, x.byteLength);
+        if (!bits(a.recipient.poses).equals(bits(b.recipient.poses)) || !bits(a.attacker.poses).equals(bits(b.attacker.poses))) differ++;
+      }
+    }
+    return {
+      inProcessMs: { p50: round(quantile(inProcess, 0.5)), p95: round(quantile(inProcess, 0.95)) },
+      workersMs: { p50: round(quantile(inWorkers, 0.5)), p95: round(quantile(inWorkers, 0.95)) },
+      // Per response, workers over in-process, same scenario back to back.
+      workersOverInProcess: { p50: round(quantile(ratios, 0.5)), p95: round(quantile(ratios, 0.95)) },
+      responsesThatDiffer: differ,
+    };
+  } finally {
+    physicsThread.free();
+    searchThread.close();
+    physics.free();
+  }
 }

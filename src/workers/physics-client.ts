@@ -5,7 +5,7 @@
  */
 import type { CharacterDefinition } from '../core/character/types.ts';
 import type { PassRecord, PassSpec } from '../core/response/passes.ts';
-import type { PhysicsService } from '../core/response/pipeline.ts';
+import type { HeadRef, PhysicsService } from '../core/response/options.ts';
 import type { PhysicsReply, PhysicsRequest } from './protocol.ts';
 
 type Pending = { resolve: (v: PhysicsReply) => void; reject: (e: Error) => void };
@@ -71,12 +71,21 @@ export class PhysicsWorkerClient implements PhysicsService {
     await this.#start();
   }
 
-  async run(spec: PassSpec): Promise<PassRecord> {
+  async run(spec: PassSpec, from?: HeadRef | null): Promise<PassRecord> {
     if (this.#freed) throw new Error('Burst.PhysicsWorker: used after free()');
     await this.#start();
-    const r = await this.#send({ type: 'run', id: 0, spec });
+    const r = await this.#send({ type: 'run', id: 0, spec, from: from ?? null });
     if (r.type !== 'ran') throw new Error(`Burst.PhysicsWorker: unexpected reply ${r.type}`);
     return r.record;
+  }
+
+  /** Runs and keeps a pass's head in the worker (PhysicsService.head); a restarted worker has none, and a pass from one runs whole. */
+  async head(spec: PassSpec, ticks: number): Promise<HeadRef> {
+    if (this.#freed) throw new Error('Burst.PhysicsWorker: used after free()');
+    await this.#start();
+    const r = await this.#send({ type: 'head', id: 0, spec, ticks });
+    if (r.type !== 'kept') throw new Error(`Burst.PhysicsWorker: unexpected reply ${r.type}`);
+    return r.head;
   }
 
   /** Kills the worker (for tests of the restart path). */

@@ -6,6 +6,7 @@
  * Sections: the physics worker (physics.worker.ts), the search worker (search.worker.ts).
  */
 import type { CharacterDefinition } from '../core/character/types.ts';
+import type { HeadRef } from '../core/response/options.ts';
 import type { PassRecord, PassSpec } from '../core/response/passes.ts';
 
 // ---------------------------------------------------------------------------------------------
@@ -14,11 +15,15 @@ import type { PassRecord, PassSpec } from '../core/response/passes.ts';
 
 export type PhysicsRequest =
   | { type: 'init'; id: number; character: CharacterDefinition }
-  | { type: 'run'; id: number; spec: PassSpec };
+  /** `from`: a kept head's id (pass-head.ts), or none. */
+  | { type: 'run'; id: number; spec: PassSpec; from?: HeadRef | null }
+  /** Runs and keeps a pass's first `ticks` control ticks; answered by 'kept'. */
+  | { type: 'head'; id: number; spec: PassSpec; ticks: number };
 
 export type PhysicsReply =
   | { type: 'ready'; id: number }
   | { type: 'ran'; id: number; record: PassRecord }
+  | { type: 'kept'; id: number; head: HeadRef }
   | { type: 'error'; id: number; message: string };
 
 // ---------------------------------------------------------------------------------------------

@@ -23,8 +23,25 @@ const p2 = responder.respond(s).then((r) => (order.push('next'), r));
 setTimeout(() => ac.abort(), 30);
 const [, next] = await Promise.all([p1, p2]);
 const nextSame = next.recipient.poses.every((v, i) => Object.is(v, a.recipient.poses[i]));
+// Frames as they are final, through the workers: the deliveries, concatenated, are the result's
+// tracks, bit for bit, and the frames before the impact come before the rest is computed.
+const chunks = [];
+const streamed = await responder.respond(s, { onFrames: (c) => chunks.push({ ...c, at: performance.now() }) });
+const doneAt = performance.now();
+let upTo = 0, streamSame = true;
+for (const c of chunks) {
+  if (c.from !== upTo || c.recipient.length !== c.count * POSE_STRIDE) streamSame = false;
+  c.recipient.forEach((v, i) => { if (!Object.is(v, streamed.recipient.poses[c.from * POSE_STRIDE + i])) streamSame = false; });
+  c.attacker.forEach((v, i) => { if (!Object.is(v, streamed.attacker.poses[c.from * POSE_STRIDE + i])) streamSame = false; });
+  upTo = c.from + c.count;
+}
+const stream = {
+  deliveries: chunks.length, same: streamSame && upTo === streamed.frameCount && chunks.at(-1).last === true,
+  lastOnly: chunks.filter((c) => c.last).length === 1 && chunks.at(-1).last, asComputed: streamed.recipient.poses.every((v, i) => Object.is(v, a.recipient.poses[i])),
+  firstBefore: chunks[0].at < chunks.at(-1).at && chunks.at(-1).at <= doneAt,
+};
 responder.free();
-window.__ready = { ok: true, filtered, order, nextSame, ownClips: ownClips.length, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
+window.__ready = { ok: true, stream, filtered, order, nextSame, ownClips: ownClips.length, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
 `;
 
 let built: LibPage | undefined;
@@ -40,7 +57,7 @@ afterAll(async () => {
   await built?.close();
 });
 
-test('ready() then two responses give the same frames; a clip filter and an abort work through the workers', async () => {
+test('ready() then two responses give the same frames; a stream of frames, a clip filter and an abort work through the workers', async () => {
   const { page, errors } = session!;
   await page.goto(built!.url, { waitUntil: 'load' });
   await page.waitForFunction(() => (window as unknown as { __ready?: unknown }).__ready !== undefined, undefined, { timeout: 120_000 });
@@ -53,5 +70,8 @@ test('ready() then two responses give the same frames; a clip filter and an abor
   expect(got.order).toEqual(['AbortError', 'next']);
   expect(got.nextSame).toBe(true);
   expect(got.ownClips as number).toBeGreaterThan(1);
+  // onFrames through the workers: two deliveries (the frames before the impact, then the rest),
+  // which together are the result's tracks, the same as the call without a stream.
+  expect(got.stream).toEqual({ deliveries: 2, same: true, lastOnly: true, asComputed: true, firstBefore: true });
   expect(errors).toEqual([]);
 });

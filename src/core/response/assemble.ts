@@ -232,13 +232,16 @@ export function afterFramesOf(o: ResponseOptions, b: Burst): number {
  */
 export function stageTimes(t0: number, tEnd: number, bursts: Burst[]): Timings {
   let sim1Ms = 0, searchMs = 0, sim2Ms = 0;
-  const physicsSteps = { one: 0, two: 0 };
+  const physicsSteps = { one: 0, two: 0, besideSearch: { one: 0, two: 0 } };
   for (const b of bursts) {
     sim1Ms += b.times.tB - b.times.tA;
-    searchMs += b.times.tC - b.times.tB;
-    sim2Ms += b.times.tD - b.times.tC;
+    // Simulation 2's head ran (in-process) or was sent (to the physics worker) in the search's span.
+    searchMs += b.times.tC - b.times.tB - b.times.headMs;
+    sim2Ms += b.times.tD - b.times.tC + b.times.headMs;
     physicsSteps.one += b.steps.one;
     physicsSteps.two += b.steps.two;
+    physicsSteps.besideSearch.one += b.steps.besideSearch.one;
+    physicsSteps.besideSearch.two += b.steps.besideSearch.two;
   }
   const totalMs = tEnd - t0;
   return { sim1Ms, searchMs, sim2Ms, blendMs: totalMs - sim1Ms - searchMs - sim2Ms, totalMs, physicsSteps };

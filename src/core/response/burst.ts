@@ -11,7 +11,7 @@ import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
 import { REACH_HORIZON } from '../search/reach.ts';
 import { blendTransition, blendWeight, easeInOut, limitRootSpeed, limitRotationSpeed } from './blend.ts';
-import { desiredRotations } from './desired.ts';
+import { desiredRotations, heldTicks } from './desired.ts';
 import { lockFeet } from './feet.ts';
 import { liftSwingFeet, STANDS_ON_GROUND, standOnGround, stepFeet } from './swing.ts';
 import { resolveClip, type ResponseContext, type ResponseOptions } from './options.ts';
@@ -111,6 +111,30 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
   });
   const tB = now();
+  // Simulation 2's head (pass-head.ts): until the reaction delay is over its controller tracks the
+  // previous motion, whatever the search finds, so the physics runs those ticks while the search
+  // runs (in the page's workers, side by side), and simulation 2 carries on from them.
+  const held = heldTicks(args.delay, CONTROL_RATE);
+  const headSpec = (): PassSpec => {
+    const prevHead = trackPoses(args.previous, args.previousStart, CONTROL_RATE, held);
+    const holdHead = new Float32Array(held * 4 * JOINT_COUNT);
+    desiredRotations(prevHead, prevHead.slice(), held, CONTROL_RATE, args.delay, args.delay + 1, holdHead);
+    return sim2Spec(Math.ceil(held / TICKS_PER_FRAME) + 1, holdHead);
+  };
+  const sim2Spec = (frames: number, targets: Float32Array): PassSpec => ({
+    frames,
+    friction: args.friction,
+    recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets, passiveTicks: 0, gainScales: legs },
+    attacker: attackerSpec(),
+    impulse: args.impulse,
+    coarseAfter: a ? o.coarseAfter : undefined,
+    coarseSteps: o.coarseStepsPerFrame,
+    blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
+  });
+  // A head that fails (its worker died) leaves simulation 2 to run whole, and report what it meets.
+  const head = ctx.physics.head ? ctx.physics.head(headSpec(), held).catch(() => null) : null;
+  // In-process the head ran just now: simulation 2's time, not the search's.
+  const headMs = now() - tB;
 
   // Search: simulation 1 from the impact, the hand-over no earlier than the end of contact, the
   // strike's moment and the delay plus the controller's least time to act.
@@ -130,7 +154,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
 
   // Simulation 2 for a match, and where its found clip goes (the stage times count simulation 2's physics as its own).
   let physics2Ms = 0;
-  const steps = { one: rec1.steps.one, two: rec1.steps.two };
+  const steps = { one: rec1.steps.one, two: rec1.steps.two, besideSearch: { one: 0, two: 0 } };
   const secondPass = async (m: SearchMatch) => {
     const mClip = resolveClip(ctx.library, m.clipName, 'match');
     const K = Math.max(1, Math.round(m.handoverTime * fps));
@@ -145,16 +169,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     const desired = new Float32Array(ticks2 * 4 * JOINT_COUNT);
     desiredRotations(prev, next, ticks2, CONTROL_RATE, args.delay, T, desired);
     const tP = now();
-    const rec2 = await ctx.physics.run({
-      frames: K + 1,
-      friction: args.friction,
-      recipient: { pose: rState.pose, vel: rState.vel, kp: o.kp, kv: o.kv, targets: desired, passiveTicks: 0, gainScales: legs },
-      attacker: attackerSpec(),
-      impulse: args.impulse,
-      coarseAfter: a ? o.coarseAfter : undefined,
-      coarseSteps: o.coarseStepsPerFrame,
-      blow: a ? { window: a.strikeAt + BLOW_WINDOW, bodies: ALL_BODIES } : undefined,
-    });
+    const rec2 = await ctx.physics.run(sim2Spec(K + 1, desired), await head);
     physics2Ms += now() - tP;
     steps.one += rec2.steps.one;
     steps.two += rec2.steps.two;
@@ -191,6 +206,12 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
     }
   }
   const { mClip, K, T, rec2, placement } = pass;
+  const kept = await head;
+  if (kept) {
+    steps.one += kept.steps.one;
+    steps.two += kept.steps.two;
+    steps.besideSearch = { ...kept.steps };
+  }
   const tD = tC + physics2Ms;
 
   // Final blend; it starts when the blow is over (options.contactHold).
@@ -200,7 +221,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
-  return { K, T, m, mClip, placement, blendHold, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD }, steps };
+  return { K, T, m, mClip, placement, blendHold, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD, headMs }, steps };
 }
 
 /**

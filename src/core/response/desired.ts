@@ -29,6 +29,7 @@ export function desiredRotations(
   out: Float32Array,
 ): void {
   const span = Math.max(1e-6, duration - delay);
+  // 0 for exactly the first heldTicks(delay, rate) ticks, whatever the span.
   const weight = (i: number) => easeInOut((i / rate - delay) / span);
   const a = prev.slice(0, ticks * POSE_STRIDE), b = next.slice(0, ticks * POSE_STRIDE);
   makeContinuous(a, ticks);
@@ -38,6 +39,23 @@ export function desiredRotations(
     const w = weight(i);
     const p = i * POSE_STRIDE + POSE_JOINT_ROT;
     const o = i * 4 * JOINT_COUNT;
-    for (let j = 0; j < JOINT_COUNT; j++) quatSlerpArc(a, p + 4 * j, b, p + 4 * j, w, out, o + 4 * j);
+    // Weight 0: the previous motion's rotation itself (normalised), not a slerp's zero-weighted sum,
+    // whose zero components take their sign from the clip (so a kept head fits any match, pass-head.ts).
+    if (w === 0) {
+      for (let j = 0; j < JOINT_COUNT; j++) quatSlerpArc(a, p + 4 * j, a, p + 4 * j, 0, out, o + 4 * j);
+    } else {
+      for (let j = 0; j < JOINT_COUNT; j++) quatSlerpArc(a, p + 4 * j, b, p + 4 * j, w, out, o + 4 * j);
+    }
   }
+}
+
+/**
+ * The control ticks from the impact over which desiredRotations holds the previous motion (its
+ * blend weight exactly 0, whatever the hand-over): ticks i with i / rate - delay <= 0. Simulation
+ * 2's first that many ticks do not depend on the found clip (pass-head.ts).
+ */
+export function heldTicks(delay: number, rate: number): number {
+  let i = 0;
+  while (i / rate - delay <= 0) i++;
+  return i;
 }

@@ -69,7 +69,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
   });
   if (b.constraints) Object.assign(b, moveAwayForPush(ctx.character, o, b, null, 0, b.constraints));
   const out = finishRecipient(ctx.character, o, b, new Float32Array(0));
-  const { tA, tB, tC, tD } = b.times;
+  const { tA, tB, tC, tD, headMs } = b.times;
   const tE = performance.now();
   return {
     contact: true,
@@ -100,7 +100,7 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     transition: { start: 0, end: b.T },
     blow: null,
     trajectories: out.trajectories,
-    timings: { sim1Ms: tB - tA, searchMs: tC - tB, sim2Ms: tD - tC, blendMs: tE - tD, totalMs: tE - t0, physicsSteps: { ...b.steps } },
+    timings: { sim1Ms: tB - tA, searchMs: tC - tB - headMs, sim2Ms: tD - tC + headMs, blendMs: tE - tD, totalMs: tE - t0, physicsSteps: { one: b.steps.one, two: b.steps.two, besideSearch: { ...b.steps.besideSearch } } },
     quality: measureResponseQuality(ctx.character, { recipientPoses: out.poses, fps: RECORD_RATE, t0: 0, t1: b.K, delay, recipientBodies: out.bodies }),
     laterHits: [],
     warnings: b.warnings,

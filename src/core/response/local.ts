@@ -10,8 +10,9 @@ import type { World } from '../physics/world.ts';
 import { buildSearchDatabase, type DatabaseOptions, type SearchDatabase } from '../search/database.ts';
 import type { SearchOptions, SearchQuery } from '../search/query.ts';
 import { MotionSearcher, type SearchResult } from '../search/search.ts';
+import { runHead, runPassFrom, type PassHead } from './pass-head.ts';
 import { runPass, SIM_DT, type PassRecord, type PassSpec } from './passes.ts';
-import type { PhysicsService, SearchService } from './pipeline.ts';
+import type { HeadRef, PhysicsService, SearchService } from './options.ts';
 import { Responder, type ResponderConfig, type ResponderServices } from './responder.ts';
 
 /** Runs passes on one world of one physics module. free() MUST be called. */
@@ -30,10 +31,15 @@ export const CHARACTER_CONTACT = { stiffness: 2e5, damping: 600 };
  */
 export const FOOT_CONTACT_MASS = 'foot' as const;
 
+/** Pass heads a LocalPhysics keeps (the newest; a response asks for one and resumes it within its burst). */
+export const KEPT_HEADS = 8;
+
 export class LocalPhysics implements PhysicsService {
   readonly physics: Physics;
   readonly character: CharacterDefinition;
   #world: World | null;
+  readonly #heads = new Map<number, PassHead>();
+  #nextHead = 1;
 
   constructor(physics: Physics, character: CharacterDefinition) {
     this.physics = physics;
@@ -45,15 +51,37 @@ export class LocalPhysics implements PhysicsService {
     return new LocalPhysics(await loadPhysics(source), character);
   }
 
-  /** Runs one pass synchronously. */
-  runSync(spec: PassSpec): PassRecord {
+  /** Runs one pass synchronously, from a kept head where it fits (pass-head.ts), else whole. */
+  runSync(spec: PassSpec, from?: HeadRef | null): PassRecord {
     if (!this.#world) throw new Error('Burst.Respond: LocalPhysics.run: used after free()');
-    return runPass(this.#world, this.character, spec);
+    const head = from ? this.#heads.get(from.id) ?? null : null;
+    return head ? runPassFrom(this.#world, this.character, spec, head) : runPass(this.#world, this.character, spec);
   }
 
-  run(spec: PassSpec): Promise<PassRecord> {
+  run(spec: PassSpec, from?: HeadRef | null): Promise<PassRecord> {
     try {
-      return Promise.resolve(this.runSync(spec));
+      return Promise.resolve(this.runSync(spec, from));
+    } catch (e) {
+      return Promise.reject(e);
+    }
+  }
+
+  /** Runs and keeps a pass's first `ticks` control ticks, synchronously (PhysicsService.head). */
+  headSync(spec: PassSpec, ticks: number): HeadRef {
+    if (!this.#world) throw new Error('Burst.Respond: LocalPhysics.head: used after free()');
+    const head = runHead(this.#world, this.character, spec, ticks);
+    const id = this.#nextHead++;
+    this.#heads.set(id, head);
+    for (const old of this.#heads.keys()) {
+      if (this.#heads.size <= KEPT_HEADS) break;
+      this.#heads.delete(old);
+    }
+    return { id, steps: { ...head.rec.steps } };
+  }
+
+  head(spec: PassSpec, ticks: number): Promise<HeadRef> {
+    try {
+      return Promise.resolve(this.headSync(spec, ticks));
     } catch (e) {
       return Promise.reject(e);
     }
@@ -62,6 +90,7 @@ export class LocalPhysics implements PhysicsService {
   free(): void {
     this.#world?.free();
     this.#world = null;
+    this.#heads.clear();
   }
 }
 

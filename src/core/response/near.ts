@@ -32,8 +32,20 @@ export class Nearness {
   readonly #seg = [new Float64Array(6 * BODY_COUNT), new Float64Array(6 * BODY_COUNT)];
   #seen = false;
 
-  constructor(def: CharacterDefinition) {
-    this.#proxies = capsuleProxies(def);
+  constructor(def: CharacterDefinition, proxies?: Proxies) {
+    this.#proxies = proxies ?? capsuleProxies(def);
+  }
+
+  /** An independent copy, in the same state (a kept pass head's, passes.ts PassHead). */
+  clone(def: CharacterDefinition): Nearness {
+    const c = new Nearness(def, this.#proxies);
+    for (let k = 0; k < 2; k++) {
+      c.#bodies[k]!.set(this.#bodies[k]!);
+      c.#before[k]!.set(this.#before[k]!);
+      c.#seg[k]!.set(this.#seg[k]!);
+    }
+    c.#seen = this.#seen;
+    return c;
   }
 
   /**

@@ -9,8 +9,20 @@ import type { SearchResult } from '../search/search.ts';
 import type { PassRecord, PassSpec } from './passes.ts';
 import type { Scenario } from './types.ts';
 
+/** A kept pass head (pass-head.ts), as the physics service names it: its id and what it cost. */
+export interface HeadRef {
+  id: number;
+  steps: { one: number; two: number };
+}
+
 export interface PhysicsService {
-  run(spec: PassSpec): Promise<PassRecord>;
+  /** Runs a pass; from a kept head (head()) where the head fits the spec, bit-identical either way. */
+  run(spec: PassSpec, from?: HeadRef | null): Promise<PassRecord>;
+  /**
+   * Runs the first `ticks` control ticks of `spec` and keeps them for run(spec2, head) (pass-head.ts).
+   * Optional: without it simulation 2 runs whole. A service keeps its last few heads only.
+   */
+  head?(spec: PassSpec, ticks: number): Promise<HeadRef>;
 }
 export interface SearchService {
   query(q: SearchQuery, options?: Partial<SearchOptions>): Promise<SearchResult>;

@@ -113,6 +113,8 @@ export interface PassRecord {
   diverged: string | null;
   /** Physics steps the pass took with the recipient alone in the world, and with both characters (the machine-independent cost). */
   steps: { one: number; two: number };
+  /** Control ticks taken from a kept head (pass-head.ts; their steps are the head's, not in `steps`); 0: the pass ran whole. */
+  resumedTicks: number;
 }
 
 const _torque = new Float64Array(3 * JOINT_COUNT);
@@ -181,77 +183,181 @@ function setTick(c: Character, spec: PassCharacter, tick: number, velocities: Fl
 
 /** Runs a pass in `world` (which must hold no characters; they are added and freed here). */
 export function runPass(world: World, def: CharacterDefinition, spec: PassSpec): PassRecord {
-  const frames = spec.frames;
-  const rec: PassRecord = {
-    frames,
-    recipientPoses: new Float32Array(frames * POSE_STRIDE),
-    recipientBodies: new Float32Array(frames * BODY_FRAME_STRIDE),
-    torqueNorm: new Float32Array(frames),
-    attackerPoses: new Float32Array(frames * POSE_STRIDE).fill(NaN),
-    contactEnd: 0,
-    touched: false,
-    impulse: [0, 0, 0],
-    blowImpulse: [0, 0, 0],
-    diverged: null,
-    steps: { one: 0, two: 0 },
-  };
-  world.set({ friction: spec.friction });
-  const rc = world.addCharacter(scaledDefinition(def, spec.recipient.massScales), { kp: spec.recipient.kp, kv: spec.recipient.kv });
-  let ac: Character | null = spec.attacker
-    ? world.addCharacter(scaledDefinition(def, spec.attacker.massScales), { kp: spec.attacker.kp, kv: spec.attacker.kv })
-    : null;
+  const run = PassRun.fresh(world, def, spec);
   try {
-    if (spec.recipient.gainScales) rc.setGainScales(spec.recipient.gainScales);
-    if (ac && spec.attacker?.gainScales) ac.setGainScales(spec.attacker.gainScales);
-    rc.setState(spec.recipient.pose, spec.recipient.vel);
-    if (ac && spec.attacker) ac.setState(spec.attacker.pose, spec.attacker.vel);
-    if (spec.impulse) rc.applyImpulse(spec.impulse.body, spec.impulse.point, spec.impulse.impulse);
-    const record = (f: number) => {
-      rc.readState(rec.recipientPoses, null, f * POSE_STRIDE);
-      rc.readBodies(rec.recipientBodies, f * BODY_FRAME_STRIDE);
-      if (ac) ac.readState(rec.attackerPoses, null, f * POSE_STRIDE);
+    run.advance(run.ticks);
+  } finally {
+    run.close();
+  }
+  return run.rec;
+}
+
+/** What a pass's loop carries from one control tick to the next besides the world (a kept head's, pass-head.ts). */
+export interface PassState {
+  tick: number;
+  coarse: boolean;
+  lastGood: number;
+  attackerIn: boolean;
+  nearness: Nearness | null;
+}
+
+/**
+ * A pass in progress: its characters in the world, its record so far and its loop's state.
+ * runPass runs one through; pass-head.ts stops one after its first ticks, keeps it, and resumes it.
+ */
+export class PassRun {
+  readonly rec: PassRecord;
+  /** Control ticks of the whole pass. */
+  readonly ticks: number;
+  tick = 0;
+  coarse = false;
+  lastGood = 0;
+  #rc: Character;
+  #ac: Character | null;
+  readonly #coarseTickSteps: number;
+  readonly #coarseDt: number;
+  readonly #rVel: Float64Array | null;
+  readonly #aVel: Float64Array | null;
+  #nearness: Nearness | null;
+
+  private constructor(readonly world: World, readonly def: CharacterDefinition, readonly spec: PassSpec, withAttacker: boolean) {
+    const frames = spec.frames;
+    this.ticks = (frames - 1) * TICKS_PER_FRAME;
+    this.rec = {
+      frames,
+      recipientPoses: new Float32Array(frames * POSE_STRIDE),
+      recipientBodies: new Float32Array(frames * BODY_FRAME_STRIDE),
+      torqueNorm: new Float32Array(frames),
+      attackerPoses: new Float32Array(frames * POSE_STRIDE).fill(NaN),
+      contactEnd: 0,
+      touched: false,
+      impulse: [0, 0, 0],
+      blowImpulse: [0, 0, 0],
+      diverged: null,
+      steps: { one: 0, two: 0 },
+      resumedTicks: 0,
     };
-    record(0);
-    const ticks = (frames - 1) * TICKS_PER_FRAME;
-    let lastGood = 0;
-    let coarse = false;
-    const coarseTickSteps = (spec.coarseSteps ?? 6) / TICKS_PER_FRAME;
-    if (!Number.isInteger(coarseTickSteps) || coarseTickSteps < 1) throw new Error(`Burst.Pass: coarseSteps: expected an even whole number of steps a frame, got ${spec.coarseSteps}`);
-    const coarseDt = 1 / (CONTROL_RATE * coarseTickSteps);
-    const rVel = spec.recipient.feedForward ? targetVelocities(spec.recipient.targets) : null;
-    const aVel = spec.attacker?.feedForward ? targetVelocities(spec.attacker.targets) : null;
-    const nearness = spec.attacker && spec.coarseAfter !== undefined ? new Nearness(def) : null;
-    for (let tick = 0; tick < ticks; ) {
+    this.#coarseTickSteps = (spec.coarseSteps ?? 6) / TICKS_PER_FRAME;
+    if (!Number.isInteger(this.#coarseTickSteps) || this.#coarseTickSteps < 1) {
+      throw new Error(`Burst.Pass: coarseSteps: expected an even whole number of steps a frame, got ${spec.coarseSteps}`);
+    }
+    this.#coarseDt = 1 / (CONTROL_RATE * this.#coarseTickSteps);
+    this.#rVel = spec.recipient.feedForward ? targetVelocities(spec.recipient.targets) : null;
+    this.#aVel = spec.attacker?.feedForward ? targetVelocities(spec.attacker.targets) : null;
+    this.#nearness = spec.attacker && spec.coarseAfter !== undefined ? new Nearness(def) : null;
+    world.set({ friction: spec.friction });
+    this.#rc = world.addCharacter(scaledDefinition(def, spec.recipient.massScales), { kp: spec.recipient.kp, kv: spec.recipient.kv });
+    this.#ac = withAttacker && spec.attacker
+      ? world.addCharacter(scaledDefinition(def, spec.attacker.massScales), { kp: spec.attacker.kp, kv: spec.attacker.kv })
+      : null;
+    try {
+      if (spec.recipient.gainScales) this.#rc.setGainScales(spec.recipient.gainScales);
+      if (this.#ac && spec.attacker?.gainScales) this.#ac.setGainScales(spec.attacker.gainScales);
+    } catch (e) {
+      this.close();
+      throw e;
+    }
+  }
+
+  /** A pass from its spec's start states. */
+  static fresh(world: World, def: CharacterDefinition, spec: PassSpec): PassRun {
+    const run = new PassRun(world, def, spec, true);
+    try {
+      run.#rc.setState(spec.recipient.pose, spec.recipient.vel);
+      if (run.#ac && spec.attacker) run.#ac.setState(spec.attacker.pose, spec.attacker.vel);
+      if (spec.impulse) run.#rc.applyImpulse(spec.impulse.body, spec.impulse.point, spec.impulse.impulse);
+      run.#record(0);
+    } catch (e) {
+      run.close();
+      throw e;
+    }
+    return run;
+  }
+
+  /**
+   * A pass that carries on from a kept one's state: `snapshot` of its world (taken with the
+   * characters `state.attackerIn` says), its record's first `recorded` frames and its loop's state.
+   */
+  static resumed(world: World, def: CharacterDefinition, spec: PassSpec, state: PassState, snapshot: Float64Array, kept: PassRecord, recorded: number): PassRun {
+    const run = new PassRun(world, def, spec, state.attackerIn);
+    try {
+      world.restore(snapshot);
+      run.tick = state.tick;
+      run.coarse = state.coarse;
+      run.lastGood = state.lastGood;
+      run.#nearness = state.nearness ? state.nearness.clone(def) : null;
+      // Passive as the pass's own ticks left it (setTick sets it at tick 0 and at passiveTicks).
+      run.#rc.set({ passive: state.tick < spec.recipient.passiveTicks });
+      if (run.#ac && spec.attacker) run.#ac.set({ passive: state.tick < spec.attacker.passiveTicks });
+      if (run.coarse) world.set({ dt: run.#coarseDt });
+      const r = run.rec;
+      r.recipientPoses.set(kept.recipientPoses.subarray(0, recorded * POSE_STRIDE));
+      r.recipientBodies.set(kept.recipientBodies.subarray(0, recorded * BODY_FRAME_STRIDE));
+      r.torqueNorm.set(kept.torqueNorm.subarray(0, recorded));
+      r.attackerPoses.set(kept.attackerPoses.subarray(0, recorded * POSE_STRIDE));
+      r.contactEnd = kept.contactEnd;
+      r.touched = kept.touched;
+      r.impulse = [...kept.impulse];
+      r.blowImpulse = [...kept.blowImpulse];
+      r.resumedTicks = state.tick;
+    } catch (e) {
+      run.close();
+      throw e;
+    }
+    return run;
+  }
+
+  /** The loop's state now (for a kept head; the nearness is copied). */
+  state(): PassState {
+    return { tick: this.tick, coarse: this.coarse, lastGood: this.lastGood, attackerIn: this.#ac !== null, nearness: this.#nearness?.clone(this.def) ?? null };
+  }
+
+  #record(f: number): void {
+    const rec = this.rec;
+    this.#rc.readState(rec.recipientPoses, null, f * POSE_STRIDE);
+    this.#rc.readBodies(rec.recipientBodies, f * BODY_FRAME_STRIDE);
+    if (this.#ac) this.#ac.readState(rec.attackerPoses, null, f * POSE_STRIDE);
+  }
+
+  /** Runs control ticks until `end` (at most the pass's ticks) or a divergence (rec.diverged). */
+  advance(end: number): void {
+    const { world, spec, rec } = this;
+    const rc = this.#rc;
+    const last = Math.min(end, this.ticks);
+    while (this.tick < last && rec.diverged === null) {
+      const tick = this.tick;
       const t = tick * SUBSTEPS_PER_TICK * SIM_DT;
-      setTick(rc, spec.recipient, tick, rVel);
+      setTick(rc, spec.recipient, tick, this.#rVel);
+      const ac = this.#ac;
       if (ac && spec.attacker) {
         const leave = spec.attacker.activeTicks !== undefined && tick >= spec.attacker.activeTicks;
         const done = spec.attacker.leaveAfterContact !== undefined && rec.touched && tick >= (spec.attacker.stayTicks ?? 0) &&
           t - rec.contactEnd >= spec.attacker.leaveAfterContact;
         if (leave || done) {
           ac.free();
-          ac = null;
+          this.#ac = null;
         } else {
-          setTick(ac, spec.attacker, tick, aVel);
+          setTick(ac, spec.attacker, tick, this.#aVel);
           if (spec.attacker.rootServo) rootServo(ac, spec.attacker.rootServo, tick);
         }
       }
       // Once the contact is over, a tick with the attacker gone or out of reach needs no fine step.
       if (spec.coarseAfter !== undefined) {
-        const near = ac !== null && nearness!.near(rc, ac);
+        const near = this.#ac !== null && this.#nearness!.near(rc, this.#ac);
         const c = !near && t - rec.contactEnd >= spec.coarseAfter;
-        if (c !== coarse) {
-          coarse = c;
-          world.set({ dt: coarse ? coarseDt : SIM_DT });
+        if (c !== this.coarse) {
+          this.coarse = c;
+          world.set({ dt: c ? this.#coarseDt : SIM_DT });
         }
       }
-      const dt = coarse ? coarseDt : SIM_DT;
-      const n = coarse ? coarseTickSteps : SUBSTEPS_PER_TICK;
-      if (ac) rec.steps.two += n;
+      const dt = this.coarse ? this.#coarseDt : SIM_DT;
+      const n = this.coarse ? this.#coarseTickSteps : SUBSTEPS_PER_TICK;
+      if (this.#ac) rec.steps.two += n;
       else rec.steps.one += n;
       const r = world.step(n);
       if (!r.ok) {
-        rec.diverged = `${nameCharacters(r.message, new Map(ac ? [[rc.handle, 'the recipient'], [ac.handle, 'the attacker']] : [[rc.handle, 'the recipient']]))} (at ${t.toFixed(4)} s into the pass)`;
+        const names = new Map(this.#ac ? [[rc.handle, 'the recipient'], [this.#ac.handle, 'the attacker']] : [[rc.handle, 'the recipient']]);
+        rec.diverged = `${nameCharacters(r.message, names)} (at ${t.toFixed(4)} s into the pass)`;
         break;
       }
       if (world.contactCount > 0) {
@@ -266,28 +372,36 @@ export function runPass(world: World, def: CharacterDefinition, spec: PassSpec):
           if (spec.blow && t < spec.blow.window && spec.blow.bodies.includes(by)) for (let a = 0; a < 3; a++) rec.blowImpulse[a]! += sign * cs[i + CONTACT_IMPULSE + a]!;
         }
       }
-      tick++;
-      if (tick % TICKS_PER_FRAME === 0) {
-        const f = tick / TICKS_PER_FRAME;
-        record(f);
+      this.tick = tick + 1;
+      if (this.tick % TICKS_PER_FRAME === 0) {
+        const f = this.tick / TICKS_PER_FRAME;
+        this.#record(f);
         rc.readTorques(_torque);
         let s = 0;
         for (let j = 0; j < JOINT_COUNT; j++) s += Math.hypot(_torque[3 * j]!, _torque[3 * j + 1]!, _torque[3 * j + 2]!);
         rec.torqueNorm[f] = s;
-        lastGood = f;
+        this.lastGood = f;
       }
     }
-    if (coarse) world.set({ dt: SIM_DT });
-    // After a divergence, hold the last good frame so the record stays finite.
-    for (let f = lastGood + 1; f < frames; f++) {
-      rec.recipientPoses.copyWithin(f * POSE_STRIDE, lastGood * POSE_STRIDE, (lastGood + 1) * POSE_STRIDE);
-      rec.recipientBodies.copyWithin(f * BODY_FRAME_STRIDE, lastGood * BODY_FRAME_STRIDE, (lastGood + 1) * BODY_FRAME_STRIDE);
-    }
-  } finally {
-    rc.free();
-    ac?.free();
   }
-  return rec;
+
+  /** Frees the characters and leaves the world at the fine step; after a divergence, the record holds its last good frame. */
+  close(): void {
+    const rec = this.rec;
+    if (this.coarse) {
+      this.world.set({ dt: SIM_DT });
+      this.coarse = false;
+    }
+    if (this.tick >= this.ticks || rec.diverged !== null) {
+      for (let f = this.lastGood + 1; f < rec.frames; f++) {
+        rec.recipientPoses.copyWithin(f * POSE_STRIDE, this.lastGood * POSE_STRIDE, (this.lastGood + 1) * POSE_STRIDE);
+        rec.recipientBodies.copyWithin(f * BODY_FRAME_STRIDE, this.lastGood * BODY_FRAME_STRIDE, (this.lastGood + 1) * BODY_FRAME_STRIDE);
+      }
+    }
+    this.#rc.free();
+    this.#ac?.free();
+    this.#ac = null;
+  }
 }
 
 /** `def` with each body's mass and inertia times scales[b] (def itself when there are no scales). */

@@ -119,7 +119,7 @@ export async function computeResponse(
       transition: null,
       blow: null,
       trajectories: null,
-      timings: { sim1Ms: 0, searchMs: 0, sim2Ms: 0, blendMs: 0, totalMs: now() - t0, physicsSteps: { one: 0, two: 0 } },
+      timings: { sim1Ms: 0, searchMs: 0, sim2Ms: 0, blendMs: 0, totalMs: now() - t0, physicsSteps: { one: 0, two: 0, besideSearch: { one: 0, two: 0 } } },
       quality: null,
       laterHits: [],
       warnings: [...placed.warnings],

@@ -147,9 +147,11 @@ export interface Timings {
   totalMs: number;
   /**
    * The physics steps the response took (every pass of every burst), with the recipient alone in
-   * the world and with both characters: its cost in units no machine changes.
+   * the world and with both characters: its cost in units no machine changes. `besideSearch`: those
+   * of them that can run while the search runs (simulation 2's head, pass-head.ts), which they do
+   * where the physics and the search have a worker each (the page's responder).
    */
-  physicsSteps: { one: number; two: number };
+  physicsSteps: { one: number; two: number; besideSearch: { one: number; two: number } };
 }
 
 /** One character's motion at the display rate. */
