@@ -4,12 +4,13 @@
  * moment the first frame arrives ever waits for one (a stall): frame k is due k / fps after that
  * first delivery, and a stall is a delivery that comes after its first frame is due (its size, ms).
  * Strikes kick, punch and spinkick at 4 facings against a standing and a walking recipient (24
- * responses), in one Node process, in-process (the page's responder runs the same pipeline on its
- * calling thread, with the physics and search in workers).
+ * responses), in one Node process: in-process, and in the page's arrangement (bench/threads.ts: the
+ * pipeline on the calling thread, the physics and the search in a worker thread each).
  */
 import { loadavg } from 'node:os';
 import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
-import { createResponder, type FramesChunk, type Scenario } from '../src/index.ts';
+import { createResponder, type FramesChunk, type Responder, type Scenario } from '../src/index.ts';
+import { threadsResponder } from './threads.ts';
 
 function quantile(xs: number[], q: number): number {
   const s = [...xs].sort((a, b) => a - b);
@@ -20,47 +21,74 @@ function quantile(xs: number[], q: number): number {
 
 const round = (v: number) => Math.round(v * 10) / 10;
 
+interface Tally {
+  first: number[];
+  whole: number[];
+  firstFrames: number[];
+  stalls: number[];
+  deliveries: number;
+  stalled: number;
+  n: number;
+}
+
+/** One streamed response into the tally: when each delivery came, and the stall against 1x playback from the first. */
+async function streamOne(responder: Responder, scenario: Scenario, t: Tally): Promise<void> {
+  const got: { at: number; chunk: FramesChunk }[] = [];
+  const t0 = performance.now();
+  await responder.respond(scenario, { onFrames: (chunk) => got.push({ at: performance.now() - t0, chunk }) });
+  t.whole.push(performance.now() - t0);
+  t.n++;
+  t.deliveries += got.length;
+  t.first.push(got[0]!.at);
+  t.firstFrames.push(got[0]!.chunk.count);
+  // Playback from the first delivery at 1x: each later delivery against its first frame's due time.
+  let stall = 0;
+  for (const { at, chunk } of got) stall = Math.max(stall, at - (got[0]!.at + (chunk.from / chunk.fps) * 1000));
+  if (stall > 0) {
+    t.stalled++;
+    t.stalls.push(stall);
+  }
+}
+
+function summary(t: Tally): object {
+  return {
+    responses: t.n,
+    deliveries: t.deliveries,
+    firstFrameMs: { p50: round(quantile(t.first, 0.5)), p95: round(quantile(t.first, 0.95)), max: round(Math.max(...t.first)) },
+    wholeResultMs: { p50: round(quantile(t.whole, 0.5)), p95: round(quantile(t.whole, 0.95)), max: round(Math.max(...t.whole)) },
+    firstDeliveryFrames: { min: Math.min(...t.firstFrames), p50: quantile(t.firstFrames, 0.5) },
+    stalledResponses: t.stalled,
+    stallMs: t.stalls.length ? { p50: round(quantile(t.stalls, 0.5)), max: round(Math.max(...t.stalls)) } : null,
+  };
+}
+
 export default async function streamBench(): Promise<object> {
-  const responder = createResponder({ library: await loadShippedLibrary(), mode: 'in-process' });
+  const library = await loadShippedLibrary();
+  const inProcess = createResponder({ library, mode: 'in-process' });
+  const threads = await threadsResponder(library);
   try {
-    await responder.ready();
-    const first: number[] = [], whole: number[] = [], firstFrames: number[] = [], stalls: number[] = [];
-    let deliveries = 0, stalled = 0, n = 0;
+    await Promise.all([inProcess.ready(), threads.ready()]);
+    const tally = (): Tally => ({ first: [], whole: [], firstFrames: [], stalls: [], deliveries: 0, stalled: 0, n: 0 });
+    const local = tally(), apart = tally();
     for (const attackerClip of ['humanoid3d_kick', 'humanoid3d_punch', 'humanoid3d_spinkick']) {
       for (const recipientHold of [true, false]) {
         for (const facingDeg of [0, 90, 180, 270]) {
           const scenario: Scenario = { attackerClip, recipientClip: 'humanoid3d_walk', recipientHold, facingDeg };
-          const got: { at: number; chunk: FramesChunk }[] = [];
-          const t0 = performance.now();
-          await responder.respond(scenario, { onFrames: (chunk) => got.push({ at: performance.now() - t0, chunk }) });
-          const tAll = performance.now() - t0;
-          n++;
-          deliveries += got.length;
-          first.push(got[0]!.at);
-          whole.push(tAll);
-          firstFrames.push(got[0]!.chunk.count);
-          // Playback from the first delivery at 1x: each later delivery against its first frame's due time.
-          let stall = 0;
-          for (const { at, chunk } of got) stall = Math.max(stall, at - (got[0]!.at + (chunk.from / chunk.fps) * 1000));
-          if (stall > 0) {
-            stalled++;
-            stalls.push(stall);
-          }
+          // The two arrangements in turn, so that the machine's load falls on both alike.
+          await streamOne(inProcess, scenario, local);
+          await streamOne(threads, scenario, apart);
         }
       }
     }
     return {
       // Other work on the machine lengthens the whole result and so the stalls; the first frame hardly.
       loadAverage: round(loadavg()[0]!),
-      responses: n,
-      deliveries,
-      firstFrameMs: { p50: round(quantile(first, 0.5)), p95: round(quantile(first, 0.95)), max: round(Math.max(...first)) },
-      wholeResultMs: { p50: round(quantile(whole, 0.5)), p95: round(quantile(whole, 0.95)), max: round(Math.max(...whole)) },
-      firstDeliveryFrames: { min: Math.min(...firstFrames), p50: quantile(firstFrames, 0.5) },
-      stalledResponses: stalled,
-      stallMs: stalls.length ? { p50: round(quantile(stalls, 0.5)), max: round(Math.max(...stalls)) } : null,
+      ...summary(local),
+      // The page's arrangement (bench/threads.ts): the physics and the search in a thread each.
+      workers: summary(apart),
     };
   } finally {
-    responder.free();
+    inProcess.free();
+    threads.free();
   }
 }

@@ -1,0 +1,28 @@
+/**
+ * Bench only: a Responder in the page's arrangement, in Node: the physics in a worker thread
+ * (src/workers/node-physics.ts), the search in another (core/search/node-worker.ts), the pipeline
+ * on the calling thread, so that simulation 2's head runs beside the search (pass-head.ts). The
+ * threads run the TypeScript source through tsx, so this stays out of the package.
+ */
+import { HUMANOID } from '../src/core/character/humanoid.ts';
+import type { MotionLibrary } from '../src/core/motion/clip.ts';
+import { Responder } from '../src/core/response/responder.ts';
+import { DEFAULT_DATABASE_OPTIONS } from '../src/core/search/database.ts';
+import { createNodeSearchClient } from '../src/core/search/node-worker.ts';
+import { createNodePhysicsClient } from '../src/workers/node-physics.ts';
+
+export async function threadsResponder(library: MotionLibrary): Promise<Responder> {
+  const physics = createNodePhysicsClient(HUMANOID);
+  const search = createNodeSearchClient();
+  await Promise.all([physics.warm(), search.setLibrary(library, HUMANOID, DEFAULT_DATABASE_OPTIONS, false)]);
+  return new Responder({ library }, Promise.resolve({
+    physics,
+    search: { query: (q, o) => search.query(q, o) },
+    searchWindowFrames: DEFAULT_DATABASE_OPTIONS.windowFrames,
+    searchRate: DEFAULT_DATABASE_OPTIONS.rate,
+    free: () => {
+      physics.free();
+      search.close();
+    },
+  }));
+}
