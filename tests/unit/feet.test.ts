@@ -7,7 +7,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
 import { bodyLowestY } from '../../src/core/response/quality.ts';
-import { liftSwingFeet, SETTLE_FRAMES, standOnGround, STEP_STEPPED_HEIGHT, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
+import { liftSwingFeet, SETTLE_FRAMES, standOnGround, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
 
 import { rng } from './search.fixture.ts';
 
@@ -548,18 +548,19 @@ describe('stepFeet', () => {
     expectUnitQuats(poses, frames);
   });
 
-  test('a foot dragged along the ground that lifts a few centimetres only after the drag still steps', () => {
+  test('a foot dragged along the ground that lifts only after the drag, even as high as a step, still steps', () => {
     const frames = 19;
-    // Dragged 27 cm, then lifted 6 cm over frames 12 to 15 (the blend lifting a foot it has
-    // already slid): lower than a step's rise, so it is a slide with a hop, not a step.
+    // Still for 3 frames (simulation 2's, the blend holding), dragged 24 cm, then lifted 12 cm over
+    // frames 12 to 15 (the blend lifting a foot it has already slid, as high as a walk's swing): a
+    // slide with a hop, not a step.
     const poses = slidingRun(poseOf(walk, 0), frames, [0.015, 0, 0]);
-    for (let k = 12; k <= 15; k++) poses[k * POSE_STRIDE + 1]! += 0.06;
+    for (let k = 1; k < 3; k++) poses.copyWithin(k * POSE_STRIDE, 0, POSE_STRIDE);
+    for (let k = 12; k <= 15; k++) poses[k * POSE_STRIDE + 1]! += 0.12;
     const b0 = fk(poses, frames);
     for (const leg of LEGS) {
       let high = 0;
       for (let k = 1; k < frames - 1; k++) high = Math.max(high, sole(b0, LEG_PARTS[leg].foot, k));
-      expect(high).toBeGreaterThan(0.05);
-      expect(high).toBeLessThan(STEP_STEPPED_HEIGHT);
+      expect(high).toBeGreaterThan(0.1);
     }
     expect(stepFeet(HUMANOID, poses, frames)).toBe(2);
     const b = fk(poses, frames);
@@ -570,6 +571,26 @@ describe('stepFeet', () => {
       // (the hop stretches the standing leg past its reach for a few frames: a centimetre or two)
       expect(slid).toBeLessThan(0.03);
     }
+  });
+
+  test('a foot dragged along the ground that ends in the air (the found clip\'s next step) steps there through the air', () => {
+    const frames = 19, K = frames - 1;
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.015, 0, 0]);
+    for (let k = 1; k < 3; k++) poses.copyWithin(k * POSE_STRIDE, 0, POSE_STRIDE);
+    const foot = LEG_PARTS.right.foot;
+    const b0 = fk(poses, frames);
+    for (let k = K - 3; k <= K; k++) {
+      const [x, y, z] = at(b0, foot, k);
+      twoBoneIk(HUMANOID, poses, k * POSE_STRIDE, 'right', new Float64Array([x, y + 0.02 * (k - K + 4), z]));
+    }
+    const input = poses.slice();
+    expect(sole(fk(poses, frames), foot, K)).toBeGreaterThan(0.06);
+    expect(stepFeet(HUMANOID, poses, frames)).toBeGreaterThan(0);
+    const b = fk(poses, frames);
+    let slid = 0;
+    for (let k = 1; k < frames; k++) if (sole(b, foot, k - 1) < 0.05 && sole(b, foot, k) < 0.05) slid += contactSlide(b, foot, k);
+    expect(slid).toBeLessThan(0.03);
+    expect(Array.from(poses.subarray(K * POSE_STRIDE))).toEqual(Array.from(input.subarray(K * POSE_STRIDE)));
   });
 
   /** A dragged stance whose right foot the blend has in the air over `up` (frame indices): 12 cm up, by IK. */

@@ -76,11 +76,11 @@ function pointAt(bodies: ArrayLike<number>, t: number, v: number[]): void {
  * `from` on count). The slide is that of the sole's contact point: over each step, the point of the
  * sole lowest in the step's first frame (a foot rolling over its toe or heel does not slide). Each
  * planted interval reads the farthest the summed slide gets from zero (millimetre jitter back and
- * forth does not add up).
+ * forth does not add up). `feet`: the support bodies to measure (default both).
  */
-export function footSkate(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps = 60): number {
+export function footSkate(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps = 60, feet: readonly number[] = SUPPORT_BODIES): number {
   let worst = 0;
-  for (const foot of SUPPORT_BODIES) {
+  for (const foot of feet) {
     const { points, radius } = solePoints(def, foot);
     let run: [number, number] | null = null;
     for (let k = Math.max(1, from); k <= to; k++) {

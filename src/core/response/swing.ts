@@ -11,7 +11,8 @@ import type { CharacterDefinition } from '../character/types.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
 import { quatSlerp } from '../motion/quat.ts';
 import { twoBoneIk, type Leg } from './ik.ts';
-import { bodyLowestY, frameLowestY } from './quality.ts';
+import { bodyLowestY, footSkate, frameLowestY } from './quality.ts';
+import { RECORD_RATE } from './passes.ts';
 
 /** A clip's foot is in its swing while its sole is higher than this above the ground, metres. */
 export const SWING_HEIGHT = 0.03;
@@ -138,10 +139,11 @@ interface Move { leg: Leg; foot: number; a: number; b: number; from: Float64Arra
 
 /**
  * Steps, in place, each foot of `frames` poses (the final blend's transition, frame 0 simulation
- * 2's and frame frames - 1 the found clip's) that is on the ground at both ends but stands in
- * different places (farther apart than STEP_DISTANCE) and never rises as high as a step in between
- * (STEP_STEPPED_HEIGHT):
- * such a foot can only slide from one place to the other (the blend spreads the root's error over
+ * 2's and frame frames - 1 the found clip's) that is on the ground at frame 0, ends farther than
+ * STEP_DISTANCE from there (on the ground, or in the air on its way to the clip's next step), and
+ * either stands down at the end too and never rises as high as a step in between
+ * (STEP_STEPPED_HEIGHT), or slides as a planted foot farther than STEP_DISTANCE on the way:
+ * such a foot slides from one place to the other (the blend spreads the root's error over
  * the transition, and the found clip may have been placed away from simulation 2's feet, e.g. out
  * of the attacker), which a viewer reads as skating. Instead the foot stays where it stood at
  * frame 0, lifts (STEP_HEIGHT at its highest), travels while in the air, and stays where it stands
@@ -178,15 +180,20 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
   const steps: { leg: Leg; foot: number; d: number }[] = [];
   for (const { leg, foot } of FEET) {
     const o0 = foot * BODY_STRIDE, oK = K * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
-    if (!(sole(0, foot) < STEP_DOWN_HEIGHT) || !(sole(K, foot) < STEP_DOWN_HEIGHT)) continue;
+    if (!(sole(0, foot) < STEP_DOWN_HEIGHT)) continue;
     const d = Math.hypot(bodies[oK]! - bodies[o0]!, bodies[oK + 2]! - bodies[o0 + 2]!);
     if (!(d > STEP_DISTANCE)) continue;
     let high = 0;
     for (let k = 1; k < K; k++) high = Math.max(high, sole(k, foot));
-    // It steps already if it rises as high as a step (a walk's swing lifts the sole 11-12 cm); a
-    // foot the blend drags along the ground and then lifts a few centimetres still slides (a kick's
-    // blend dragged one 30 cm in 5 frames, then lifted it 5 cm).
-    if (high > STEP_STEPPED_HEIGHT) continue;
+    // It steps already if it goes across in the air (a walk's swing lifts the sole 11-12 cm). A foot
+    // down at both ends that never rises as high slides; so does one that slides on the ground as a
+    // planted foot (quality.ts footSkate, the sole's contact point: a foot rolling over its toe or
+    // heel does not slide) farther than a step, however high it rises before or after, and wherever
+    // it ends (a kick's blend dragged one 30 cm in 5 frames, then lifted it 5 cm; a guard stance
+    // blended into a get-up slid its feet 19 and 45 cm on the floor, lifted one 10 cm in place, and
+    // ended with the other in the air on its way to the clip's next step).
+    const low = sole(K, foot) < STEP_DOWN_HEIGHT && high <= STEP_STEPPED_HEIGHT;
+    if (!low && !(footSkate(def, bodies, 0, K, RECORD_RATE, [foot]) > STEP_DISTANCE)) continue;
     steps.push({ leg, foot, d });
   }
   if (steps.length === 0) return 0;
