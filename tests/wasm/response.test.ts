@@ -316,3 +316,13 @@ describe('strength is force', () => {
     expect(flat.length, flat.join('; ')).toBeLessThanOrEqual(allowed);
   });
 });
+
+describe('a walker kicked mid-stride from the side', () => {
+  // Its trailing foot cannot stay behind a body that goes on forward: held there while the front
+  // foot stepped, the leg fell 7 cm short, lifted it, and the body hung with both feet off a floor
+  // simulation 2 stood on (5.6 and 5.8 cm at strength 1 and 2). The trailing foot steps first.
+  test.each([1, 2])('at strength %i stands on a foot wherever simulation 2 stands (within 3 cm)', async (strength) => {
+    const r = await computeResponse(ctx, { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', recipientHold: false, facingDeg: 90, strength }, undefined, { simulations: true });
+    expect(auditResponse(HUMANOID, library, r).floatCm).toBeLessThanOrEqual(3);
+  });
+});

@@ -205,6 +205,11 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
   // The last step lands before the feet settle back to the found clip's last frame.
   const lastLanding = (a: number) => (K - SETTLE_FRAMES - a >= STEP_MIN_FRAMES / 2 ? K - SETTLE_FRAMES : K - 1);
   if (steps.length === 2) {
+    // The foot that stays is held where it stood while the other steps: first the foot the other
+    // leg can hold its place for (a walker hit mid-stride cannot keep its trailing foot behind a body
+    // that goes on forward: held there, the leg fell 7 cm short and lifted the foot while the front
+    // one stepped, both feet in the air), else the one with farther to go.
+    if (holdShortfall(def, poses, steps[1]!, place(0, steps[1]!.foot), mid) > holdShortfall(def, poses, steps[0]!, place(0, steps[0]!.foot), mid) + HOLD_SLACK) steps.reverse();
     moves.push(step(steps[0]!, 1, mid), step(steps[1]!, mid, lastLanding(mid)));
   } else {
     const first = steps[0]!;
@@ -253,6 +258,21 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
     }
   }
   return moves.length;
+}
+
+/** A held foot's leg may fall this much shorter over a step than the other's before the other foot steps first, metres. */
+const HOLD_SLACK = 0.01;
+const _hold = new Float32Array(POSE_STRIDE);
+
+/** How far `f`'s leg falls short of holding its foot at `at` (its ankle's place), summed over frames 1 .. to - 1, metres. */
+function holdShortfall(def: CharacterDefinition, poses: Float32Array, f: { leg: Leg }, at: Float64Array, to: number): number {
+  let short = 0;
+  for (let k = 1; k < to; k++) {
+    _hold.set(poses.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
+    const d = twoBoneIk(def, _hold, 0, f.leg, at);
+    if (Number.isFinite(d)) short += d;
+  }
+  return short;
 }
 
 /** A foot that moves less than this a frame may be brought down to stand, metres (0.24 m/s at 60 fps, under the audit's planted speed). */
