@@ -317,12 +317,21 @@ describe('strength is force', () => {
   });
 });
 
-describe('a walker kicked mid-stride from the side', () => {
+describe('feet that step in turn stand on the floor', () => {
   // Its trailing foot cannot stay behind a body that goes on forward: held there while the front
   // foot stepped, the leg fell 7 cm short, lifted it, and the body hung with both feet off a floor
   // simulation 2 stood on (5.6 and 5.8 cm at strength 1 and 2). The trailing foot steps first.
-  test.each([1, 2])('at strength %i stands on a foot wherever simulation 2 stands (within 3 cm)', async (strength) => {
+  test.each([1, 2])('a walker kicked mid-stride from the side at strength %i stands on a foot wherever simulation 2 stands (within 3 cm)', async (strength) => {
     const r = await computeResponse(ctx, { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', recipientHold: false, facingDeg: 90, strength }, undefined, { simulations: true });
+    expect(auditResponse(HUMANOID, library, r).floatCm).toBeLessThanOrEqual(3);
+  });
+
+  // A punch from the front-left blended into the cartwheel's wide stance: the foot that stepped
+  // first, held where it landed while the other stepped, was out of its leg's reach, hung 4-6 cm up,
+  // and the body with both feet in the air 5 cm above the floor. The order whose held feet the legs
+  // reach steps the other foot first.
+  test('a standing walker punched at 315 stands on a foot wherever simulation 2 stands (within 3 cm)', async () => {
+    const r = await computeResponse(ctx, { attackerClip: 'humanoid3d_punch', ...STAND, facingDeg: 315, strength: 1 }, undefined, { simulations: true });
     expect(auditResponse(HUMANOID, library, r).floatCm).toBeLessThanOrEqual(3);
   });
 });

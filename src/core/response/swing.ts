@@ -177,7 +177,8 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
     for (let c = 0; c < 7; c++) p[c] = bodies[k * BODY_FRAME_STRIDE + foot * BODY_STRIDE + c]!;
     return p;
   };
-  const steps: { leg: Leg; foot: number; d: number }[] = [];
+  type Step = { leg: Leg; foot: number; d: number };
+  const steps: Step[] = [];
   for (const { leg, foot } of FEET) {
     const o0 = foot * BODY_STRIDE, oK = K * BODY_FRAME_STRIDE + foot * BODY_STRIDE;
     if (!(sole(0, foot) < STEP_DOWN_HEIGHT)) continue;
@@ -205,11 +206,15 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
   // The last step lands before the feet settle back to the found clip's last frame.
   const lastLanding = (a: number) => (K - SETTLE_FRAMES - a >= STEP_MIN_FRAMES / 2 ? K - SETTLE_FRAMES : K - 1);
   if (steps.length === 2) {
-    // The foot that stays is held where it stood while the other steps: first the foot the other
-    // leg can hold its place for (a walker hit mid-stride cannot keep its trailing foot behind a body
-    // that goes on forward: held there, the leg fell 7 cm short and lifted the foot while the front
-    // one stepped, both feet in the air), else the one with farther to go.
-    if (holdShortfall(def, poses, steps[1]!, place(0, steps[1]!.foot), mid) > holdShortfall(def, poses, steps[0]!, place(0, steps[0]!.foot), mid) + HOLD_SLACK) steps.reverse();
+    // The foot that stays is held where it stood while the other steps, and the first is held where
+    // it landed while the second steps: the order is the one whose held feet the legs reach (a
+    // walker hit mid-stride cannot keep its trailing foot behind a body that goes on forward: held
+    // there, the leg fell 7 cm short and lifted the foot while the front one stepped, both feet in
+    // the air), else the one with the farther to go first.
+    const end = lastLanding(mid);
+    const shortfall = (first: Step, second: Step) =>
+      holdShortfall(def, poses, second, place(0, second.foot), 1, mid) + holdShortfall(def, poses, first, place(K, first.foot), mid, end);
+    if (shortfall(steps[1]!, steps[0]!) + HOLD_SLACK < shortfall(steps[0]!, steps[1]!)) steps.reverse();
     moves.push(step(steps[0]!, 1, mid), step(steps[1]!, mid, lastLanding(mid)));
   } else {
     const first = steps[0]!;
@@ -264,10 +269,10 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
 const HOLD_SLACK = 0.01;
 const _hold = new Float32Array(POSE_STRIDE);
 
-/** How far `f`'s leg falls short of holding its foot at `at` (its ankle's place), summed over frames 1 .. to - 1, metres. */
-function holdShortfall(def: CharacterDefinition, poses: Float32Array, f: { leg: Leg }, at: Float64Array, to: number): number {
+/** How far `f`'s leg falls short of holding its foot at `at` (the foot's place), summed over frames from .. to - 1, metres. */
+function holdShortfall(def: CharacterDefinition, poses: Float32Array, f: { leg: Leg }, at: Float64Array, from: number, to: number): number {
   let short = 0;
-  for (let k = 1; k < to; k++) {
+  for (let k = from; k < to; k++) {
     _hold.set(poses.subarray(k * POSE_STRIDE, (k + 1) * POSE_STRIDE));
     const d = twoBoneIk(def, _hold, 0, f.leg, at);
     if (Number.isFinite(d)) short += d;
