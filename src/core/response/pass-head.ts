@@ -74,8 +74,14 @@ function characterFits(a: PassCharacter, b: PassCharacter, ticks: number): boole
   if (a.kp !== b.kp || a.kv !== b.kv || a.passiveTicks !== b.passiveTicks || a.activeTicks !== b.activeTicks) return false;
   if (a.leaveAfterContact !== b.leaveAfterContact || a.stayTicks !== b.stayTicks || (a.feedForward ?? false) !== (b.feedForward ?? false)) return false;
   if (!sameBits(a.pose, b.pose) || !sameBits(a.vel, b.vel) || !sameOptional(a.gainScales, b.gainScales) || !sameOptional(a.massScales, b.massScales)) return false;
-  if (!sameRows(a.targets, b.targets, 4 * JOINT_COUNT, ticks)) return false;
-  if (a.feedForward && !sameRows(targetVelocities(a.targets), targetVelocities(b.targets), 3 * JOINT_COUNT, ticks)) return false;
+  const stride = 4 * JOINT_COUNT;
+  if (!sameRows(a.targets, b.targets, stride, ticks)) return false;
+  if (a.feedForward) {
+    // Tick t's target velocity reads its target and the next (zero at the last): the same where
+    // both have targets past the head's ticks and those agree one tick further, else compared.
+    const past = a.targets.length / stride > ticks && b.targets.length / stride > ticks;
+    if (past ? !sameRows(a.targets, b.targets, stride, ticks + 1) : !sameRows(targetVelocities(a.targets), targetVelocities(b.targets), 3 * JOINT_COUNT, ticks)) return false;
+  }
   if ((a.rootServo === undefined) !== (b.rootServo === undefined)) return false;
   if (a.rootServo && b.rootServo) {
     if (a.rootServo.omega !== b.rootServo.omega || a.rootServo.zeta !== b.rootServo.zeta) return false;
