@@ -41,7 +41,8 @@ const TOLERANCE = 0.03; // m: "within a few cm" of the start
 const KP = 1000, KV = 60; // Burst's defaults, as bench/physics.bench.ts
 const ANKLE_SCALE = 200;
 const START_HEIGHT = HUMANOID_STANDING_ROOT_HEIGHT + 0.0005;
-const BURST_SUBSTEPS = [0.0005, 0.00075, 0.001, 0.002, 0.004];
+/** Substeps tried, seconds: the paper's 0.5 ms up to a whole frame (1/60 s), the last three 3, 2 and 1 a frame. */
+const BURST_SUBSTEPS = [0.0005, 0.00075, 0.001, 0.002, 0.004, FRAME / 3, FRAME / 2, FRAME];
 const HAVOK_STEPS_PER_FRAME = [1, 2, 4];
 /** Burst's two foot-contact models (WorldOptions.contactMass): the foot's own mass, and the character's through its joints. */
 const CONTACT_MASSES = ['foot', 'articulated'] as const;
