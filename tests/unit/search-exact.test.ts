@@ -3,6 +3,7 @@
  * window of the library (every frame with a whole window left) and every hand-over start. The fast
  * search must return the same best match, on the shipped library and on random queries.
  */
+import { createHash } from 'node:crypto';
 import { readFileSync } from 'node:fs';
 import { describe, expect, it } from 'vitest';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
@@ -148,5 +149,69 @@ describe('paper-size library', async () => {
       // Made of shipped clips: the source names them.
       expect(clip.source).toMatch(/humanoid3d_|walker\//);
     }
+  });
+});
+
+describe('fast search, whole results bit for bit', async () => {
+  // Every field of the best match and of every alternative (clip, times, alignment, distance,
+  // breakdown, reach, support), not only the best's place: the bounds decide the order in which
+  // pairs are evaluated, and the answer must not depend on it.
+  const recorded = decodeQueries(new Uint8Array(readFileSync(new URL('../fixtures/search-sim-queries.bin', import.meta.url))));
+  const shipped = await loadShippedLibrary();
+  const whole = (r: SearchResult) => ({ best: r.best, alternatives: r.alternatives });
+
+  it('= brute force on recorded queries, on a quarter of the paper-size library', () => {
+    const lib = paperSizeLibrary(shipped);
+    const db = buildSearchDatabase({ clips: lib.clips.slice(0, 28) }, HUMANOID);
+    const s = new MotionSearcher(db);
+    let alternatives = 0;
+    for (const k of [0, 7, 12, 19]) {
+      const { query, options } = recorded[k]!;
+      const fast = s.search(query, options);
+      expect(whole(fast)).toEqual(whole(s.bruteForce(query, options)));
+      alternatives += fast.alternatives.length;
+    }
+    // Not vacuous: the recorded options ask for ten alternatives.
+    expect(alternatives).toBeGreaterThan(20);
+  });
+
+  it('the same as the search of b8520cc on every recorded query, shipped library, with its options and others', () => {
+    // On the shipped library the brute force differs from the fast search in some alternatives
+    // (17 of these 120 cases; the best is always the same): BestFew keeps one of two entries
+    // closer than the separation, so a chain of three near ones in a clip ends by the order they
+    // come in, frame order for the brute force, bound order for the fast search. The fast
+    // search's results are pinned here instead: a hash of all of them, whole, as the search of
+    // commit b8520cc gave them (regenerate it only for a change meant to change results).
+    const db = buildSearchDatabase(shipped, HUMANOID);
+    const s = new MotionSearcher(db);
+    const r = seededRandom(77);
+    const position = Array.from({ length: BODY_COUNT }, () => 0.2 + 3 * r());
+    const orientation = Array.from({ length: BODY_COUNT }, () => r());
+    const window = Array.from({ length: db.windowFrames }, () => 0.1 + r());
+    const hash = createHash('sha256');
+    let best = 0;
+    let checked = 0;
+    recorded.forEach(({ query, options }, k) => {
+      const { reach: _, ...noReach } = query;
+      const cases: [SearchQuery, Partial<SearchOptions>][] = [
+        [query, options],
+        [query, { ...options, weights: { position, orientation, supportPosition: 2 } }],
+        [query, { ...options, weights: { window }, alternativeBand: 1.2, alternatives: 3 }],
+        [noReach, { ...options, separation: 0.3 }],
+        [query, {}],
+      ];
+      for (const [q, o] of cases) {
+        const fast = s.search(q, o);
+        hash.update(JSON.stringify(whole(fast)));
+        // The best against the brute force's, on every sixth query (the brute force is slow).
+        if (k % 6 === 0) {
+          checked++;
+          if (JSON.stringify(fast.best) === JSON.stringify(s.bruteForce(q, o).best)) best++;
+        }
+      }
+    });
+    expect(best).toBe(checked);
+    expect(checked).toBe(20);
+    expect(hash.digest('hex')).toBe('61f119838e461a08e269397023b6efd092d33228fe3ca3c199951957e4a67e2c');
   });
 });
