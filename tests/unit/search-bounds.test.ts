@@ -1,7 +1,8 @@
 /**
  * The feature bounds (feature-index.ts) against D itself: never above it (the search is exact only
  * if so), for a window's own features and for every tree node holding it, and tight on the
- * queries the response pipeline sends (the reason they exist), on the shipped library; and the
+ * queries the response pipeline sends (the reason they exist), on the shipped library; a box
+ * over several hand-over starts' features bounds D for each of them (boxBound); and the
  * tree holds every window once, in leaves of at most LEAF.
  */
 import { readFileSync } from 'node:fs';
@@ -11,7 +12,7 @@ import { BODY_FRAME_STRIDE } from '../../src/core/character/layout.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { boundSlack } from '../../src/core/search/bounds.ts';
 import { buildSearchDatabase } from '../../src/core/search/database.ts';
-import { FEATURE_STRIDE, LEAF, nodeBound, pointBound, windowFeatures } from '../../src/core/search/feature-index.ts';
+import { FEATURE_STRIDE, LEAF, boxBound, nodeBound, pointBound, windowFeatures } from '../../src/core/search/feature-index.ts';
 import { seededRandom } from '../../src/core/search/paper-library.ts';
 import { decodeQueries } from '../../src/core/search/query-file.ts';
 import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from '../../src/core/search/query.ts';
@@ -85,6 +86,61 @@ describe('feature bounds', async () => {
     }
     // Tight (about 0.85 of D measured): what lets the search prune queries far from every clip.
     expect(ratio / n).toBeGreaterThan(0.7);
+  });
+
+  it('a box over consecutive hand-over starts bounds D for each of them, node by node; a point box is nodeBound', () => {
+    const r = seededRandom(6);
+    const A = new Float64Array(ALIGN_STRIDE);
+    const U = new Float64Array(W);
+    const G = 6;
+    const Q = new Float64Array(G * W);
+    const QF = new Float64Array(G * FEATURE_STRIDE);
+    const mid = new Float64Array(FEATURE_STRIDE);
+    const half = new Float64Array(FEATURE_STRIDE);
+    const zero = new Float64Array(FEATURE_STRIDE);
+    let checked = 0;
+    let positive = 0;
+    for (let k = 0; k < recorded.length; k += 3) {
+      const { query } = recorded[k]!;
+      const range = handoverRange(db, query.contactEndTime, DEFAULT_SEARCH_OPTIONS);
+      const traj = prepareTrajectory(db, query, range);
+      const f0 = range.first + Math.floor(r() * (range.last - range.first + 2 - G));
+      for (let g = 0; g < G; g++) {
+        alignmentOf(traj, (f0 + g) * BODY_FRAME_STRIDE, A, 0);
+        localizeWindow(traj, f0 + g, L, A, 0, Q, g * W);
+        windowFeatures(Q, g * W, L, db.window, QF, g * FEATURE_STRIDE);
+      }
+      // The group's box, as search.ts startTree makes it.
+      for (let j = 0; j < FEATURE_STRIDE; j++) {
+        let lo = Infinity;
+        let hi = -Infinity;
+        for (let g = 0; g < G; g++) {
+          lo = Math.min(lo, QF[g * FEATURE_STRIDE + j]!);
+          hi = Math.max(hi, QF[g * FEATURE_STRIDE + j]!);
+        }
+        mid[j] = (lo + hi) / 2;
+        half[j] = Math.max(hi - mid[j]!, mid[j]! - lo) * (1 + 1e-12) + 1e-12;
+      }
+      for (let t = 0; t < 30; t++) {
+        const pos = Math.floor(r() * tree.window.length);
+        const u = tree.window[pos]!;
+        localizeWindow(db.frames, u, L, db.align, u * ALIGN_STRIDE, U, 0);
+        for (const node of path(pos)) {
+          const lb = boxBound(mid, 0, half, 0, tree, node, T.body, 0, Infinity) - slack;
+          for (let g = 0; g < G; g++) {
+            expect(lb).toBeLessThanOrEqual(windowCost(Q, g * W, U, 0, L, db.window, T.body, 0, Infinity));
+            const one = nodeBound(QF, g * FEATURE_STRIDE, tree, node, T.body, 0, Infinity);
+            expect(boxBound(QF, g * FEATURE_STRIDE, zero, 0, tree, node, T.body, 0, Infinity)).toBe(one);
+            expect(lb).toBeLessThanOrEqual(one);
+          }
+          checked++;
+          if (lb > 0) positive++;
+        }
+      }
+    }
+    expect(checked).toBeGreaterThan(1000);
+    // Not vacuous: most of these bounds are above zero.
+    expect(positive).toBeGreaterThan(checked / 2);
   });
 
   it('is a lower bound on D for random weights and a window close to the query', () => {

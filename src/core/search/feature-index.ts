@@ -126,24 +126,38 @@ export function windowFeatures(A: Float64Array, ao: number, L: number, win: Floa
  * (returning it). Unshrunk: the caller takes off the slack.
  */
 export function nodeBound(Q: Float64Array, qo: number, tree: FeatureTree, n: number, table: Float64Array, to: number, stop: number): number {
+  return boxBound(Q, qo, ZERO_HALF, 0, tree, n, table, to, stop);
+}
+
+/** Half widths of a single point: nodeBound's query box. */
+const ZERO_HALF = new Float64Array(NF);
+
+/**
+ * The bound from every query in a box of features (middles Q at qo, half widths H at ho, each
+ * FEATURE_STRIDE float64s) to every window of node n: per body, the distance between the two
+ * boxes, weighted by the table at `to`; stops once the sum passes `stop`. With H all zero it is
+ * nodeBound, bit for bit. Unshrunk.
+ */
+export function boxBound(Q: Float64Array, qo: number, H: Float64Array, ho: number, tree: FeatureTree, n: number, table: Float64Array, to: number, stop: number): number {
   const B = tree.box;
   const no = 2 * n * NF;
   let sum = 0;
   for (let k = 0; k < NB; k++) {
     const b = BODY_ORDER[k]!;
     const q = qo + b * BF;
+    const h = ho + b * BF;
     const c = no + 2 * b * BF;
-    // How far each feature lies outside [mid - half, mid + half], doubled without a branch:
+    // How far each feature's gap exceeds the two half widths, doubled without a branch:
     // g + |g| is exactly 2 g or 0 (the clamp's branch was a third of the search's time).
     let pp = 0;
     for (let j = 0; j < 3; j++) {
-      const g = Math.abs(Q[q + j]! - B[c + 2 * j]!) - B[c + 2 * j + 1]!;
+      const g = Math.abs(Q[q + j]! - B[c + 2 * j]!) - (B[c + 2 * j + 1]! + H[h + j]!);
       const d = g + Math.abs(g);
       pp += d * d;
     }
     let rr = 0;
     for (let j = 3; j < BF; j++) {
-      const g = Math.abs(Q[q + j]! - B[c + 2 * j]!) - B[c + 2 * j + 1]!;
+      const g = Math.abs(Q[q + j]! - B[c + 2 * j]!) - (B[c + 2 * j + 1]! + H[h + j]!);
       const d = g + Math.abs(g);
       rr += d * d;
     }

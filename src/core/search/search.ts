@@ -8,8 +8,9 @@
  * no heuristic can lose them. It prunes with lower bounds only, from the feature index
  * (feature-index.ts: per body, window-weighted sums of positions and rotation matrices, whose
  * distances bound D; a tree of boxes over every library window):
- *   1. Best first over (tree node, set of hand-over starts) pairs, by the least bound of the set:
- *      a node's box bounds every window under it for each start, so a whole subtree is dropped,
+ *   1. Best first over (tree node, set of hand-over starts) pairs, by a bound over the set: the
+ *      distance from the box of the set's features to the node's box (feature-index.ts
+ *      boxBound) bounds every window under it for each start, so a whole subtree is dropped,
  *      for a start, as soon as its bound passes the cut-off; the starts that remain go down
  *      together (the node's box and the windows' features are read once for all of them). With
  *      a reach target, the node's reach boxes (reach.ts reachBoxes) bound R for it too.
@@ -28,12 +29,13 @@ import { boundSlack } from './bounds.ts';
 import { BoundHeap } from './bound-heap.ts';
 import type { SearchDatabase } from './database.ts';
 import { supportOfFrames } from './database.ts';
-import { FEATURE_STRIDE, featureDistance, nodeBound, pointBound, windowFeatures } from './feature-index.ts';
+import { FEATURE_STRIDE, boxBound, pointBound, windowFeatures } from './feature-index.ts';
 import { describeMatch } from './match.ts';
 import type { QueryWindows, SearchMatch } from './match.ts';
 import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from './query.ts';
 import type { SearchOptions, SearchQuery } from './query.ts';
 import { less, localReach, reachTerm, reachTermBound, type LocalReach } from './reach.ts';
+import { buildStartTree, newStartTree, type StartTree } from './start-tree.ts';
 import { buildWeightTables } from './weights.ts';
 import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCostLocalizing, windowCost } from './window.ts';
 
@@ -42,10 +44,10 @@ export type { CostBreakdown, SearchMatch } from './match.ts';
 
 /**
  * A pair (library node, set of starts) splits the node when its extent times this is at least the
- * starts' spread, else the starts (0.25: fewest bounds on the pipeline's queries of 0.1, 0.25,
- * 0.5, 1 and 2; 1 costs a fifth more).
+ * starts' spread, else the starts. 1.5: fewest bounds on the pipeline's queries (paper-size
+ * library, mean of 24: 0.25 11,400, 0.5 9,500, 1 8,670, 1.5 8,580, 2 8,660, 4 9,030, 1000 9,840).
  */
-const SPLIT_RATIO = 0.25;
+const SPLIT_RATIO = 1.5;
 
 /**
  * Localised library windows a searcher keeps (a power of two; 128: 1.1 MB). The pairs a query
@@ -53,20 +55,6 @@ const SPLIT_RATIO = 0.25;
  * queries, 200 to 1,600 evaluations on 60 to 150 windows.
  */
 const LOCALIZED_SLOTS = 128;
-
-/** The tree of a query's hand-over starts (MotionSearcher.startTree); node 0 is all of them. */
-interface StartTree {
-  /** Per node: the start whose features stand for it, its first child (or -1), its table's offset in `table`. */
-  rep: Int32Array;
-  child: Int32Array;
-  table0: Int32Array;
-  /** Per node: the farthest of its starts from rep, under its table (weighted metres). */
-  spread: Float64Array;
-  begin: Int32Array;
-  end: Int32Array;
-  /** 3 * 32 body weights: the lower-bound tables of query foot 0, of foot 1, and their least. */
-  table: Float64Array;
-}
 
 export interface SearchStats {
   handoverStarts: number;
@@ -126,15 +114,7 @@ export class MotionSearcher {
   private readonly slotWin: Float64Array[] = [];
   private readonly slotHave: { have: number }[] = [];
   private readonly slotFrame = new Int32Array(LOCALIZED_SLOTS).fill(-1);
-  private readonly starts: StartTree = {
-    rep: new Int32Array(0),
-    child: new Int32Array(0),
-    table0: new Int32Array(0),
-    spread: new Float64Array(0),
-    begin: new Int32Array(0),
-    end: new Int32Array(0),
-    table: new Float64Array(3 * 32),
-  };
+  private readonly starts: StartTree = newStartTree();
   private evaluations = 0;
   private nodeBounds = 0;
   private windowBounds = 0;
@@ -161,7 +141,7 @@ export class MotionSearcher {
     if (this.qFeatures.length < nq * FEATURE_STRIDE) this.qFeatures = new Float64Array(nq * FEATURE_STRIDE);
     const QF = this.qFeatures;
     for (let qi = 0; qi < nq; qi++) windowFeatures(this.qWin, qi * W, L, db.window, QF, qi * FEATURE_STRIDE);
-    const st = this.startTree(p);
+    const st = buildStartTree(this.starts, p.nq, p.support, p.tables.body, QF);
     // D with the query's window weights is at least ratioMin times D with the database's, which
     // the features bound; the slack covers the kernel's rounding (bounds.ts boundSlack).
     const rmin = p.ratioMin * (1 - 1e-9);
@@ -200,73 +180,16 @@ export class MotionSearcher {
           }
         }
         if (rb > cut) continue;
-        const spread = st.spread[q]!;
-        let lb = rmin * (nodeBound(QF, qi * FEATURE_STRIDE, tree, n, st.table, st.table0[q]!, (cut - rb + slack) / rmin + spread) - spread) - slack + rb;
+        // A group is bounded by its box of features; a single start by its own, less a hair.
+        const spread = single ? st.spread[q]! : 0;
+        const stop = (cut - rb + slack) / rmin + spread;
+        let lb = rmin * (boxBound(st.mid, q * FEATURE_STRIDE, st.half, q * FEATURE_STRIDE, tree, n, st.table, st.table0[q]!, stop) - spread) - slack + rb;
         this.nodeBounds++;
         if (lb < key) lb = key;
         if (lb <= cut) heap.push(lb, n, q);
       }
     }
     return this.result(p);
-  }
-
-  /**
-   * The tree of hand-over starts for this query: halves of the range of starts down to single
-   * ones; each node bounds its starts by its middle one's features, less the farthest of the
-   * others from them (the bound is a distance, so the triangle inequality holds), under the
-   * lower-bound table of their support foot (both feet's least when they differ).
-   */
-  private startTree(p: Prepared): StartTree {
-    const nq = p.nq;
-    const st = this.starts;
-    if (st.rep.length < 2 * nq) {
-      st.rep = new Int32Array(2 * nq);
-      st.child = new Int32Array(2 * nq);
-      st.table0 = new Int32Array(2 * nq);
-      st.spread = new Float64Array(2 * nq);
-      st.begin = new Int32Array(2 * nq);
-      st.end = new Int32Array(2 * nq);
-    }
-    const T = p.tables.body;
-    // Tables: query foot 0 (weights.ts table 0), query foot 1 (table 3), the least of the two.
-    for (let c = 0; c < 32; c++) {
-      st.table[c] = T[c]!;
-      st.table[32 + c] = T[3 * 32 + c]!;
-      st.table[64 + c] = Math.min(T[c]!, T[3 * 32 + c]!);
-    }
-    const QF = this.qFeatures;
-    let count = 1;
-    st.begin[0] = 0;
-    st.end[0] = nq;
-    for (let k = 0; k < count; k++) {
-      const a = st.begin[k]!;
-      const e = st.end[k]!;
-      const rep = (a + e - 1) >> 1;
-      st.rep[k] = rep;
-      const foot = p.support[rep]!;
-      let same = true;
-      for (let i = a; i < e; i++) if (p.support[i]! !== foot) same = false;
-      const to = (same ? foot : 2) * 32;
-      st.table0[k] = to;
-      let spread = 0;
-      for (let i = a; i < e; i++) {
-        const d = featureDistance(QF, rep * FEATURE_STRIDE, QF, i * FEATURE_STRIDE, st.table, to);
-        if (d > spread) spread = d;
-      }
-      // A hair over, so that rounding never makes the bound of a start too high.
-      st.spread[k] = spread * (1 + 1e-12) + 1e-12;
-      st.child[k] = -1;
-      if (e - a > 1) {
-        const m = (a + e) >> 1;
-        st.child[k] = count;
-        st.begin[count] = a;
-        st.end[count] = m;
-        st.begin[count + 1] = m;
-        st.end[count + 1] = e;
-        count += 2;
-      }
-    }
-    return st;
   }
 
   /** Bounds, and where the bound holds evaluates, every window of leaf `node` against start qi. */
