@@ -217,6 +217,33 @@ export function reachTermBound(q: LocalReach, boxes: Float64Array, u: number, qi
 }
 
 /**
+ * The least of reachTermBound over hand-over starts begin .. end - 1, the same bit for bit: the
+ * bound grows with the squared distance `near`, so it is taken once, of the least one, and the
+ * scan stops as soon as that bound is 0.
+ */
+export function reachGroupBound(q: LocalReach, boxes: Float64Array, u: number, begin: number, end: number): number {
+  let near = Infinity;
+  const o0 = 4 * REACH_BOXES * u;
+  const e0 = o0 + 4 * REACH_BOXES;
+  for (let qi = begin; qi < end; qi++) {
+    const x = q.target[2 * qi]!, z = q.target[2 * qi + 1]!;
+    let least = near;
+    for (let o = o0; o < e0 && least > 0; o += 4) {
+      const dx = x < boxes[o]! ? boxes[o]! - x : x > boxes[o + 1]! ? x - boxes[o + 1]! : 0;
+      const dz = z < boxes[o + 2]! ? boxes[o + 2]! - z : z > boxes[o + 3]! ? z - boxes[o + 3]! : 0;
+      const d = dx * dx + dz * dz;
+      if (d < least) least = d;
+    }
+    if (least < near) {
+      near = least;
+      if (Math.sqrt(near) / q.scale - q.tolerance <= 0) return 0;
+    }
+  }
+  const d = Math.sqrt(near) / q.scale - q.tolerance;
+  return d > 0 ? q.weight * d * (1 - 1e-9) : 0;
+}
+
+/**
  * The cut-off left for D once a candidate's reach term m is counted, a hair above cut - m so that
  * rounding never stops a sum the full comparison d + m <= cut would keep.
  */

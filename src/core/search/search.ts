@@ -34,7 +34,7 @@ import { describeMatch } from './match.ts';
 import type { QueryWindows, SearchMatch } from './match.ts';
 import { DEFAULT_SEARCH_OPTIONS, handoverRange, prepareTrajectory } from './query.ts';
 import type { SearchOptions, SearchQuery } from './query.ts';
-import { less, localReach, reachTerm, reachTermBound, type LocalReach } from './reach.ts';
+import { less, localReach, reachGroupBound, reachTerm, reachTermBound, type LocalReach } from './reach.ts';
 import { buildStartTree, newStartTree, type StartTree } from './start-tree.ts';
 import { buildWeightTables } from './weights.ts';
 import { ALIGN_STRIDE, alignmentOf, firstFrameCost, localizeWindow, restCostLocalizing, windowCost } from './window.ts';
@@ -174,10 +174,7 @@ export class MotionSearcher {
         let rb = 0;
         if (reachOn) {
           if (single) rb = reachTermBound(p.reach, tree.reach, n, qi);
-          else {
-            rb = Infinity;
-            for (let j = st.begin[q]!, e = st.end[q]!; j < e && rb > 0; j++) rb = Math.min(rb, reachTermBound(p.reach, tree.reach, n, j));
-          }
+          else rb = reachGroupBound(p.reach, tree.reach, n, st.begin[q]!, st.end[q]!);
         }
         if (rb > cut) continue;
         // A group is bounded by its box of features; a single start by its own, less a hair.
