@@ -14,7 +14,8 @@
 import { JOINT_COUNT, POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { World } from '../physics/world.ts';
-import { PassRun, runPass, targetVelocities, type PassCharacter, type PassRecord, type PassSpec, type PassState } from './passes.ts';
+import { PassRun, runPass, targetVelocities, type PassState } from './pass-run.ts';
+import type { PassCharacter, PassRecord, PassSpec } from './passes.ts';
 
 /** A pass stopped after its first `state.tick` control ticks, to be resumed (runPassFrom). */
 export interface PassHead {
