@@ -10,7 +10,8 @@ import { computeBodyTransforms } from '../motion/fk.ts';
 import { quatSlerp } from '../motion/quat.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import { blendAttacker } from './blend.ts';
-import { blendOnto, comDistance, PUSH_CHECK_TIME, type Burst } from './burst.ts';
+import { blendOnto, type Burst } from './burst.ts';
+import { comDistance, PUSH_CHECK_TIME } from './match-choice.ts';
 import { sweptFirstContact, type BodySource } from './contact.ts';
 import type { ResponseOptions } from './options.ts';
 import { RECORD_RATE, type PassRecord } from './passes.ts';
@@ -79,7 +80,7 @@ export function nextContact(def: CharacterDefinition, rp: Float32Array, ap: Floa
  * the push's origin without one, toward the found clip's root), 2 cm at a time up to maxMove,
  * until it is not; the blend spreads the move over the transition. It no longer moves for the
  * attacker's frames: a found clip that comes into them is charged in the choice of the match
- * (burst.ts chooseMatch), and what overlap is left pushes the attacker back (clearance.ts pushAttackerClear),
+ * (match-choice.ts chooseMatch), and what overlap is left pushes the attacker back (clearance.ts pushAttackerClear),
  * as moving the found clip 66 cm for a 4 cm overlap slid the body at 4 m/s.
  * Returns the placement used and the frames (clip frames and transition) for it.
  */

@@ -8,7 +8,7 @@ import { DEFAULT_RESPONSE_OPTIONS, finishRecipient, resolveClip, runBurst, simul
 import { headingOf, placementFor } from './placement.ts';
 import { RECORD_RATE } from './passes.ts';
 import { trackPose, type Track } from './scene.ts';
-import { comDistance, PUSH_CHECK_TIME } from './burst.ts';
+import { comDistance, PUSH_CHECK_TIME } from './match-choice.ts';
 import { moveAwayForPush } from './assemble.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { ImpulseScenario, ResponseResult } from './types.ts';

@@ -90,7 +90,7 @@ export interface ResponseOptions {
   sim1FrictionRatio: number;
   /**
    * Options passed to the search (hand-over range, weights, alternatives). The response asks for
-   * 10 alternatives within 3 times the best's distance, for chooseMatch (burst.ts) to pass over
+   * 10 alternatives within 3 times the best's distance, for chooseMatch (match-choice.ts) to pass over
    * matches that walk into the attacker or back against the blow.
    */
   search: Partial<SearchOptions>;
@@ -130,12 +130,12 @@ export interface ResponseOptions {
   /**
    * The two characters may come into each other by at most this much, metres: beyond it the
    * attacker is pushed back (clearance.ts pushAttackerClear), and the choice of the match charges a
-   * match for the push its frames would need (burst.ts chooseMatch).
+   * match for the push its frames would need (match-choice.ts chooseMatch).
    */
   maxCharacterOverlap: number;
   /**
    * Half a second after the impact the response's centre of mass is at least this much farther
-   * from the attacker than the no-hit motion's, metres (burst.ts chooseMatch, assemble.ts).
+   * from the attacker than the no-hit motion's, metres (match-choice.ts chooseMatch, assemble.ts).
    */
   pushMargin: number;
   /**

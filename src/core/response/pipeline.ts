@@ -11,7 +11,8 @@ import { poseVelocity } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
 import { afterFramesOf, blendAttackerInto, finishRecipient, keepAboveGround, moveAwayForPush, nextContact, stageTimes } from './assemble.ts';
 import { pushAttackerClear } from './clearance.ts';
-import { comDistance, PUSH_CHECK_TIME, runBurst, type Burst, type MatchConstraints } from './burst.ts';
+import { runBurst, type Burst } from './burst.ts';
+import { comDistance, PUSH_CHECK_TIME, type MatchConstraints } from './match-choice.ts';
 import { DEFAULT_RESPONSE_OPTIONS, resolveClip, resolveScenario, type ResponseContext, type ResponseOptions } from './options.ts';
 import { RECORD_RATE } from './passes.ts';
 import { placeSceneApart, trackDuration, trackPose, trackPoses, trackVelocity, type Track } from './scene.ts';
@@ -32,7 +33,7 @@ function toCandidate(m: SearchMatch): MatchCandidate {
 }
 
 /**
- * What a burst's match must respect (burst.ts MatchConstraints): the attacker's clip from
+ * What a burst's match must respect (match-choice.ts MatchConstraints): the attacker's clip from
  * `attackerStart`, its root where it stands at the burst's start (`attackerPose` at offset `ao`),
  * and the no-hit motion (`noHit` from scene time `t`) PUSH_CHECK_TIME later.
  */

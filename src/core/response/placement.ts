@@ -4,7 +4,9 @@
  * Heading: the yaw of the pelvis's forward axis (+Z of its frame) projected on the ground, so that
  * the placed rotation of +Z is (sin yaw, 0, cos yaw).
  */
-import { POSE_ROOT_POS, POSE_ROOT_ROT, VEL_ROOT_ANG, VEL_ROOT_LIN } from '../character/layout.ts';
+import { BODY_FRAME_STRIDE, POSE_ROOT_POS, POSE_ROOT_ROT, POSE_STRIDE, VEL_ROOT_ANG, VEL_ROOT_LIN } from '../character/layout.ts';
+import type { CharacterDefinition } from '../character/types.ts';
+import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
 import { datan2, dcos, dsin } from '../motion/dmath.ts';
 
 export interface Placement {
@@ -72,4 +74,26 @@ export function wrapAngle(a: number): number {
   if (r <= -Math.PI) r += 2 * Math.PI;
   else if (r > Math.PI) r -= 2 * Math.PI;
   return r;
+}
+
+/**
+ * Where the found clip goes: its heading on the pelvis's at simulation 2's last frame (K), and its
+ * horizontal centre of mass at the match frame on simulation 2's at K. The blend spreads the root's
+ * error at K over the transition, so the body carries the momentum the physics gave it into the
+ * clip: placed by a support foot instead, a clip standing upright over its foot pulls a pushed,
+ * leaning body back by the lean (or throws it forward), and the spread turns that into a root
+ * velocity the hit never gave (measured on the quality grid: 24 of 48 strength pairs failed
+ * "stronger pushes farther" placed by the foot, 19 by the centre of mass; foot skate fails 27 and
+ * 22, attacker overlaps 6 and 3). A foot that must then move to the clip's stance steps
+ * (swing.ts stepFeet).
+ */
+export function clipPlacement(def: CharacterDefinition, clipAt: Float32Array, sim2: Float32Array, sim2Bodies: Float32Array, K: number): Placement {
+  const clipBodies = new Float32Array(BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, clipAt, 1, clipBodies);
+  const yaw = wrapAngle(headingOf(sim2, K * POSE_STRIDE + POSE_ROOT_ROT) - headingOf(clipAt, POSE_ROOT_ROT));
+  const cClip = [0, 0, 0], cSim = [0, 0, 0];
+  centreOfMass(def, clipBodies, cClip);
+  centreOfMass(def, sim2Bodies, cSim, K * BODY_FRAME_STRIDE);
+  const c = dcos(yaw), sn = dsin(yaw);
+  return { yaw, x: cSim[0]! - (c * cClip[0]! + sn * cClip[2]!), z: cSim[2]! - (-sn * cClip[0]! + c * cClip[2]!) };
 }
