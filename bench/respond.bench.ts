@@ -14,9 +14,7 @@ import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
 import { computeResponse, resolveClip, resolveScenario, type ResponseContext } from '../src/core/response/pipeline.ts';
 import { placeSceneApart } from '../src/core/response/scene.ts';
 import type { Scenario, Timings } from '../src/core/response/types.ts';
-import { DEFAULT_DATABASE_OPTIONS } from '../src/core/search/database.ts';
-import { createNodeSearchClient } from '../src/core/search/node-worker.ts';
-import { createNodePhysicsClient } from '../src/workers/node-physics.ts';
+import { threadServices } from './threads.ts';
 
 function quantile(xs: number[], q: number): number {
   const s = [...xs].sort((a, b) => a - b);
@@ -93,10 +91,10 @@ export default async function respondBench(): Promise<object> {
         },
       };
     }
+    out.workers = await workersSideBySide(ctx, strikes);
   } finally {
     physics.free();
   }
-  out.workers = await workersSideBySide(library, strikes);
   out.p50Ms = round(quantile(all, 0.5));
   out.p95Ms = round(quantile(all, 0.95));
   out.placementMs = { p50: round(quantile(allPlacement, 0.5)), p95: round(quantile(allPlacement, 0.95)) };
@@ -118,15 +116,10 @@ export default async function respondBench(): Promise<object> {
  * workers in turn (interleaved, so the machine's load falls on both alike); the responses are the
  * same bits either way (checked here).
  */
-async function workersSideBySide(library: Awaited<ReturnType<typeof loadShippedLibrary>>, strikes: string[]): Promise<object> {
-  const physics = await LocalPhysics.load(HUMANOID);
-  const search = new LocalSearch(library, HUMANOID);
-  const local: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
-  const physicsThread = createNodePhysicsClient(HUMANOID);
-  const searchThread = createNodeSearchClient();
+async function workersSideBySide(local: ResponseContext, strikes: string[]): Promise<object> {
+  const services = await threadServices(local.library);
   try {
-    await Promise.all([physicsThread.warm(), searchThread.setLibrary(library, HUMANOID, DEFAULT_DATABASE_OPTIONS, false)]);
-    const threads: ResponseContext = { ...local, physics: physicsThread, search: searchThread };
+    const threads: ResponseContext = { ...local, physics: services.physics, search: services.search };
     const inProcess: number[] = [], inWorkers: number[] = [], ratios: number[] = [];
     let differ = 0;
     const warm: Scenario = { attackerClip: strikes[0]!, recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 0 };
@@ -151,8 +144,6 @@ async function workersSideBySide(library: Awaited<ReturnType<typeof loadShippedL
       responsesThatDiffer: differ,
     };
   } finally {
-    physicsThread.free();
-    searchThread.close();
-    physics.free();
+    services.free();
   }
 }

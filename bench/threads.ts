@@ -6,16 +6,17 @@
  */
 import { HUMANOID } from '../src/core/character/humanoid.ts';
 import type { MotionLibrary } from '../src/core/motion/clip.ts';
-import { Responder } from '../src/core/response/responder.ts';
+import { Responder, type ResponderServices } from '../src/core/response/responder.ts';
 import { DEFAULT_DATABASE_OPTIONS } from '../src/core/search/database.ts';
 import { createNodeSearchClient } from '../src/core/search/node-worker.ts';
 import { createNodePhysicsClient } from '../src/workers/node-physics.ts';
 
-export async function threadsResponder(library: MotionLibrary): Promise<Responder> {
+/** The physics and the search, each in a worker thread of its own, up and loaded; free() ends both. */
+export async function threadServices(library: MotionLibrary): Promise<ResponderServices> {
   const physics = createNodePhysicsClient(HUMANOID);
   const search = createNodeSearchClient();
   await Promise.all([physics.warm(), search.setLibrary(library, HUMANOID, DEFAULT_DATABASE_OPTIONS, false)]);
-  return new Responder({ library }, Promise.resolve({
+  return {
     physics,
     search: { query: (q, o) => search.query(q, o) },
     searchWindowFrames: DEFAULT_DATABASE_OPTIONS.windowFrames,
@@ -24,5 +25,9 @@ export async function threadsResponder(library: MotionLibrary): Promise<Responde
       physics.free();
       search.close();
     },
-  }));
+  };
+}
+
+export async function threadsResponder(library: MotionLibrary): Promise<Responder> {
+  return new Responder({ library }, Promise.resolve(await threadServices(library)));
 }

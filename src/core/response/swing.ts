@@ -12,7 +12,7 @@ import { computeBodyTransforms } from '../motion/fk.ts';
 import { quatSlerp } from '../motion/quat.ts';
 import { twoBoneIk, type Leg } from './ik.ts';
 import { bodyLowestY, footSkate, frameLowestY } from './quality.ts';
-import { RECORD_RATE } from './passes.ts';
+import { RECORD_RATE } from './rates.ts';
 
 /** A clip's foot is in its swing while its sole is higher than this above the ground, metres. */
 export const SWING_HEIGHT = 0.03;
@@ -215,7 +215,7 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
     const shortfall = (first: Step, second: Step) =>
       holdShortfall(def, poses, second, place(0, second.foot), 1, mid) + holdShortfall(def, poses, first, place(K, first.foot), mid, end);
     if (shortfall(steps[1]!, steps[0]!) + HOLD_SLACK < shortfall(steps[0]!, steps[1]!)) steps.reverse();
-    moves.push(step(steps[0]!, 1, mid), step(steps[1]!, mid, lastLanding(mid)));
+    moves.push(step(steps[0]!, 1, mid), step(steps[1]!, mid, end));
   } else {
     const first = steps[0]!;
     const other = FEET.find((f) => f.foot !== first.foot)!;
