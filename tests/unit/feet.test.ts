@@ -6,8 +6,9 @@ import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
-import { bodyLowestY } from '../../src/core/response/quality.ts';
-import { liftSwingFeet, SETTLE_FRAMES, standOnGround, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
+import { bodyLowestY, frameLowestY } from '../../src/core/response/quality.ts';
+import { keepAboveGround, LIFT_HOVER } from '../../src/core/response/assemble.ts';
+import { liftSwingFeet, SETTLE_FRAMES, settleOnGround, standOnGround, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
 
 import { rng } from './search.fixture.ts';
 
@@ -722,20 +723,20 @@ describe('liftSwingFeet', () => {
   });
 });
 
+/** The walk's first frame held (simulation 2 standing), and the same with the whole body raised by `up(k)` and drifting `drift` a frame (a hop the blend made). */
+function hop(frames: number, up: (k: number) => number, drift = 0): { sim: Float32Array; poses: Float32Array } {
+  const sim = slidingRun(poseOf(walk, 0), frames, [0, 0, 0]);
+  const poses = sim.slice();
+  for (let k = 0; k < frames; k++) {
+    poses[k * POSE_STRIDE + 1]! += up(k);
+    poses[k * POSE_STRIDE]! += drift * k;
+  }
+  return { sim, poses };
+}
+
 describe('standOnGround', () => {
   const sole = (bodies: Float64Array, foot: number, k: number) => bodyLowestY(HUMANOID, bodies, k * BODY_FRAME_STRIDE, foot);
   const lowest = (bodies: Float64Array, k: number) => Math.min(sole(bodies, LEG_PARTS.left.foot, k), sole(bodies, LEG_PARTS.right.foot, k));
-
-  /** The walk's first frame held (simulation 2 standing), and the same with the whole body raised by `up(k)` (a hop the blend made). */
-  const hop = (frames: number, up: (k: number) => number, drift = 0) => {
-    const sim = slidingRun(poseOf(walk, 0), frames, [0, 0, 0]);
-    const poses = sim.slice();
-    for (let k = 0; k < frames; k++) {
-      poses[k * POSE_STRIDE + 1]! += up(k);
-      poses[k * POSE_STRIDE]! += drift * k;
-    }
-    return { sim, poses };
-  };
 
   test('a body the blend lifts off the floor where simulation 2 stands comes down onto a foot, the ends exact', () => {
     const frames = 19, K = frames - 1;
@@ -768,5 +769,84 @@ describe('standOnGround', () => {
     const beforeB = b.poses.slice();
     expect(standOnGround(HUMANOID, b.poses, frames, b.sim)).toBe(0);
     expect(Array.from(b.poses)).toEqual(Array.from(beforeB));
+  });
+});
+
+describe('settleOnGround', () => {
+  const lowestOf = (poses: Float32Array, frames: number) => {
+    const b = fk(poses, frames);
+    return Array.from({ length: frames }, (_, k) => frameLowestY(HUMANOID, b, k * BODY_FRAME_STRIDE));
+  };
+  const drops = (before: Float32Array, after: Float32Array, frames: number) => Array.from({ length: frames }, (_, k) => before[k * POSE_STRIDE + 1]! - after[k * POSE_STRIDE + 1]!);
+
+  test('brings a body that sweeps through the air where simulation 2 stands down onto the floor, by a smooth drop, the ends exact', () => {
+    const frames = 25, K = frames - 1;
+    const up = (k: number) => 0.08 * Math.min(1, k / 4, (K - k) / 4);
+    // Feet moving 2 cm a frame: standOnGround leaves them in the air; the whole body comes down.
+    const { sim, poses } = hop(frames, up, 0.02);
+    const input = poses.slice();
+    // Down to simulation 2's lowest point, or to the floor where that is below it.
+    const low0 = Math.max(0, lowestOf(sim, frames)[0]!);
+    expect(Math.max(...lowestOf(poses, frames))).toBeGreaterThan(low0 + 0.07);
+    expect(settleOnGround(HUMANOID, poses, frames, sim)).toBeGreaterThan(0.07);
+    const low = lowestOf(poses, frames);
+    // Where the drop's rate lets it (3 frames of SWING_LIFT_RATE cover the 8 cm), the body stands as simulation 2 does.
+    for (let k = 4; k <= K - 4; k++) expect(Math.abs(low[k]! - low0)).toBeLessThan(MM);
+    // No lower than the floor (the ends are simulation 2's frames and the clip's, as they were).
+    for (let k = 1; k < K; k++) expect(low[k]!).toBeGreaterThan(-MM);
+    const d = drops(input, poses, frames);
+    for (let k = 1; k < frames; k++) expect(Math.abs(d[k]! - d[k - 1]!)).toBeLessThanOrEqual(SWING_LIFT_RATE + 1e-6);
+    // Only the root's height moves.
+    for (let k = 0; k < frames; k++) {
+      for (let i = 0; i < POSE_STRIDE; i++) if (i !== 1) expect(poses[k * POSE_STRIDE + i]).toBe(input[k * POSE_STRIDE + i]);
+    }
+    for (const k of [0, K]) expect(d[k]).toBe(0);
+  });
+
+  test('never drops a frame below the floor, even beside frames that hang higher, and leaves a body in the air in simulation 2 too', () => {
+    const frames = 25, K = frames - 1;
+    // 8 cm up, but one frame in the middle only 1 cm up: the drop must pass under it.
+    const up = (k: number) => (k === 12 ? 0.01 : 0.08 * Math.min(1, k / 4, (K - k) / 4));
+    const { sim, poses } = hop(frames, up);
+    const input = poses.slice();
+    settleOnGround(HUMANOID, poses, frames, sim);
+    const low = lowestOf(poses, frames), low0 = Math.max(0, lowestOf(sim, frames)[0]!);
+    const d = drops(input, poses, frames);
+    expect(low[12]! - low0).toBeGreaterThan(-MM);
+    expect(d[12]!).toBeLessThan(0.01 + MM);
+    for (let k = 1; k < frames; k++) expect(Math.abs(d[k]! - d[k - 1]!)).toBeLessThanOrEqual(SWING_LIFT_RATE + 1e-6);
+    // Far from frame 12 the body still comes down.
+    expect(low[5]! - low0).toBeLessThan(MM);
+
+    const a = hop(frames, up);
+    for (let k = 0; k < frames; k++) a.sim[k * POSE_STRIDE + 1]! += 0.1;
+    const before = a.poses.slice();
+    expect(settleOnGround(HUMANOID, a.poses, frames, a.sim)).toBe(0);
+    expect(Array.from(a.poses)).toEqual(Array.from(before));
+  });
+});
+
+describe('keepAboveGround', () => {
+  test('lifts a frame that sinks out of the ground, and its neighbours on their feet no higher than LIFT_HOVER', () => {
+    const frames = 30;
+    const poses = slidingRun(poseOf(walk, 0), frames, [0, 0, 0]);
+    const b0 = fk(poses, 1);
+    // Standing on the floor: the walk's first frame lowered onto it.
+    const base = frameLowestY(HUMANOID, b0, 0);
+    for (let k = 0; k < frames; k++) poses[k * POSE_STRIDE + 1]! -= base;
+    // Frames 14-15 dip 4 cm into the ground.
+    poses[14 * POSE_STRIDE + 1]! -= 0.04;
+    poses[15 * POSE_STRIDE + 1]! -= 0.04;
+    const input = poses.slice();
+    keepAboveGround(HUMANOID, poses);
+    const b = fk(poses, frames);
+    const low = Array.from({ length: frames }, (_, k) => frameLowestY(HUMANOID, b, k * BODY_FRAME_STRIDE));
+    for (let k = 0; k < frames; k++) {
+      expect(low[k]!).toBeGreaterThan(-MM);
+      expect(low[k]!).toBeLessThan(LIFT_HOVER + MM);
+    }
+    // The neighbours rise toward the dip (the lift is spread), and frames beyond the tent are untouched.
+    expect(poses[13 * POSE_STRIDE + 1]!).toBeGreaterThan(input[13 * POSE_STRIDE + 1]! + 0.02);
+    expect(poses[3 * POSE_STRIDE + 1]).toBe(input[3 * POSE_STRIDE + 1]);
   });
 });

@@ -84,15 +84,13 @@ describe('issue 10 on the 24-strike grid, from the frames', () => {
     expect(median(skates), `foot skate per response, cm: ${skates.map((v) => v.toFixed(1)).join(' ')}`).toBeLessThanOrEqual(RULES.maxFootSkateMedianCm);
   });
 
-  // Where simulation 2 stands on the ground the output stands on it too. The median holds (the
-  // feet step in turns, one always on the floor); a few found clips still hop or dance with both
-  // feet off it (issue 10's floating rule, strict).
-  test(`no floating: where simulation 2's body touches the ground, the output's lowest point is at most ${RULES.maxFloatCm} cm above it (median over the grid)`, () => {
+  // Where simulation 2 stands on the ground the output stands on it too, in every response: the
+  // blend's body comes down where it hangs above a floor the physics had weight on (swing.ts
+  // settleOnGround), and the lift out of the ground raises no frame on its feet into the air
+  // (assemble.ts keepAboveGround).
+  test(`no floating, anywhere: where simulation 2's body touches the ground, the output's lowest point is at most ${RULES.maxFloatCm} cm above it, in every response`, () => {
     const floats = grid.map((a) => a.floatCm);
-    expect(median(floats), `floating per response, cm: ${floats.map((v) => v.toFixed(1)).join(' ')}`).toBeLessThanOrEqual(RULES.maxFloatCm);
-  });
-
-  test.skipIf(!strict)(`no floating, anywhere: at most ${RULES.maxFloatCm} cm in every response`, () => {
+    expect(median(floats), `floating per response, cm: ${floats.map((v) => v.toFixed(1)).join(' ')}`).toBeLessThanOrEqual(1);
     expect(grid.filter((a) => !(a.floatCm <= RULES.maxFloatCm)).map((a) => `${describeScenario(a.scenario)}: ${a.floatCm.toFixed(1)} cm`)).toEqual([]);
   });
 

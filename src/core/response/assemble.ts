@@ -150,29 +150,35 @@ function moveForPush(
   return out;
 }
 
+/** keepAboveGround's tent lifts a frame whose bodies are all above the floor at most this high, metres (under the quality audit's 3 cm of floating). */
+export const LIFT_HOVER = 0.025;
+
 /**
  * Raises, in place, the root of every frame of a track whose bodies go below the ground (captured
  * clips dip up to 8 cm in places; the blend computes no collisions), by a smooth envelope of the
  * sinking: a tent of `reach` frames either side of each frame's sinking, so the lift itself moves
- * no faster than sink / reach frames. The frames that do not sink nearby are untouched.
+ * no faster than sink / reach frames, except that a frame which does not sink rises only until its
+ * lowest point is LIFT_HOVER above the floor (the tent lifted a body already on its feet beside a
+ * dip 3-4 cm into the air). The frames that do not sink nearby are untouched.
  */
 export function keepAboveGround(def: CharacterDefinition, poses: Float32Array, reach = 8): void {
   const n = poses.length / POSE_STRIDE;
   const bodies = new Float32Array(n * BODY_FRAME_STRIDE);
   computeBodyTransforms(def, poses, n, bodies);
-  const sink = new Float64Array(n);
+  const low = new Float64Array(n);
   let any = false;
   for (let k = 0; k < n; k++) {
-    sink[k] = Math.max(0, -frameLowestY(def, bodies, k * BODY_FRAME_STRIDE));
-    if (sink[k]! > 0) any = true;
+    low[k] = frameLowestY(def, bodies, k * BODY_FRAME_STRIDE);
+    if (low[k]! < 0) any = true;
   }
   if (!any) return;
   for (let k = 0; k < n; k++) {
     let lift = 0;
     for (let j = Math.max(0, k - reach); j <= Math.min(n - 1, k + reach); j++) {
-      if (sink[j]! > 0) lift = Math.max(lift, sink[j]! * (1 - Math.abs(j - k) / (reach + 1)));
+      if (low[j]! < 0) lift = Math.max(lift, -low[j]! * (1 - Math.abs(j - k) / (reach + 1)));
     }
-    poses[k * POSE_STRIDE + 1]! += lift;
+    // The tent lifts a frame that does not sink no higher than LIFT_HOVER above the floor.
+    poses[k * POSE_STRIDE + 1]! += Math.min(lift, Math.max(-low[k]!, LIFT_HOVER - low[k]!, 0));
   }
 }
 

@@ -13,7 +13,7 @@ import { REACH_HORIZON } from '../search/reach.ts';
 import { blendTransition, blendWeight, limitRootSpeed, limitRotationSpeed } from './blend.ts';
 import { desiredRotations, heldTicks } from './desired.ts';
 import { lockFeet } from './feet.ts';
-import { liftSwingFeet, standOnGround, stepFeet } from './swing.ts';
+import { liftSwingFeet, standOnGround, settleOnGround, stepFeet } from './swing.ts';
 import { chooseMatch, type MatchConstraints } from './match-choice.ts';
 import { resolveClip, type ResponseContext, type ResponseOptions } from './options.ts';
 import { CONTROL_RATE, jointTargetsOf, RECORD_RATE, TICKS_PER_FRAME, type PassCharacter, type PassSpec } from './passes.ts';
@@ -289,10 +289,15 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
   // A foot that stood at the impact stays where simulation 2 keeps it until it lifts, however fast
   // the blend drags it: held, or slipping as the physics slipped it on the ground.
   lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, holdFromStart: true, slideWith: sim2 });
+  // The body down where it hangs above a floor simulation 2 stands on, so that the steps see the
+  // feet where they stand (a foot sliding in the air is no skate to step over; on the floor it is).
+  settleOnGround(def, transition, K + 1, sim2);
   // A foot down at both ends in different places could only slide between them: it steps.
   stepFeet(def, transition, K + 1);
   // Where simulation 2 stands and the blend holds both feet off the floor, a foot that hardly moves stands.
   standOnGround(def, transition, K + 1, sim2);
+  // Where simulation 2 has weight on the floor and the blend's posture hangs above it, the body comes down.
+  settleOnGround(def, transition, K + 1, sim2);
   limitRotationSpeed(transition, K + 1, MAX_ROTATION_SPEED / fps);
   limitRootSpeed(transition, K + 1, MAX_ROOT_SPEED / fps);
   return { clipFrames, transition, feet };

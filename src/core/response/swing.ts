@@ -336,3 +336,50 @@ export function standOnGround(def: CharacterDefinition, poses: Float32Array, fra
   }
   return most;
 }
+
+/**
+ * Lowers, in place, the whole body of `poses` (the final blend's transition) wherever simulation 2
+ * (`sim`, the same frames) lies or stands on the ground and the blend holds every body above it:
+ * the posture the blend mixes from the two (a stride's legs under a pelvis the root's error keeps
+ * high, a held foot its leg cannot reach, a foot lifted to the clip's swing) hangs in the air where
+ * the physics had weight on the floor. The drop is the smallest envelope over those frames' gaps
+ * that changes by at most SWING_LIFT_RATE a frame and is zero at both ends (frames 0 and frames - 1
+ * are not written), under the largest such profile that never takes the body's lowest point below
+ * the ground (where the two meet, the body floats a little rather than jolt). Returns the largest
+ * drop, metres.
+ */
+export function settleOnGround(def: CharacterDefinition, poses: Float32Array, frames: number, sim: Float32Array): number {
+  if (frames < 3) return 0;
+  const pb = new Float32Array(frames * BODY_FRAME_STRIDE);
+  const sb = new Float32Array(frames * BODY_FRAME_STRIDE);
+  computeBodyTransforms(def, poses, frames, pb);
+  computeBodyTransforms(def, sim, frames, sb);
+  const need = new Float64Array(frames), low = new Float64Array(frames);
+  let any = false;
+  for (let k = 1; k < frames - 1; k++) {
+    const o = k * BODY_FRAME_STRIDE;
+    low[k] = frameLowestY(def, pb, o);
+    const s = frameLowestY(def, sb, o);
+    if (!(s < STANDS_ON_GROUND) || !(low[k]! > Math.max(0, s))) continue;
+    need[k] = low[k]! - Math.max(0, s);
+    any = true;
+  }
+  if (!any) return 0;
+  // Below the floor nowhere, and as smooth as the need: the largest profile under every frame's
+  // room (its lowest point's height) that changes by at most SWING_LIFT_RATE a frame.
+  const room = new Float64Array(frames);
+  for (let k = 1; k < frames - 1; k++) {
+    let r = Infinity;
+    for (let j = 1; j < frames - 1; j++) r = Math.min(r, Math.max(0, low[j]!) + SWING_LIFT_RATE * Math.abs(j - k));
+    room[k] = r;
+  }
+  let most = 0;
+  for (let k = 1; k < frames - 1; k++) {
+    const d = Math.min(rateEnvelope(need, frames, k), room[k]!);
+    if (d > 0) {
+      poses[k * POSE_STRIDE + 1]! -= d;
+      most = Math.max(most, d);
+    }
+  }
+  return most;
+}
