@@ -142,7 +142,7 @@ function angleBetween(p: ArrayLike<number>, a: number, b: number): number {
 }
 
 /** Fastest rotation and root over the frame steps k -> k + 1, k in [from, to), of poses at fps. */
-function stepSpeeds(poses: ArrayLike<number>, from: number, to: number, fps: number): { joint: number; which: string; root: number } {
+export function stepSpeeds(poses: ArrayLike<number>, from: number, to: number, fps: number): { joint: number; which: string; root: number } {
   let joint = 0, root = 0, which = 'none';
   for (let k = from; k < to; k++) {
     const a = k * POSE_STRIDE, b = a + POSE_STRIDE;
@@ -197,7 +197,7 @@ function frameLowest(def: CharacterDefinition, bodies: ArrayLike<number>, k: num
   return low;
 }
 
-function deepestBelowGround(def: CharacterDefinition, bodies: Float32Array, frames: number): number {
+export function deepestBelowGround(def: CharacterDefinition, bodies: Float32Array, frames: number): number {
   let low = 0;
   for (let k = 0; k < frames; k++) low = Math.min(low, frameLowest(def, bodies, k));
   return -low;
@@ -242,7 +242,7 @@ function footStep(bodies: Float32Array, foot: number, corners: readonly (readonl
  * (where that foot is down), or from none, whichever is nearer: a foot held still, or one that slips
  * as the physics slipped it, does not skate.
  */
-function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps: number, reference?: Sim2Bodies): number {
+export function plantedSlide(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps: number, reference?: Sim2Bodies): number {
   let worst = 0;
   const a = [0, 0, 0], b = [0, 0, 0];
   for (const foot of SUPPORT_BODIES) {
@@ -345,14 +345,14 @@ function rootShift(a: Float32Array, b: Float32Array, from: number, n: number): n
 }
 
 /** Simulation 2's body transforms, its frame 0 at the result's frame `from`. */
-interface Sim2Bodies {
+export interface Sim2Bodies {
   bodies: Float32Array;
   from: number;
   frames: number;
 }
 
 /** Simulation 2's body transforms, computed once for every figure that reads them (undefined without the result's simulations). */
-function sim2Bodies(def: CharacterDefinition, r: ResponseResult): Sim2Bodies | undefined {
+export function sim2Bodies(def: CharacterDefinition, r: ResponseResult): Sim2Bodies | undefined {
   const sim2 = r.simulations?.sim2;
   if (!sim2) return undefined;
   const bodies = new Float32Array(sim2.frameCount * BODY_FRAME_STRIDE);
@@ -383,7 +383,7 @@ function frictionBound(def: CharacterDefinition, s2: Sim2Bodies | undefined, fps
 }
 
 /** The largest horizontal distance between the output's centre of mass and simulation 2's over the transition frames t0..t1, metres (NaN without simulations). */
-function departure(def: CharacterDefinition, rb: Float32Array, s2: Sim2Bodies | undefined, t0: number, t1: number): number {
+export function departure(def: CharacterDefinition, rb: Float32Array, s2: Sim2Bodies | undefined, t0: number, t1: number): number {
   if (!s2) return NaN;
   const a = [0, 0, 0], b = [0, 0, 0];
   let worst = 0;
@@ -398,7 +398,7 @@ function departure(def: CharacterDefinition, rb: Float32Array, s2: Sim2Bodies | 
 }
 
 /** FrameAudit.floatCm of a result, metres (NaN without simulations). */
-function floating(def: CharacterDefinition, rb: Float32Array, s2: Sim2Bodies | undefined, n: number): number {
+export function floating(def: CharacterDefinition, rb: Float32Array, s2: Sim2Bodies | undefined, n: number): number {
   if (!s2) return NaN;
   let worst = 0;
   for (let j = 1; j < s2.frames - 1 && s2.from + j < n; j++) {

@@ -41,7 +41,27 @@ const stream = {
   firstBefore: chunks[0].at < chunks.at(-1).at && chunks.at(-1).at <= doneAt,
 };
 responder.free();
-window.__ready = { ok: true, stream, filtered, order, nextSame, ownClips: ownClips.length, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
+// A game's hit with impulseLead, through the workers: the reaction delay's frames first (from
+// simulation 2's head, while the search runs), then the rest; together the result, bit for bit,
+// and the same as the call without a stream.
+const leading = createResponder({ library, options: { impulseLead: 0.15 } });
+const walk = library.clips.find((c) => c.name === 'humanoid3d_walk');
+const hit = { pose: walk.poses.slice(12 * POSE_STRIDE, 13 * POSE_STRIDE), velocity: new Float32Array(VEL_STRIDE), recipientClip: 'humanoid3d_walk', recipientTime: 0.4, body: 2, point: [0, 1.3, 0.1], impulse: [0, 0, -60] };
+const hitChunks = [];
+const hitStreamed = await leading.respondToImpulse(hit, { onFrames: (c) => hitChunks.push({ ...c, at: performance.now() }) });
+const hitPlain = await leading.respondToImpulse(hit);
+leading.free();
+let hitUpTo = 0, hitSame = true;
+for (const c of hitChunks) {
+  if (c.from !== hitUpTo) hitSame = false;
+  c.recipient.forEach((v, i) => { if (!Object.is(v, hitStreamed.recipient.poses[c.from * POSE_STRIDE + i])) hitSame = false; });
+  hitUpTo = c.from + c.count;
+}
+const impulse = {
+  deliveries: hitChunks.length, firstCount: hitChunks[0].count, same: hitSame && hitUpTo === hitStreamed.frameCount,
+  asPlain: hitStreamed.recipient.poses.every((v, i) => Object.is(v, hitPlain.recipient.poses[i])), firstBefore: hitChunks[0].at < hitChunks.at(-1).at,
+};
+window.__ready = { ok: true, stream, impulse, filtered, order, nextSame, ownClips: ownClips.length, same: a.frameCount === b.frameCount && a.recipient.poses.every((v, i) => Object.is(v, b.recipient.poses[i])) };
 `;
 
 let built: LibPage | undefined;
@@ -57,7 +77,7 @@ afterAll(async () => {
   await built?.close();
 });
 
-test('ready() then two responses give the same frames; a stream of frames, a clip filter and an abort work through the workers', async () => {
+test('ready() then two responses give the same frames; a stream of frames (a strike\'s, and a game\'s hit\'s lead), a clip filter and an abort work through the workers', async () => {
   const { page, errors } = session!;
   await page.goto(built!.url, { waitUntil: 'load' });
   await page.waitForFunction(() => (window as unknown as { __ready?: unknown }).__ready !== undefined, undefined, { timeout: 120_000 });
@@ -73,5 +93,7 @@ test('ready() then two responses give the same frames; a stream of frames, a cli
   // onFrames through the workers: two deliveries (the frames before the impact, then the rest),
   // which together are the result's tracks, the same as the call without a stream.
   expect(got.stream).toEqual({ deliveries: 2, same: true, lastOnly: true, asComputed: true, firstBefore: true });
+  // A game's hit with impulseLead: the 10 frames of the 0.15 s delay first, then the rest.
+  expect(got.impulse).toEqual({ deliveries: 2, firstCount: 10, same: true, asPlain: true, firstBefore: true });
   expect(errors).toEqual([]);
 });

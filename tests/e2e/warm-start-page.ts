@@ -5,7 +5,7 @@
  * `responder`, the scene `s`, the two results `a` and `b`, and the times `readyMs`, `firstMs` and
  * `secondMs` (ms); the caller's script goes on from there.
  */
-export const WARM_START_SCRIPT = `import { createResponder, POSE_STRIDE } from 'burst';
+export const WARM_START_SCRIPT = `import { createResponder, POSE_STRIDE, VEL_STRIDE } from 'burst';
 import { fetchShippedLibrary } from 'burst/shipped-library';
 const library = await fetchShippedLibrary();
 const responder = createResponder({ library });

@@ -788,7 +788,7 @@ describe('settleOnGround', () => {
     // Down to simulation 2's lowest point, or to the floor where that is below it.
     const low0 = Math.max(0, lowestOf(sim, frames)[0]!);
     expect(Math.max(...lowestOf(poses, frames))).toBeGreaterThan(low0 + 0.07);
-    expect(settleOnGround(HUMANOID, poses, frames, sim)).toBeGreaterThan(0.07);
+    expect(Math.max(...settleOnGround(HUMANOID, poses, frames, sim))).toBeGreaterThan(0.07);
     const low = lowestOf(poses, frames);
     // Where the drop's rate lets it (3 frames of SWING_LIFT_RATE cover the 8 cm), the body stands as simulation 2 does.
     for (let k = 4; k <= K - 4; k++) expect(Math.abs(low[k]! - low0)).toBeLessThan(MM);
@@ -821,8 +821,29 @@ describe('settleOnGround', () => {
     const a = hop(frames, up);
     for (let k = 0; k < frames; k++) a.sim[k * POSE_STRIDE + 1]! += 0.1;
     const before = a.poses.slice();
-    expect(settleOnGround(HUMANOID, a.poses, frames, a.sim)).toBe(0);
+    expect(Math.max(...settleOnGround(HUMANOID, a.poses, frames, a.sim))).toBe(0);
     expect(Array.from(a.poses)).toEqual(Array.from(before));
+  });
+});
+
+describe('settleOnGround, twice', () => {
+  test('a second call given the first one\'s drop keeps the two drops together within the rate', () => {
+    const frames = 25, K = frames - 1;
+    const up = (k: number) => 0.08 * Math.min(1, k / 4, (K - k) / 4);
+    const { sim, poses } = hop(frames, up, 0.02);
+    const input = poses.slice();
+    const first = settleOnGround(HUMANOID, poses, frames, sim);
+    // A later stage lifts the body again by as much (a step's leg that cannot reach).
+    for (let k = 0; k < frames; k++) poses[k * POSE_STRIDE + 1]! += up(k);
+    const lifted = poses.slice();
+    const total = settleOnGround(HUMANOID, poses, frames, sim, first);
+    const drop = Array.from({ length: frames }, (_, k) => input[k * POSE_STRIDE + 1]! + up(k) - poses[k * POSE_STRIDE + 1]!);
+    for (let k = 0; k < frames; k++) expect(drop[k]!).toBeCloseTo(total[k]!, 5);
+    for (let k = 1; k < frames; k++) expect(Math.abs(drop[k]! - drop[k - 1]!)).toBeLessThanOrEqual(SWING_LIFT_RATE + 1e-6);
+    // Without the first drop, the second call would drop at the full rate again on top of it.
+    const again = lifted.slice();
+    const alone = settleOnGround(HUMANOID, again, frames, sim);
+    expect(Math.max(...Array.from({ length: K }, (_, k) => Math.abs(first[k + 1]! + alone[k + 1]! - first[k]! - alone[k]!)))).toBeGreaterThan(SWING_LIFT_RATE * 1.5);
   });
 });
 

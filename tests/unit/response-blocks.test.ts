@@ -3,7 +3,7 @@ import { BODY_FRAME_STRIDE, JOINT_COUNT, POSE_JOINT_ROT, POSE_ROOT_ROT, POSE_STR
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { quatFromAxisAngle, quatNormalize } from '../../src/core/motion/quat.ts';
-import { blendAttacker, blendTransition, easeInOut, limitRotationSpeed } from '../../src/core/response/blend.ts';
+import { blendAttacker, blendTransition, easeInOut, limitRootSpeed, limitRotationSpeed } from '../../src/core/response/blend.ts';
 import { headingOf, placementFor, placePose, placePoint } from '../../src/core/response/placement.ts';
 import { capsuleProxies, segmentDistanceSq } from '../../src/core/response/proxies.ts';
 import { bodyLowestY, poseErrorDeg } from '../../src/core/response/quality.ts';
@@ -185,6 +185,35 @@ describe('final blend', () => {
     }
     expect(Array.from(poses.subarray(0, POSE_STRIDE))).toEqual(Array.from(first));
     expect(Array.from(poses.subarray((frames - 1) * POSE_STRIDE))).toEqual(Array.from(last));
+  });
+
+  test('the root speed limit lets the root move as fast as simulation 2 or the clip moves its own, and no jump is left at the ends', () => {
+    // Simulation 2 thrown at 6.5 m/s for 30 frames at 60 fps; the blend adds 20 cm of the clip's placement on top.
+    const frames = 31, fps = 60, max = 4.5 / fps;
+    const sim = new Float32Array(frames * POSE_STRIDE);
+    for (let k = 0; k < frames; k++) {
+      sim[k * POSE_STRIDE + 2] = (6.5 * k) / fps;
+      sim[k * POSE_STRIDE + 1] = 0.9;
+      sim[k * POSE_STRIDE + POSE_ROOT_ROT + 3] = 1;
+    }
+    const blend = () => {
+      const p = sim.slice();
+      for (let k = 0; k < frames; k++) p[k * POSE_STRIDE + 2]! += (0.2 * k) / (frames - 1);
+      return p;
+    };
+    const steps = (p: Float32Array) => Array.from({ length: frames - 1 }, (_, k) => Math.abs(p[(k + 1) * POSE_STRIDE + 2]! - p[k * POSE_STRIDE + 2]!));
+    // Held to 4.5 m/s whatever the physics does, the root lags and the ends force a jump (the mutation this guards against).
+    const held = blend();
+    limitRootSpeed(held, frames, max);
+    expect(Math.max(...steps(held)) * fps).toBeGreaterThan(20);
+    // Allowed simulation 2's own speed and 1.5 m/s of correction, the blend's 0.4 m/s passes: no pop.
+    const p = blend();
+    const before = p.slice();
+    limitRootSpeed(p, frames, max, [sim], 1.5 / fps);
+    for (const d of steps(p)) expect(d * fps).toBeLessThanOrEqual(6.9 + 1e-3);
+    expect(Array.from(p)).toEqual(Array.from(before));
+    expect(Array.from(p.subarray(0, POSE_STRIDE))).toEqual(Array.from(before.subarray(0, POSE_STRIDE)));
+    expect(Array.from(p.subarray((frames - 1) * POSE_STRIDE))).toEqual(Array.from(before.subarray((frames - 1) * POSE_STRIDE)));
   });
 
   test('the attacker follows its simulation, then returns to its clip', () => {

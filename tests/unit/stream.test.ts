@@ -3,13 +3,16 @@
  * before the result, and the deliveries concatenated are the result's tracks bit for bit: plain,
  * placed in the world, with frames before the impact that the ground lift changes (every frame's
  * root height, on these clips), and where the last frames before the impact depend on the blend;
- * the first comes before simulation 1 starts. A game's own hit arrives in one delivery; an aborted
+ * the first comes before simulation 1 starts. A game's own hit delivers its reaction delay's frames
+ * first with options.impulseLead (simulation 2's own, while the search runs), then the rest, and in
+ * one delivery without; an aborted
  * call hears nothing more; a listener that is no function is refused.
  */
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { createResponder, POSE_STRIDE, SEGMENT, type ResponseResult, type Responder, type Scenario } from '../../src/index.ts';
 import type { FramesChunk } from '../../src/core/response/stream.ts';
 import { GROUND_TENT } from '../../src/core/response/stream.ts';
+import { leadPoses } from '../../src/core/response/burst.ts';
 import { VEL_STRIDE } from '../../src/core/character/layout.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
@@ -118,18 +121,66 @@ describe('respond with onFrames', () => {
     expect(events[events.length - 1]).toBe('last frames');
   });
 
-  it("a game's own hit arrives in one delivery, the whole response", async () => {
+  it("a game's own hit arrives in one delivery by default, the whole response", async () => {
     const walk = responder.library.clips.find((c) => c.name === 'humanoid3d_walk')!;
     const chunks: FramesChunk[] = [];
     const result = await responder.respondToImpulse({
       pose: walk.poses.slice(12 * POSE_STRIDE, 13 * POSE_STRIDE), velocity: new Float32Array(VEL_STRIDE),
       recipientClip: 'humanoid3d_walk', recipientTime: 0.4, body: 2, point: [0, 1.3, 0.1], impulse: [0, 0, -60],
     }, { onFrames: (c) => chunks.push(c) });
-    expect(chunks.length).toBe(1);
-    expect(chunks[0]!.last).toBe(true);
-    expect(chunks[0]!.from).toBe(0);
+    expect(chunks.map((c) => [c.from, c.last])).toEqual([[0, true]]);
     expectSameBits(chunks[0]!.recipient, result.recipient.poses, 'recipient');
     expect(chunks[0]!.attacker.length).toBe(0);
+  });
+
+  it("with impulseLead, a game's own hit delivers the reaction delay's frames first, simulation 2's own, while the search runs; then the rest, together the result bit for bit", async () => {
+    const library = responder.library;
+    const walk = library.clips.find((c) => c.name === 'humanoid3d_walk')!;
+    const hit = {
+      pose: walk.poses.slice(12 * POSE_STRIDE, 13 * POSE_STRIDE), velocity: new Float32Array(VEL_STRIDE),
+      recipientClip: 'humanoid3d_walk', recipientTime: 0.4, body: 2, point: [0, 1.3, 0.1] as [number, number, number], impulse: [0, 0, -60] as [number, number, number],
+    };
+    // A search that takes a while and tells when it answers: the first frames must come before it does.
+    const physics = await LocalPhysics.load(HUMANOID);
+    const search = new LocalSearch(library, HUMANOID);
+    const events: string[] = [];
+    const services: ResponderServices = {
+      physics: { run: (spec, from) => physics.run(spec, from), head: (spec, ticks) => physics.head(spec, ticks) },
+      search: {
+        query: async (q, o) => {
+          const r = await search.query(q, o);
+          await new Promise((done) => setTimeout(done, 30));
+          events.push('search answers');
+          return r;
+        },
+      },
+      searchWindowFrames: search.database.windowFrames,
+      searchRate: search.database.rate,
+      free: () => physics.free(),
+    };
+    const options = { impulseLead: 0.15 };
+    const own = new ResponderClass({ library, options }, Promise.resolve(services));
+    const chunks: FramesChunk[] = [];
+    let result: ResponseResult;
+    try {
+      result = await own.respondToImpulse(hit, { onFrames: (c) => (chunks.push(c), events.push(c.last ? 'last frames' : 'first frames')) });
+    } finally {
+      own.free();
+    }
+    expect(events[0]).toBe('first frames');
+    expect(events[events.length - 1]).toBe('last frames');
+    expect(chunks.map((c) => c.last)).toEqual([false, true]);
+    // The reaction delay's frames (0.15 s: frames 0 to 9) are simulation 2's, bit for bit (its
+    // joints turned no faster than the blend's limit).
+    expect(chunks[0]!.count).toBe(10);
+    expect([...chunks[0]!.segment].every((v) => v === SEGMENT.Transition)).toBe(true);
+    const plain = createResponder({ library, mode: 'in-process', options });
+    const r = await plain.respondToImpulse(hit, { simulations: true }).finally(() => plain.free());
+    expectSameBits(chunks[0]!.recipient, leadPoses(r.simulations!.sim2.poses, 9), 'the first frames against simulation 2');
+    expect(chunks.reduce((n, c) => n + c.count, 0)).toBe(result.frameCount);
+    expectSameBits(concat(chunks, 'recipient'), result.recipient.poses, 'recipient');
+    expectSameBits(result.recipient.poses, r.recipient.poses, 'streamed against not');
+    expect(chunks[1]!.attacker.length).toBe(0);
   });
 
   it('an aborted call delivers nothing after its abort; a listener that is no function is refused', async () => {

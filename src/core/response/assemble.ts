@@ -20,6 +20,7 @@ import { frameLowestY } from './quality.ts';
 import { STRIKING_BODIES } from './strike.ts';
 import { SEGMENT, type Timings } from './types.ts';
 import { clearanceClock } from './clearance.ts';
+import { SWING_LIFT_RATE } from './swing.ts';
 
 /** The attacker after a burst at frame `at`: its simulation for a few frames, then back to its clip. */
 export function blendAttackerInto(o: ResponseOptions, ap: Float32Array, rec2: PassRecord, at: number, K: number, strikeFrame = 0): void {
@@ -130,7 +131,7 @@ function moveForPush(
     }
     if (s === 0) return best;
     const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
-    return { placement: pl, ...blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl, b.blendHold), moved: s };
+    return { placement: pl, ...blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl, b.blendHold, b.lead), moved: s };
   }
   // The push is measured inside the transition: each move is blended again.
   pose.set(b.transition.subarray(pushFrame * POSE_STRIDE, (pushFrame + 1) * POSE_STRIDE));
@@ -139,7 +140,7 @@ function moveForPush(
   let out = best;
   for (let s = 0.02; s <= o.maxMove + 1e-9 && least > 0; s += 0.02) {
     const pl = { yaw: b.placement.yaw, x: b.placement.x + dx * s, z: b.placement.z + dz * s };
-    const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl, b.blendHold);
+    const f = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, pl, b.blendHold, b.lead);
     pose.set(f.transition.subarray(pushFrame * POSE_STRIDE, (pushFrame + 1) * POSE_STRIDE));
     const miss = shortfall(pose);
     if (miss < least) {
@@ -159,25 +160,29 @@ export const LIFT_HOVER = 0.025;
  * sinking: a tent of `reach` frames either side of each frame's sinking, so the lift itself moves
  * no faster than sink / reach frames, except that a frame which does not sink rises only until its
  * lowest point is LIFT_HOVER above the floor (the tent lifted a body already on its feet beside a
- * dip 3-4 cm into the air). The frames that do not sink nearby are untouched.
+ * dip 3-4 cm into the air). The frames that do not sink nearby are untouched, and so are frames
+ * 0 to fixed - 1 (a game's hit's lead, burst.ts leadFrames), from which the lift then rises at most
+ * SWING_LIFT_RATE a frame.
  */
-export function keepAboveGround(def: CharacterDefinition, poses: Float32Array, reach = 8): void {
+export function keepAboveGround(def: CharacterDefinition, poses: Float32Array, reach = 8, fixed = 0): void {
   const n = poses.length / POSE_STRIDE;
   const bodies = new Float32Array(n * BODY_FRAME_STRIDE);
   computeBodyTransforms(def, poses, n, bodies);
   const low = new Float64Array(n);
   let any = false;
-  for (let k = 0; k < n; k++) {
+  for (let k = fixed; k < n; k++) {
     low[k] = frameLowestY(def, bodies, k * BODY_FRAME_STRIDE);
     if (low[k]! < 0) any = true;
   }
   if (!any) return;
-  for (let k = 0; k < n; k++) {
+  for (let k = fixed; k < n; k++) {
     let lift = 0;
     for (let j = Math.max(0, k - reach); j <= Math.min(n - 1, k + reach); j++) {
       if (low[j]! < 0) lift = Math.max(lift, -low[j]! * (1 - Math.abs(j - k) / (reach + 1)));
     }
-    // The tent lifts a frame that does not sink no higher than LIFT_HOVER above the floor.
+    // The tent lifts a frame that does not sink no higher than LIFT_HOVER above the floor; after
+    // the fixed frames, by at most SWING_LIFT_RATE a frame from them.
+    if (fixed > 0) lift = Math.min(lift, SWING_LIFT_RATE * (k - fixed + 1));
     poses[k * POSE_STRIDE + 1]! += Math.min(lift, Math.max(-low[k]!, LIFT_HOVER - low[k]!, 0));
   }
 }

@@ -152,9 +152,11 @@ export function blendAttacker(sim: Float32Array, clip: Float32Array, frames: num
  * Limits, in place, how fast any rotation of `frames` poses turns between consecutive frames to
  * `maxStep` radians (the fastest a viewer should see: a limb that a blow whips faster reads as a
  * pop): a forward pass pulls each frame toward the one before, a backward pass toward the one
- * after, so the first and last frames stay exact. Returns the largest step it found, radians.
+ * after, so the first and last frames stay exact. `forwardOnly`: the forward pass alone, over every
+ * frame after the first (each frame then depends on those before it alone). Returns the largest
+ * step it found, radians.
  */
-export function limitRotationSpeed(poses: Float32Array, frames: number, maxStep: number): number {
+export function limitRotationSpeed(poses: Float32Array, frames: number, maxStep: number, forwardOnly = false): number {
   let worst = 0;
   // Turns frame `to`'s rotation q toward frame `from`'s until it is at most maxStep away.
   const pull = (from: number, to: number, q: number) => {
@@ -163,26 +165,50 @@ export function limitRotationSpeed(poses: Float32Array, frames: number, maxStep:
     return ang;
   };
   for (const q of POSE_QUATS) {
+    if (forwardOnly) {
+      for (let k = 1; k < frames; k++) worst = Math.max(worst, pull(k - 1, k, q));
+      continue;
+    }
     for (let k = 1; k < frames - 1; k++) worst = Math.max(worst, pull(k - 1, k, q));
     for (let k = frames - 2; k >= 1; k--) pull(k + 1, k, q);
   }
   return worst;
 }
 
+/** How many times limitRootSpeed repeats its forward and backward passes at most. */
+const ROOT_LIMIT_PASSES = 8;
+
 /**
  * Limits, in place, how far the root moves between consecutive frames of `frames` poses to
- * `maxStep` metres, by the same forward and backward passes as limitRotationSpeed: the first and
- * last frames stay exact.
+ * `maxStep` metres, or, where any of the `own` tracks (the same frames: simulation 2, the found
+ * clip) moves its own root farther between the two frames, to that plus `ownSlack` (a body the
+ * blow throws at 6 m/s moves that fast, and the blend's correction on top of it: held to 4.5 m/s,
+ * the limit dragged the root behind for the whole transition and left the rest for a 0.9 m jump
+ * in its first frame), by the same forward and backward passes as limitRotationSpeed: the first
+ * and last frames stay exact.
  */
-export function limitRootSpeed(poses: Float32Array, frames: number, maxStep: number): void {
+export function limitRootSpeed(poses: Float32Array, frames: number, maxStep: number, own: readonly Float32Array[] = [], ownSlack = 0): void {
+  const step = (p: Float32Array, a: number, b: number) => {
+    const x = p[b]! - p[a]!, y = p[b + 1]! - p[a + 1]!, z = p[b + 2]! - p[a + 2]!;
+    // Not Math.hypot: its last bit differs between JavaScript engines, and the frames must not.
+    return Math.sqrt(x * x + y * y + z * z);
+  };
+  const allowed = new Float64Array(frames).fill(maxStep);
+  for (const t of own) for (let k = 1; k < frames; k++) allowed[k] = Math.max(allowed[k]!, step(t, (k - 1) * POSE_STRIDE, k * POSE_STRIDE) + ownSlack);
+  let moved = false;
   const pull = (from: number, to: number) => {
     const a = from * POSE_STRIDE, b = to * POSE_STRIDE;
-    const x = poses[b]! - poses[a]!, y = poses[b + 1]! - poses[a + 1]!, z = poses[b + 2]! - poses[a + 2]!;
-    // Not Math.hypot: its last bit differs between JavaScript engines, and the frames must not.
-    const d = Math.sqrt(x * x + y * y + z * z);
-    if (d <= maxStep) return;
-    for (let c = 0; c < 3; c++) poses[b + c] = poses[a + c]! + ((poses[b + c]! - poses[a + c]!) * maxStep) / d;
+    const d = step(poses, a, b), most = allowed[Math.max(from, to)]!;
+    if (d <= most) return;
+    for (let c = 0; c < 3; c++) poses[b + c] = poses[a + c]! + ((poses[b + c]! - poses[a + c]!) * most) / d;
+    moved = true;
   };
-  for (let k = 1; k < frames - 1; k++) pull(k - 1, k);
-  for (let k = frames - 2; k >= 1; k--) pull(k + 1, k);
+  // The backward pass can lengthen a step the forward pass shortened (the first, next to the fixed
+  // frame): the passes repeat until neither moves a frame (or ROOT_LIMIT_PASSES times).
+  for (let pass = 0; pass < ROOT_LIMIT_PASSES; pass++) {
+    moved = false;
+    for (let k = 1; k < frames - 1; k++) pull(k - 1, k);
+    for (let k = frames - 2; k >= 1; k--) pull(k + 1, k);
+    if (!moved) break;
+  }
 }

@@ -59,6 +59,11 @@ export interface BurstStart {
   impulse?: PassSpec['impulse'];
   /** What the found clip must respect (with an attacker); without, the search's best is taken. */
   constraints?: MatchConstraints;
+  /**
+   * Hears a game's hit's first frames (0 to leadFrames, simulation 2's own) as soon as simulation
+   * 2's head has them, before the search is done; the burst's transition starts with them, bit for bit.
+   */
+  onLead?: (poses: Float32Array) => void;
 }
 
 /**
@@ -140,6 +145,16 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const searchOpts = { ...o.search };
   const latestAllowed = latest - 1 / ctx.searchRate;
   searchOpts.earliest = Math.min(latestAllowed, Math.max(o.search.earliest ?? 0.1, args.delay + o.minActiveTime, (a?.strikeAt ?? 0) + 0.1));
+  // A game's hit may keep the reaction delay's frames as simulation 2 makes them (leadFrames,
+  // options.impulseLead), and hand them on as soon as the head has them.
+  const kMin = Math.max(1, Math.round((Math.ceil(searchOpts.earliest * ctx.searchRate - 1e-6) / ctx.searchRate) * fps));
+  const lead = a ? 0 : leadFrames(args.delay, kMin, o.impulseLead);
+  if (lead > 0 && args.onLead && head) {
+    const onLead = args.onLead;
+    void head.then((h) => {
+      if (h && h.recipientPoses.length >= (lead + 1) * POSE_STRIDE) onLead(leadPoses(h.recipientPoses, lead));
+    });
+  }
   const reach = { reach: hitReach(def, o, args, a ? rec1.blowImpulse : (args.impulse?.impulse ?? [0, 0, 0])), weight: o.reachWeight, tolerance: o.reachTolerance };
   const found = await ctx.search.query({ bodies: rec1.recipientBodies, rate: fps, contactEndTime: rec1.contactEnd, reach }, searchOpts);
   const tC = now();
@@ -215,12 +230,12 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
 
   // Final blend; it starts when the blow is over (options.contactHold).
   const blendHold = Math.min(Math.ceil(rec2.contactEnd * fps - 1e-9), Math.floor(K * o.contactHold));
-  const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement, blendHold);
+  const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement, blendHold, lead);
 
   const warnings: string[] = [];
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
-  return { K, T, m, mClip, placement, blendHold, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD, headMs }, steps };
+  return { K, T, m, mClip, placement, blendHold, lead, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD, headMs }, steps };
 }
 
 /**
@@ -263,14 +278,17 @@ export function hitReach(def: CharacterDefinition, o: ResponseOptions, args: Bur
 export const MAX_ROTATION_SPEED = 35;
 /** ... and no root moves faster than this, m/s (blend.ts limitRootSpeed). */
 export const MAX_ROOT_SPEED = 4.5;
+/** ... or than simulation 2 or the found clip moves its own root, plus this for the blend's correction, m/s. */
+export const ROOT_CORRECTION_SPEED = 1.5;
 
 /**
  * The final blend of simulation 2's K + 1 frames over the found clip placed by `placement`, its
  * last frame at clipTime: the placed clip frames and the blended transition (simulation 2's alone
  * for its first `hold` frames: blendTransition), with its planted feet held by two-bone IK
- * (feet.ts; the first and last frames untouched).
+ * (feet.ts; the first and last frames untouched). Frames 0 to `lead` are simulation 2's own, bit
+ * for bit, and the blend and its feet act on frames lead to K alone (leadFrames).
  */
-export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Clip, clipTime: number, K: number, placement: Placement, hold = 0) {
+export function blendOnto(def: CharacterDefinition, sim2All: Float32Array, clip: Clip, clipTime: number, K: number, placement: Placement, hold = 0, lead = 0) {
   const fps = RECORD_RATE;
   const T = K / fps;
   const clipFrames = new Float32Array((K + 1) * POSE_STRIDE);
@@ -279,28 +297,68 @@ export function blendOnto(def: CharacterDefinition, sim2: Float32Array, clip: Cl
     placePose(placement, clipFrames, k * POSE_STRIDE);
   }
   const transition = new Float32Array((K + 1) * POSE_STRIDE);
-  blendTransition(def, sim2, clipFrames, K + 1, transition, hold);
+  // The stages below see frames lead .. K as their whole track (their frame 0 kept as it is), and
+  // simulation 2 there with its frame at the lead as leadPoses has it.
+  const n = K - lead, out = transition.subarray(lead * POSE_STRIDE);
+  let sim2 = sim2All.subarray(0, (K + 1) * POSE_STRIDE);
+  if (lead > 0) {
+    const first = leadPoses(sim2All, lead);
+    transition.set(first);
+    sim2 = sim2All.slice(lead * POSE_STRIDE, (K + 1) * POSE_STRIDE);
+    sim2.set(first.subarray(lead * POSE_STRIDE));
+  }
+  const clipPart = clipFrames.subarray(lead * POSE_STRIDE);
+  const held = Math.max(0, hold - lead);
+  blendTransition(def, sim2, clipPart, n + 1, out, held);
   // The blend drags feet the clip lifts along the ground, and slides the ones it plants (the root
   // error is spread over the transition): lift the first to the clip's swing, hold the others.
-  liftSwingFeet(def, transition, clipFrames, K + 1, sim2, (k) => blendWeight(k, K, hold));
+  liftSwingFeet(def, out, clipPart, n + 1, sim2, (k) => blendWeight(k, n, held));
   // Plants found in the clip first (its anchors at the end), then any slow plant left in the result.
-  const feet = lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, detectFrom: clipFrames });
-  lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true });
+  const feet = lockFeet(def, out, n + 1, { fps, keepFirstFrame: true, detectFrom: clipPart });
+  lockFeet(def, out, n + 1, { fps, keepFirstFrame: true });
   // A foot that stood at the impact stays where simulation 2 keeps it until it lifts, however fast
   // the blend drags it: held, or slipping as the physics slipped it on the ground.
-  lockFeet(def, transition, K + 1, { fps, keepFirstFrame: true, holdFromStart: true, slideWith: sim2 });
+  lockFeet(def, out, n + 1, { fps, keepFirstFrame: true, holdFromStart: true, slideWith: sim2 });
   // The body down where it hangs above a floor simulation 2 stands on, so that the steps see the
   // feet where they stand (a foot sliding in the air is no skate to step over; on the floor it is).
-  settleOnGround(def, transition, K + 1, sim2);
+  const dropped = settleOnGround(def, out, n + 1, sim2);
   // A foot down at both ends in different places could only slide between them: it steps.
-  stepFeet(def, transition, K + 1);
+  stepFeet(def, out, n + 1);
   // Where simulation 2 stands and the blend holds both feet off the floor, a foot that hardly moves stands.
-  standOnGround(def, transition, K + 1, sim2);
+  standOnGround(def, out, n + 1, sim2);
   // Where simulation 2 has weight on the floor and the blend's posture hangs above it, the body comes down.
-  settleOnGround(def, transition, K + 1, sim2);
-  limitRotationSpeed(transition, K + 1, MAX_ROTATION_SPEED / fps);
-  limitRootSpeed(transition, K + 1, MAX_ROOT_SPEED / fps);
+  settleOnGround(def, out, n + 1, sim2, dropped);
+  limitRotationSpeed(out, n + 1, MAX_ROTATION_SPEED / fps);
+  limitRootSpeed(out, n + 1, MAX_ROOT_SPEED / fps, [sim2, clipPart], ROOT_CORRECTION_SPEED / fps);
   return { clipFrames, transition, feet };
+}
+
+/**
+ * A burst's first frames, 0 to `lead` (leadFrames): simulation 2's, each rotation turned toward the
+ * frame before until it turns at most MAX_ROTATION_SPEED (a forward pass of limitRotationSpeed, so
+ * each frame depends on those before it alone, and the frames are final with simulation 2's head).
+ */
+export function leadPoses(sim2: Float32Array, lead: number): Float32Array {
+  const out = sim2.slice(0, (lead + 1) * POSE_STRIDE);
+  limitRotationSpeed(out, lead + 1, MAX_ROTATION_SPEED / RECORD_RATE, true);
+  return out;
+}
+
+/** The fewest frames the blend may have after a burst's lead (leadFrames), 0.1 s at RECORD_RATE. */
+export const MIN_BLEND_FRAMES = 6;
+
+/**
+ * How many frames of a game's hit (a burst with an impulse, no attacker) stay simulation 2's own
+ * after its first (options.impulseLead): at most those of the reaction delay, simulation 2's head
+ * (pass-head.ts heldTicks), which do not depend on the match and so are final before the search
+ * is done (the stream delivers them first, stream.ts). The blend then joins the found clip over
+ * the frames from there to the hand-over, kMin of them at the fewest (the first the search may
+ * find): where that would leave it fewer than MIN_BLEND_FRAMES, 0 (the blend over the whole
+ * transition).
+ */
+export function leadFrames(delay: number, kMin: number, leadTime: number): number {
+  const p = Math.min(Math.floor(heldTicks(delay, CONTROL_RATE) / TICKS_PER_FRAME), Math.floor(leadTime * RECORD_RATE + 1e-9));
+  return p > 0 && kMin - p >= MIN_BLEND_FRAMES ? p : 0;
 }
 
 const _pa = new Float32Array(POSE_STRIDE);

@@ -9,7 +9,8 @@ import { headingOf, placementFor } from './placement.ts';
 import { RECORD_RATE } from './passes.ts';
 import { trackPose, type Track } from './scene.ts';
 import { comDistance, PUSH_CHECK_TIME } from './match-choice.ts';
-import { moveAwayForPush } from './assemble.ts';
+import { keepAboveGround, moveAwayForPush } from './assemble.ts';
+import { computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { ImpulseScenario, ResponseResult } from './types.ts';
 import { measureResponseQuality } from './quality.ts';
@@ -24,7 +25,14 @@ function checkVector(name: string, v: unknown, n: number): void {
   }
 }
 
-export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseScenario, extras?: ResponseExtras): Promise<ResponseResult> {
+/**
+ * Computes the response to a game's hit; `onLead`, if given, hears the result's first frames
+ * (the reaction delay's, simulation 2's own: burst.ts leadFrames) as soon as simulation 2's head
+ * has them, before the search is done.
+ */
+export async function computeImpulseResponse(
+  ctx: ResponseContext, s: ImpulseScenario, extras?: ResponseExtras, onLead?: (poses: Float32Array) => void,
+): Promise<ResponseResult> {
   const t0 = performance.now();
   validateResponseOptions(ctx.options);
   const o = { ...DEFAULT_RESPONSE_OPTIONS, ...ctx.options, search: { ...DEFAULT_RESPONSE_OPTIONS.search, ...ctx.options?.search } };
@@ -66,9 +74,13 @@ export async function computeImpulseResponse(ctx: ResponseContext, s: ImpulseSce
     delay,
     friction,
     impulse: { body: s.body, point: s.point, impulse: s.impulse },
+    onLead,
   });
   if (b.constraints) Object.assign(b, moveAwayForPush(ctx.character, o, b, null, 0, b.constraints));
   const out = finishRecipient(ctx.character, o, b, new Float32Array(0));
+  // Out of the ground (captured clips dip up to 17 cm in places), the lead's frames as they are.
+  keepAboveGround(ctx.character, out.poses, undefined, b.lead + 1);
+  computeBodyTransforms(ctx.character, out.poses, out.frameCount, out.bodies);
   const { tA, tB, tC, tD, headMs } = b.times;
   const tE = performance.now();
   return {

@@ -2,6 +2,7 @@
  * The in-process services: the physics module and the search in the calling thread (Node tests,
  * the CLI, or inside the page's workers themselves).
  */
+import { POSE_STRIDE } from '../character/layout.ts';
 import { HUMANOID } from '../character/humanoid.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import type { MotionLibrary } from '../motion/clip.ts';
@@ -76,7 +77,7 @@ export class LocalPhysics implements PhysicsService {
       if (this.#heads.size <= KEPT_HEADS) break;
       this.#heads.delete(old);
     }
-    return { id, steps: { ...head.rec.steps } };
+    return { id, steps: { ...head.rec.steps }, recipientPoses: head.rec.recipientPoses.slice(0, head.recorded * POSE_STRIDE) };
   }
 
   head(spec: PassSpec, ticks: number): Promise<HeadRef> {

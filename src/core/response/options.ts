@@ -13,6 +13,8 @@ import type { Scenario } from './types.ts';
 export interface HeadRef {
   id: number;
   steps: { one: number; two: number };
+  /** The recipient's poses of the head's frames (frame-major, POSE_STRIDE floats each), final in the resumed pass. */
+  recipientPoses: Float32Array;
 }
 
 export interface PhysicsService {
@@ -100,6 +102,17 @@ export interface ResponseOptions {
    */
   minActiveTime: number;
   /**
+   * A game's hit (respondToImpulse) keeps its first frames, up to this long and at most the
+   * reaction delay, as simulation 2 makes them (burst.ts leadFrames), seconds: they do not depend
+   * on the match, so onFrames hears them while the search runs, and the game can start the
+   * reaction in the frame of the hit. The blend then joins the found clip over the frames after
+   * them alone, and pays for it (the bench's impulses section, 96 hits on the shipped library: at
+   * 0.15 s, feet that skate more than 5 cm in 6 hits against 3 at 0, bodies more than 2 cm in the
+   * ground in 3 against 0). 0 (the default): the blend over the whole transition, and the frames
+   * come with the result.
+   */
+  impulseLead: number;
+  /**
    * The largest turn of the pelvis the final blend may make at the hand-over to join the found
    * clip (radians): the angle between simulation 2's pelvis at the hand-over and the placed match
    * frame's. Past it the match is chosen again (burst.ts runBurst).
@@ -181,6 +194,7 @@ export const DEFAULT_RESPONSE_OPTIONS: ResponseOptions = {
   sim1FrictionRatio: 2,
   search: { alternatives: 10, alternativeBand: 3 },
   minActiveTime: 0.15,
+  impulseLead: 0,
   maxHandoverTurn: 0.8,
   reachWeight: 20,
   reachTolerance: 0.25,

@@ -258,7 +258,11 @@ export class Responder {
     }, options?.signal);
   }
 
-  /** A game's hit: the recipient's own state and an impulse on one body, with no attacker. `options` as for respond. */
+  /**
+   * A game's hit: the recipient's own state and an impulse on one body, with no attacker. `options`
+   * as for respond; `onFrames` hears the whole response at once, or, with the responder's
+   * options.impulseLead, the reaction delay's frames first, while the search runs (stream.ts).
+   */
   respondToImpulse(scenario: ImpulseScenario, options?: RespondOptions): Promise<ResponseResult> {
     let stream: FrameStream | null;
     let simulations: boolean;
@@ -274,6 +278,7 @@ export class Responder {
         { character: this.character, library: this.#library, physics: s.physics, search: await this.#searchFor(s, options), searchWindowFrames: s.searchWindowFrames, searchRate: s.searchRate, options: this.options },
         scenario,
         simulations ? { simulations } : undefined,
+        stream ? (poses) => stream.lead(poses) : undefined,
       );
       stream?.finish(r);
       return r;

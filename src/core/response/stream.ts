@@ -12,15 +12,23 @@
  * reaction delay's frames are no more final before the search than the rest. They come, with the rest, in the second and last
  * delivery, when the response is done (just before its Promise resolves).
  *
+ * A game's own hit (respondToImpulse) starts at the impact: by default it delivers once. With
+ * options.impulseLead its first frames, up to the reaction delay's, stay simulation 2's own
+ * (burst.ts leadFrames and leadPoses): the controller tracks the previous motion until the delay is
+ * over, so they do not depend on the match, and they come in a first delivery as soon as
+ * simulation 2's head has them (while the search runs, in the page's workers), the rest with the
+ * result.
+ *
  * So a strike delivers twice (once when it has fewer than GROUND_TENT frames before the impact or
- * no contact at all), a game's own hit (respondToImpulse, which starts at the impact) once. The
- * deliveries concatenated are the result's tracks bit for bit (placed by `place` like them).
+ * no contact at all), a game's own hit once, or twice with impulseLead. The deliveries
+ * concatenated are the result's tracks bit for bit (placed by `place` like them).
  */
 import { POSE_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
 import { keepAboveGround } from './assemble.ts';
 import type { BeforeFrames } from './pipeline.ts';
 import { placePose, type Placement } from './placement.ts';
+import { RECORD_RATE } from './rates.ts';
 import { SEGMENT, type ResponseResult } from './types.ts';
 
 /** Frames of a response delivered to onFrames: frames `from` to `from + count - 1` of the result's tracks. */
@@ -81,6 +89,13 @@ export class FrameStream {
       from: 0, count, fps: frames.fps, recipient: final(frames.recipient), attacker: final(frames.attacker),
       segment: new Uint8Array(count).fill(SEGMENT.Before), last: false,
     });
+  }
+
+  /** A game's hit's first frames, simulation 2's own (burst.ts leadFrames): computeImpulseResponse's onLead. */
+  lead(recipient: Float32Array): void {
+    const count = recipient.length / POSE_STRIDE;
+    if (this.#sent !== 0 || count === 0) return;
+    this.#deliver({ from: 0, count, fps: RECORD_RATE, recipient, attacker: new Float32Array(0), segment: new Uint8Array(count).fill(SEGMENT.Transition), last: false });
   }
 
   /** The frames not delivered yet, from the finished (and placed) result. */

@@ -345,11 +345,13 @@ export function standOnGround(def: CharacterDefinition, poses: Float32Array, fra
  * the physics had weight on the floor. The drop is the smallest envelope over those frames' gaps
  * that changes by at most SWING_LIFT_RATE a frame and is zero at both ends (frames 0 and frames - 1
  * are not written), under the largest such profile that never takes the body's lowest point below
- * the ground (where the two meet, the body floats a little rather than jolt). Returns the largest
- * drop, metres.
+ * the ground (where the two meet, the body floats a little rather than jolt). `prior`: the drop an
+ * earlier call made (its return), which the rate bounds together with this one's (two calls each
+ * at the full rate dropped a runner 9 cm in one frame). Returns the drop so far, per frame, metres.
  */
-export function settleOnGround(def: CharacterDefinition, poses: Float32Array, frames: number, sim: Float32Array): number {
-  if (frames < 3) return 0;
+export function settleOnGround(def: CharacterDefinition, poses: Float32Array, frames: number, sim: Float32Array, prior?: Float64Array): Float64Array {
+  const total = prior ? prior.slice() : new Float64Array(frames);
+  if (frames < 3) return total;
   const pb = new Float32Array(frames * BODY_FRAME_STRIDE);
   const sb = new Float32Array(frames * BODY_FRAME_STRIDE);
   computeBodyTransforms(def, poses, frames, pb);
@@ -361,10 +363,11 @@ export function settleOnGround(def: CharacterDefinition, poses: Float32Array, fr
     low[k] = frameLowestY(def, pb, o);
     const s = frameLowestY(def, sb, o);
     if (!(s < STANDS_ON_GROUND) || !(low[k]! > Math.max(0, s))) continue;
-    need[k] = low[k]! - Math.max(0, s);
+    // The whole drop this frame needs, counting what the earlier call took.
+    need[k] = total[k]! + low[k]! - Math.max(0, s);
     any = true;
   }
-  if (!any) return 0;
+  if (!any) return total;
   // Below the floor nowhere, and as smooth as the need: the largest profile under every frame's
   // room (its lowest point's height) that changes by at most SWING_LIFT_RATE a frame.
   const room = new Float64Array(frames);
@@ -373,13 +376,12 @@ export function settleOnGround(def: CharacterDefinition, poses: Float32Array, fr
     for (let j = 1; j < frames - 1; j++) r = Math.min(r, Math.max(0, low[j]!) + SWING_LIFT_RATE * Math.abs(j - k));
     room[k] = r;
   }
-  let most = 0;
   for (let k = 1; k < frames - 1; k++) {
-    const d = Math.min(rateEnvelope(need, frames, k), room[k]!);
+    const d = Math.min(rateEnvelope(need, frames, k) - total[k]!, room[k]!);
     if (d > 0) {
       poses[k * POSE_STRIDE + 1]! -= d;
-      most = Math.max(most, d);
+      total[k]! += d;
     }
   }
-  return most;
+  return total;
 }

@@ -25,6 +25,7 @@
  * | afterTime                  | 0 to 10 s             | 2       |
  * | sim1FrictionRatio          | 0 to 10               | 2       |
  * | minActiveTime              | 0 to 2 s              | 0.15    |
+ * | impulseLead                | 0 to 0.5 s            | 0       |
  * | maxHandoverTurn            | 0 to 4 rad            | 0.8     |
  * | reachWeight                | 0 to 1e3              | 20      |
  * | reachTolerance             | 0 to 10               | 0.25    |
@@ -94,6 +95,7 @@ export const RESPONSE_OPTION_RANGES: Readonly<Record<Exclude<keyof ResponseOptio
   afterTime: r(0, 10, 's'),
   sim1FrictionRatio: r(0, 10, ''),
   minActiveTime: r(0, 2, 's'),
+  impulseLead: r(0, 0.5, 's'),
   maxHandoverTurn: r(0, 4, 'rad'),
   reachWeight: r(0, 1e3, ''),
   reachTolerance: r(0, 10, ''),
