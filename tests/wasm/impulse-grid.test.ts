@@ -1,9 +1,10 @@
 /**
  * A game's hits (respondToImpulse) audited from their frames (bench/impulse-audit.ts, the audit
  * the bench's impulses section runs over its 96 hits): a walker and a runner struck on the chest
- * from four directions with 40, 90 and 150 N s. Captured clips dip into the floor in places, and
- * a body thrown faster than the blend's root limit moves as fast as the physics throws it: no body
- * in the ground, and no root jump.
+ * from four directions with 40, 90 and 150 N s, and the runner lightly from all eight. Captured
+ * clips dip into the floor in places, a body thrown faster than the blend's root limit moves as
+ * fast as the physics throws it, and a runner struck from the side runs on: no body in the ground,
+ * no root jump, and the body carried along the impulse beyond the no-hit motion.
  */
 import { beforeAll, describe, expect, test } from 'vitest';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
@@ -24,7 +25,8 @@ beforeAll(async () => {
   const search = new LocalSearch(library, HUMANOID);
   const ctx: ResponseContext = { character: HUMANOID, library, physics: p, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate };
   try {
-    audits = await auditImpulseGrid(ctx, impulseGrid().filter((h) => h.time === 0.3 && h.directionDeg % 90 === 0));
+    // Four directions at the first moment, and every direction of the light hits on the runner.
+    audits = await auditImpulseGrid(ctx, impulseGrid().filter((h) => (h.time === 0.3 && h.directionDeg % 90 === 0) || (h.clip === 'humanoid3d_run' && h.impulse === 40)));
   } finally {
     p.free();
   }
@@ -32,8 +34,12 @@ beforeAll(async () => {
 
 describe("a game's hits, from the frames", () => {
   test(`out of the ground: no body more than ${RULES.maxGroundPenetrationCm} cm below it, anywhere in the result`, () => {
-    expect(audits.length).toBe(24);
+    expect(audits.length).toBe(36);
     expect(audits.filter((a) => a.groundPenetrationCm > RULES.maxGroundPenetrationCm).map((a) => `${describeHit(a.hit)}: ${a.groundPenetrationCm.toFixed(1)} cm`)).toEqual([]);
+  });
+
+  test(`pushed the right way: the centre of mass farther along the impulse than without the hit, ${RULES.pushTime} s after it`, () => {
+    expect(audits.filter((a) => !(a.pushAlong > 0)).map((a) => `${describeHit(a.hit)}: ${a.pushAlong.toFixed(2)} m (${a.clip})`)).toEqual([]);
   });
 
   test('no root jump: inside the transition the root moves no faster than 5 m/s, or than simulation 2 or the found clip moves their own plus the blend\'s correction', () => {

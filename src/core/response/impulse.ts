@@ -19,6 +19,9 @@ import { handBackOf } from './handback.ts';
 
 const E = 'Burst.Respond: impulse';
 
+/** A game's hit is pushed away from a point this far behind it, against the impulse, metres (computeImpulseResponse). */
+export const PUSH_ORIGIN_DISTANCE = 100;
+
 function checkVector(name: string, v: unknown, n: number): void {
   if (!Array.isArray(v) || v.length !== n || !v.every((x) => typeof x === 'number' && Number.isFinite(x))) {
     throw new Error(`${E}: ${name}: expected ${n} finite numbers, got ${JSON.stringify(v)}`);
@@ -60,10 +63,15 @@ export async function computeImpulseResponse(
   samplePose(prevClip, s.recipientTime, at);
   const placement = placementFor(at[0]!, at[2]!, headingOf(at, 3), s.pose[0]!, s.pose[2]!, headingOf(s.pose, 3));
   const previous: Track = { clip: prevClip, start: s.recipientTime, speed: 1, placement };
-  // The match must not carry the body back against the blow: measured from a point 1 m behind the
-  // hit, against the impulse's horizontal direction, as from an attacker standing there.
+  // The match must not carry the body back against the blow: measured along the impulse's
+  // horizontal direction, as the distance from a point PUSH_ORIGIN_DISTANCE behind the hit (from
+  // so far, a distance is the displacement along the impulse). From a point 1 m behind, as from an
+  // attacker standing there, a runner struck from the side was asked to end farther from it than
+  // the no-hit run, which carries it 1.8 m on: the found clip was moved up to 80 cm for that.
   const ih = Math.hypot(s.impulse[0], s.impulse[2]);
-  const from: [number, number] = ih > 1e-9 ? [s.point[0] - s.impulse[0] / ih, s.point[2] - s.impulse[2] / ih] : [s.pose[0]!, s.pose[2]!];
+  const from: [number, number] = ih > 1e-9
+    ? [s.point[0] - (PUSH_ORIGIN_DISTANCE * s.impulse[0]) / ih, s.point[2] - (PUSH_ORIGIN_DISTANCE * s.impulse[2]) / ih]
+    : [s.pose[0]!, s.pose[2]!];
   const ahead = new Float32Array(POSE_STRIDE);
   trackPose(previous, PUSH_CHECK_TIME, ahead);
   const b = await runBurst(ctx, o, {
