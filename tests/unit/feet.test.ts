@@ -5,7 +5,7 @@ import type { Clip } from '../../src/core/motion/clip.ts';
 import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
-import { IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
+import { DETECT_REACH, IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
 import { bodyLowestY, frameLowestY } from '../../src/core/response/quality.ts';
 import { keepAboveGround, LIFT_HOVER } from '../../src/core/response/assemble.ts';
 import { liftSwingFeet, SETTLE_FRAMES, settleOnGround, standOnGround, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
@@ -823,6 +823,33 @@ describe('settleOnGround', () => {
     const before = a.poses.slice();
     expect(Math.max(...settleOnGround(HUMANOID, a.poses, frames, a.sim))).toBe(0);
     expect(Array.from(a.poses)).toEqual(Array.from(before));
+  });
+});
+
+describe('lockFeet with plants found in other poses', () => {
+  const sole = (bodies: Float64Array, foot: number, k: number) => bodyLowestY(HUMANOID, bodies, k * BODY_FRAME_STRIDE, foot);
+  test('holds a foot at the found plant only where the leg reaches it: a body far from it keeps its feet on the floor', () => {
+    // The blend slides the standing body 1.2 m over 25 frames; the found clip stands still where
+    // the body ends, its feet planted there from the first frame.
+    const frames = 25, K = frames - 1;
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.05, 0, 0]);
+    const clip = slidingRun(poseOf(walk, 0), frames, [0, 0, 0]);
+    const base = frameLowestY(HUMANOID, fk(poses, 1), 0);
+    for (const p of [poses, clip]) for (let k = 0; k < frames; k++) p[k * POSE_STRIDE + 1]! -= base;
+    const input = poses.slice();
+    lockFeet(HUMANOID, poses, frames, { fps: 60, keepFirstFrame: true, detectFrom: clip });
+    const b = fk(poses, frames), b0 = fk(input, frames), c = fk(clip, frames);
+    for (const leg of LEGS) {
+      const foot = LEG_PARTS[leg].foot;
+      for (let k = 0; k < frames; k++) {
+        // Never lifted off the floor reaching for an anchor a metre away (by no more than the
+        // shortfall a held frame may have).
+        expect(sole(b, foot, k), `${leg} foot, frame ${k}`).toBeLessThan(sole(b0, foot, k) + DETECT_REACH + 0.005);
+      }
+      // Near the end, where the leg reaches, the foot stands on the clip's plant.
+      const [x, , z] = at(b, foot, K - 1), [cx, , cz] = at(c, foot, K - 1);
+      expect(Math.hypot(x - cx, z - cz), `${leg} foot at the plant`).toBeLessThan(0.03);
+    }
   });
 });
 

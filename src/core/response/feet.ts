@@ -215,6 +215,26 @@ function easeLength(corr: Float64Array, f: number, ease: number, speed: number, 
   return Math.max(ease, speed > 0 ? Math.ceil((1.5 * c * fps) / speed) - 1 : ease);
 }
 
+/** A plant found in other poses (options.detectFrom) holds a frame only while the leg falls short of its anchor by at most this, metres. */
+export const DETECT_REACH = 0.03;
+const _probe = new Float32Array(POSE_STRIDE);
+
+/** The foot's target at frame f (into _target, _rot): its place moved by the frame's correction, its rotation turned by the correction's yaw about world Y; `dy` in place of the correction's height. */
+function footTarget(bodies: Float64Array, f: number, fo: number, corr: Float64Array, dy = corr[4 * f + 1]!): void {
+  const bo = f * BODY_FRAME_STRIDE;
+  _target[0] = bodies[bo + fo]! + corr[4 * f]!;
+  _target[1] = bodies[bo + fo + 1]! + dy;
+  _target[2] = bodies[bo + fo + 2]! + corr[4 * f + 2]!;
+  // The foot's rotation turned by dyaw about world Y: (0, sin, 0, cos) * q.
+  const dyaw = corr[4 * f + 3]!;
+  const sh = dsin(dyaw / 2), ch = dcos(dyaw / 2);
+  const qx = bodies[bo + fo + 3]!, qy = bodies[bo + fo + 4]!, qz = bodies[bo + fo + 5]!, qw = bodies[bo + fo + 6]!;
+  _rot[0] = ch * qx + sh * qz;
+  _rot[1] = ch * qy + sh * qw;
+  _rot[2] = ch * qz - sh * qx;
+  _rot[3] = ch * qw - sh * qy;
+}
+
 function smooth(t: number): number {
   return t * t * (3 - 2 * t);
 }
@@ -330,31 +350,58 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
         for (let f = s; f < e; f++) contactStep(def, bodies, foot, f, f + 1, corr);
         if (o.slideWith) slideAlong(def, _slide, foot, s, e, ground + o.plantHeight, corr);
       }
+      // A plant found in other poses (the found clip) holds the foot only where the leg reaches
+      // its anchor: away from it the blend's body may stand elsewhere (a runner blended into a
+      // get-up reached for the clip's feet a metre off and lifted both soles 41 cm off the floor).
+      let rs = s, re = e;
+      if (o.detectFrom) {
+        const from = atEnd ? e : s, dir = atEnd ? -1 : 1;
+        let f = from;
+        for (; f >= s && f <= e; f += dir) {
+          footTarget(bodies, f, fo, corr);
+          _probe.set(poses.subarray(f * POSE_STRIDE, (f + 1) * POSE_STRIDE));
+          if (!(twoBoneIk(def, _probe, 0, leg, _target, 0, _rot, 0, o.softness) <= DETECT_REACH)) break;
+        }
+        if (atEnd) rs = f + 1;
+        else re = f - 1;
+        for (let j = s; j <= e; j++) {
+          if (j >= rs && j <= re) continue;
+          planted[j] = FREE;
+          corr.fill(0, 4 * j, 4 * j + 4);
+        }
+        if (re - rs + 1 < o.minFrames) {
+          for (let j = rs; j <= re; j++) planted[j] = FREE;
+          corr.fill(0, 4 * s, 4 * (e + 1));
+          result.lockedFrames[li] -= e - s + 1;
+          continue;
+        }
+        result.lockedFrames[li] -= e - s + 1 - (re - rs + 1);
+      }
       // Ease in over the free frames before the run, out over those after it (to the next run, or
       // to the last frame, which stays as it is).
       let next = k;
       while (next < frames && planted[next] !== SLOW) next++;
       const nextStart = next < frames ? next : last;
-      const before = Math.min(easeLength(corr, s, ease, o.easeSpeed, o.fps), s - prevEnd - 1);
+      const before = Math.min(easeLength(corr, rs, ease, o.easeSpeed, o.fps), rs - prevEnd - 1);
       for (let j = 1; j <= before; j++) {
         const w = smooth(1 - j / (before + 1));
-        for (let c = 0; c < 4; c++) corr[4 * (s - j) + c]! += w * corr[4 * s + c]!;
+        for (let c = 0; c < 4; c++) corr[4 * (rs - j) + c]! += w * corr[4 * rs + c]!;
       }
-      if (s > 0 && before === 0 && ease > 0) {
+      if (rs > 0 && before === 0 && ease > 0) {
         // A fixed frame right before the run: ease in over the run's first frames instead.
-        for (let f = s; f <= Math.min(e, s + ease - 1); f++) {
-          const w = smooth((f - s + 1) / (ease + 1));
+        for (let f = rs; f <= Math.min(re, rs + ease - 1); f++) {
+          const w = smooth((f - rs + 1) / (ease + 1));
           for (let c = 0; c < 4; c++) corr[4 * f + c]! *= w;
         }
       }
-      if (!atEnd) {
-        const after = Math.min(easeLength(corr, e, ease, o.easeSpeed, o.fps), nextStart - e - 1);
+      if (!atEnd || re < e) {
+        const after = Math.min(easeLength(corr, re, ease, o.easeSpeed, o.fps), nextStart - re - 1);
         for (let j = 1; j <= after; j++) {
           const w = smooth(1 - j / (after + 1));
-          for (let c = 0; c < 4; c++) corr[4 * (e + j) + c]! += w * corr[4 * e + c]!;
+          for (let c = 0; c < 4; c++) corr[4 * (re + j) + c]! += w * corr[4 * re + c]!;
         }
       }
-      prevEnd = e;
+      prevEnd = re;
     }
 
     for (let f = first; f < last; f++) {
@@ -367,16 +414,7 @@ export function lockFeet(def: CharacterDefinition, poses: Float32Array, frames: 
         const sole = bodyLowestY(def, bodies, bo, foot);
         if (sole + dy < Math.min(ground, sole)) dy = Math.min(ground, sole) - sole;
       }
-      _target[0] = bodies[bo + fo]! + dx;
-      _target[1] = bodies[bo + fo + 1]! + dy;
-      _target[2] = bodies[bo + fo + 2]! + dz;
-      // The foot's rotation turned by dyaw about world Y: (0, sin, 0, cos) * q.
-      const sh = dsin(dyaw / 2), ch = dcos(dyaw / 2);
-      const qx = bodies[bo + fo + 3]!, qy = bodies[bo + fo + 4]!, qz = bodies[bo + fo + 5]!, qw = bodies[bo + fo + 6]!;
-      _rot[0] = ch * qx + sh * qz;
-      _rot[1] = ch * qy + sh * qw;
-      _rot[2] = ch * qz - sh * qx;
-      _rot[3] = ch * qw - sh * qy;
+      footTarget(bodies, f, fo, corr, dy);
       const short = twoBoneIk(def, poses, f * POSE_STRIDE, leg, _target, 0, _rot, 0, o.softness);
       if (Number.isNaN(short)) continue;
       result.maxCorrection = Math.max(result.maxCorrection, Math.hypot(dx, dy, dz));
