@@ -6,6 +6,8 @@
  *
  *   npx tsx scripts/filmstrip.ts out.png '{"attackerClip":"humanoid3d_kick","recipientClip":"humanoid3d_walk","recipientHold":true,"facingDeg":0}' [panels] [stepSeconds] [libraryDir... | reactions]
  *
+ * A game's hit instead of a strike: '{"hit":{"clip":"humanoid3d_run","time":0.3,"directionDeg":90,"impulse":90}}'
+ * (bench/impulse-audit.ts; the view along the impulse, from where it came).
  * Library folders after the step (burst import's output) are added to the shipped clips.
  * BURST_OPTIONS (JSON) sets response options, e.g. BURST_OPTIONS='{"minActiveTime":0.35}'.
  * FILM_FROM (seconds) starts the strip there instead of 0.1 s before the impact; FILM_ZOOM magnifies
@@ -21,6 +23,8 @@ import { mergeLibraries } from '../src/core/motion/library-file.ts';
 import { reactionLibrary } from '../bench/reactions-audit.ts';
 import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
 import { computeResponse, type ResponseContext } from '../src/core/response/pipeline.ts';
+import { computeImpulseResponse } from '../src/core/response/impulse.ts';
+import { impulseScenario } from '../bench/impulse-audit.ts';
 import { capsuleProxies, worldSegments } from '../src/core/response/proxies.ts';
 
 const out = process.argv[2] ?? 'film.png';
@@ -32,10 +36,14 @@ const library = extra[0] === 'reactions' ? await reactionLibrary() : extra.lengt
 const physics = await LocalPhysics.load(HUMANOID);
 const search = new LocalSearch(library, HUMANOID);
 const ctx: ResponseContext = { character: HUMANOID, library, physics, search, searchWindowFrames: search.database.windowFrames, searchRate: search.database.rate, options: JSON.parse(process.env.BURST_OPTIONS ?? '{}') };
-const r = await computeResponse(ctx, scen);
+// A game's hit ({"hit": {"clip", "time", "directionDeg", "impulse"}}, bench/impulse-audit.ts) or a strike.
+const hit = scen.hit ? impulseScenario(library, scen.hit) : null;
+const r = hit ? await computeImpulseResponse(ctx, hit) : await computeResponse(ctx, scen);
 physics.free();
 const proxies = capsuleProxies(HUMANOID);
-const A = r.scenario.attackerRootAtImpact, B = r.scenario.recipientRootAtImpact;
+const B = r.scenario.recipientRootAtImpact;
+const ih = hit ? Math.hypot(hit.impulse[0], hit.impulse[2]) || 1 : 1;
+const A = hit ? [B[0] - hit.impulse[0] / ih, B[1], B[2] - hit.impulse[2] / ih] : r.scenario.attackerRootAtImpact;
 let ux = B[0] - A[0], uz = B[2] - A[2];
 const n = Math.hypot(ux, uz) || 1; ux /= n; uz /= n;
 const cx = (A[0] + B[0]) / 2, cz = (A[2] + B[2]) / 2;
@@ -69,10 +77,10 @@ for (let p = 0; p < panels; p++) {
       svg += `<line x1="${P[0]![0]}" y1="${P[0]![1]}" x2="${P[1]![0]}" y2="${P[1]![1]}" stroke="${c}" stroke-opacity="0.75" stroke-width="${Math.max(1, 2 * rad * S)}" stroke-linecap="round"/>`;
     }
   };
-  const sa = segs(r.attacker.poses, k), sr = segs(r.recipient.poses, k);
-  draw(sa, '#777', 'side');
+  const sa = r.attacker.poses.length > 0 ? segs(r.attacker.poses, k) : null, sr = segs(r.recipient.poses, k);
+  if (sa) draw(sa, '#777', 'side');
   draw(sr, colour(r.recipient.segment[k]!), 'side');
-  draw(sa, '#777', 'top');
+  if (sa) draw(sa, '#777', 'top');
   draw(sr, colour(r.recipient.segment[k]!), 'top');
   svg += '</g>';
 }
