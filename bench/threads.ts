@@ -7,6 +7,7 @@
 import { HUMANOID } from '../src/core/character/humanoid.ts';
 import type { MotionLibrary } from '../src/core/motion/clip.ts';
 import { Responder, type ResponderServices } from '../src/core/response/responder.ts';
+import type { ResponseOptions } from '../src/core/response/options.ts';
 import { DEFAULT_DATABASE_OPTIONS } from '../src/core/search/database.ts';
 import { createNodeSearchClient } from '../src/core/search/node-worker.ts';
 import { createNodePhysicsClient } from '../src/workers/node-physics.ts';
@@ -28,6 +29,6 @@ export async function threadServices(library: MotionLibrary): Promise<ResponderS
   };
 }
 
-export async function threadsResponder(library: MotionLibrary): Promise<Responder> {
-  return new Responder({ library }, Promise.resolve(await threadServices(library)));
+export async function threadsResponder(library: MotionLibrary, options?: Partial<ResponseOptions>): Promise<Responder> {
+  return new Responder({ library, options }, Promise.resolve(await threadServices(library)));
 }
