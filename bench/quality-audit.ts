@@ -69,6 +69,11 @@ export interface FrameAudit {
   /** The recipient's root and centre of mass (x, z) at pushTime after the impact, for comparing variants. */
   rootAtPush: [number, number];
   comAtPush: [number, number];
+  /**
+   * Every body's world position (x, y, z; 16 bodies a frame) over the frames from the impact to
+   * RULES.pushTime after it, what a viewer sees of the posture (empty for a miss).
+   */
+  bodyPlaces: Float32Array;
   /** Fastest recipient rotation (root or joint) between consecutive frames t0 .. t1 + 1, rad/s, and which. */
   peakJointSpeed: number;
   peakJoint: string;
@@ -442,7 +447,7 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
   if (!r.contact || !r.transition) {
     return {
       ...common, t0: -1, t1: -1, transitionTime: 0, activeTime: 0, pushAwayRoot: NaN, pushAwayCom: NaN, pushSpeedCom: NaN,
-      rootAtPush: [NaN, NaN], comAtPush: [NaN, NaN], peakJointSpeed: 0, peakJoint: 'none', peakRootSpeed: 0,
+      rootAtPush: [NaN, NaN], comAtPush: [NaN, NaN], bodyPlaces: new Float32Array(0), peakJointSpeed: 0, peakJoint: 'none', peakRootSpeed: 0,
       clipPeakJointSpeed: 0, clipPeakRootSpeed: 0, footSlipCm: 0, footSkateCm: 0, departureCm: NaN, floatCm: NaN, frictionBoundCm: NaN, attackerShiftCm: 0, attackerFootSkateCm: 0,
       beforeMismatch: { recipient: maxAbsDiff(rp, cf.recipient, n), attacker: maxAbsDiff(ap, cf.attacker, n) },
       beforeLift: { recipient: liftRange(rp, cf.recipient, n), attacker: liftRange(ap, cf.attacker, n) },
@@ -489,6 +494,7 @@ export function auditResponse(def: CharacterDefinition, library: MotionLibrary, 
     pushSpeedCom: early.com / ((early.k - t0) / fps || 1),
     rootAtPush: push.rootAt,
     comAtPush: push.comAt,
+    bodyPlaces: placesOf(rb, t0, Math.min(n - 1, push.k)),
     peakJointSpeed: speeds.joint,
     peakJoint: speeds.which,
     peakRootSpeed: speeds.root,
@@ -554,11 +560,43 @@ export function strengthFailure(soft: FrameAudit, hard: FrameAudit): string | nu
  * How different two variants of one scenario look (a delay or friction pair): the distance between
  * their centres of mass at pushTime after the impact, and the difference of their foot slides, cm.
  */
-export function variantDifferenceCm(a: FrameAudit, b: FrameAudit): { displacement: number; footSlip: number } {
+export function variantDifferenceCm(a: FrameAudit, b: FrameAudit): { displacement: number; footSlip: number; body: number } {
+  let body = 0;
+  const n = Math.min(a.bodyPlaces.length, b.bodyPlaces.length);
+  for (let i = 0; i < n; i += 3) body = Math.max(body, Math.hypot(a.bodyPlaces[i]! - b.bodyPlaces[i]!, a.bodyPlaces[i + 1]! - b.bodyPlaces[i + 1]!, a.bodyPlaces[i + 2]! - b.bodyPlaces[i + 2]!));
   return {
     displacement: Math.hypot(a.comAtPush[0] - b.comAtPush[0], a.comAtPush[1] - b.comAtPush[1]) * 100,
     footSlip: Math.abs(a.footSlipCm - b.footSlipCm),
+    body: body * 100,
   };
+}
+
+/**
+ * Whether two variants of a scenario (a delay or friction pair) look alike: their centre of mass
+ * RULES.pushTime after the impact, their foot slip, and every body's place over that time all
+ * within RULES.minVariantDifferenceCm of each other. The bodies' places count because the delay
+ * changes the posture more than where the body goes: of the 8 delay pairs whose centre of mass and
+ * foot slip differed by under 5 cm, 7 had a body 10-87 cm apart within the half second; a
+ * near-identical pair (delay 0.3 against 0.31 s, friction 1.0 against 1.02) differs by 0.6 and
+ * 0.0 cm median, over 5 cm in 3 and 1 of 48.
+ */
+export function variantsAlike(d: { displacement: number; footSlip: number; body: number }): boolean {
+  const m = RULES.minVariantDifferenceCm;
+  return !(d.displacement > m || d.footSlip > m || d.body > m);
+}
+
+/** Every body's world position over frames from .. to of body transforms, 3 floats a body. */
+function placesOf(bodies: Float32Array, from: number, to: number): Float32Array {
+  const out = new Float32Array(Math.max(0, to - from + 1) * BODY_COUNT * 3);
+  for (let k = from, i = 0; k <= to; k++) {
+    for (let b = 0; b < BODY_COUNT; b++, i += 3) {
+      const o = k * BODY_FRAME_STRIDE + b * BODY_STRIDE;
+      out[i] = bodies[o]!;
+      out[i + 1] = bodies[o + 1]!;
+      out[i + 2] = bodies[o + 2]!;
+    }
+  }
+  return out;
 }
 
 /** Computes and audits every scenario in turn (check each with assertBeforeMatches or beforeMatches before trusting its push away). */

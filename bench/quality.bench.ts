@@ -11,7 +11,7 @@ import { loadShippedLibrary } from '../src/core/motion/node-library.ts';
 import { LocalPhysics, LocalSearch } from '../src/core/response/local.ts';
 import type { ResponseContext } from '../src/core/response/pipeline.ts';
 import type { Scenario } from '../src/core/response/types.ts';
-import { auditGrid, beforeMatches, GRID_STRIKES, median, ruleFailures, RULES, strengthFailure, strikeGrid, variantDifferenceCm, type FrameAudit } from './quality-audit.ts';
+import { auditGrid, beforeMatches, GRID_STRIKES, median, ruleFailures, RULES, strengthFailure, strikeGrid, variantDifferenceCm, variantsAlike, type FrameAudit } from './quality-audit.ts';
 
 const round = (v: number) => (Number.isFinite(v) ? Math.round(v * 100) / 100 : null);
 const finite = (xs: number[]) => xs.filter(Number.isFinite);
@@ -52,11 +52,15 @@ export default async function qualityBench(): Promise<object> {
       const x = await auditGrid(ctx, base.map((s) => ({ ...s, ...a })));
       const y = await auditGrid(ctx, base.map((s) => ({ ...s, ...b })));
       const d = x.map((v, i) => variantDifferenceCm(v, y[i]!));
-      const alike = (i: number) => !(d[i]!.displacement > RULES.minVariantDifferenceCm || d[i]!.footSlip > RULES.minVariantDifferenceCm);
+      const alike = (i: number) => variantsAlike(d[i]!);
+      // The rule as first written: the centre of mass and the foot slip alone.
+      const comOrSlip = d.filter((v) => !(v.displacement > RULES.minVariantDifferenceCm || v.footSlip > RULES.minVariantDifferenceCm)).length;
       return {
         pairs: d.length,
         displacementDifferenceCm: stats(d.map((v) => v.displacement)),
         footSlipDifferenceCm: stats(d.map((v) => v.footSlip)),
+        bodyDifferenceCm: stats(d.map((v) => v.body)),
+        failsByCentreOfMassAndFootSlipAlone: comOrSlip,
         ...failCount(x, (_a, i) => alike(i)),
         // For the friction pair: where Coulomb's law lets friction 0.2 move the body more than the
         // rule asks, judged from the friction-1.0 variant's simulation 2 (y).
@@ -151,10 +155,10 @@ export default async function qualityBench(): Promise<object> {
         },
         delay: (() => {
           const { physicallyPossible: _, ...rest } = delayPair;
-          return { rule: `delay 0.1 vs 0.3 s: centre of mass ${RULES.pushTime} s after impact or foot slip differ by more than ${RULES.minVariantDifferenceCm} cm`, ...rest };
+          return { rule: `delay 0.1 vs 0.3 s: centre of mass ${RULES.pushTime} s after impact, foot slip or a body's place within that time differ by more than ${RULES.minVariantDifferenceCm} cm`, ...rest };
         })(),
         friction: {
-          rule: `friction ${RULES.lowFriction} vs 1.0: centre of mass ${RULES.pushTime} s after impact or foot slip differ by more than ${RULES.minVariantDifferenceCm} cm; physicallyPossible: the pairs where Coulomb's law lets friction ${RULES.lowFriction} move the centre of mass more than that over the transition (FrameAudit.frictionBoundCm of the 1.0 variant), and the fails among them`,
+          rule: `friction ${RULES.lowFriction} vs 1.0: centre of mass ${RULES.pushTime} s after impact, foot slip or a body's place within that time differ by more than ${RULES.minVariantDifferenceCm} cm; physicallyPossible: the pairs where Coulomb's law lets friction ${RULES.lowFriction} move the centre of mass more than that over the transition (FrameAudit.frictionBoundCm of the 1.0 variant), and the fails among them`,
           ...frictionPair,
         },
       },

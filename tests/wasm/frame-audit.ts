@@ -19,5 +19,6 @@ export {
   strengthFailure,
   strikeGrid,
   variantDifferenceCm,
+  variantsAlike,
   type FrameAudit,
 } from '../../bench/quality-audit.ts';

@@ -12,7 +12,7 @@ import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { LocalPhysics, LocalSearch } from '../../src/core/response/local.ts';
 import type { ResponseContext } from '../../src/core/response/pipeline.ts';
 import type { Scenario } from '../../src/core/response/types.ts';
-import { assertBeforeMatches, auditGrid, describeScenario, median, ruleFailures, RULES, strengthFailure, strikeGrid, variantDifferenceCm, type FrameAudit } from './frame-audit.ts';
+import { assertBeforeMatches, auditGrid, describeScenario, median, ruleFailures, RULES, strengthFailure, strikeGrid, variantDifferenceCm, variantsAlike, type FrameAudit } from './frame-audit.ts';
 import { physics } from './load.ts';
 
 const strict = process.env.BURST_STRICT_QUALITY === '1';
@@ -103,23 +103,23 @@ describe('issue 10 on the 24-strike grid, from the frames', () => {
     expect(fails).toEqual([]);
   }, SLOW);
 
-  /** Scenarios where two variants look alike: displacement and foot slip both within minVariantDifferenceCm. */
+  /** Scenarios where two variants look alike: displacement, foot slip and every body's place all within minVariantDifferenceCm (variantsAlike). */
   const alike = (a: FrameAudit[], b: FrameAudit[]) =>
     a.flatMap((x, i) => {
       const d = variantDifferenceCm(x, b[i]!);
-      return d.displacement > RULES.minVariantDifferenceCm || d.footSlip > RULES.minVariantDifferenceCm
+      return !variantsAlike(d)
         ? []
-        : [`${describeScenario(x.scenario)}: displacement ${d.displacement.toFixed(1)} cm, foot slip ${d.footSlip.toFixed(1)} cm apart`];
+        : [`${describeScenario(x.scenario)}: displacement ${d.displacement.toFixed(1)} cm, foot slip ${d.footSlip.toFixed(1)} cm, bodies ${d.body.toFixed(1)} cm apart`];
     });
 
-  test.skipIf(!strict)(`the delay matters: 0.1 s and 0.3 s differ by more than ${RULES.minVariantDifferenceCm} cm in displacement or foot slip`, async () => {
+  test.skipIf(!strict)(`the delay matters: 0.1 s and 0.3 s differ by more than ${RULES.minVariantDifferenceCm} cm in displacement, foot slip or a body's place`, async () => {
     expect(alike(await variant({ delay: 0.1 }), await variant({ delay: 0.3 }))).toEqual([]);
   }, SLOW);
 
   // Where friction 1.0's simulation 2 never asks the ground for more than friction 0.2 could give
   // (its Coulomb bound, FrameAudit.frictionBoundCm, within the rule's 5 cm), no floor of 0.2 can
   // move the body 5 cm: the rule holds only where the physics lets it (9 of the 48 on this grid).
-  test.skipIf(!strict)(`the friction matters where Coulomb's law lets it: ${RULES.lowFriction} and 1.0 differ by more than ${RULES.minVariantDifferenceCm} cm in displacement or foot slip`, async () => {
+  test.skipIf(!strict)(`the friction matters where Coulomb's law lets it: ${RULES.lowFriction} and 1.0 differ by more than ${RULES.minVariantDifferenceCm} cm in displacement, foot slip or a body's place`, async () => {
     const low = await variant({ friction: RULES.lowFriction }), high = await variant({ friction: 1.0 });
     const possible = high.map((a) => a.frictionBoundCm > RULES.minVariantDifferenceCm);
     expect(possible.some(Boolean)).toBe(true);
