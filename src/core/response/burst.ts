@@ -149,10 +149,11 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   // options.impulseLead), and hand them on as soon as the head has them.
   const kMin = Math.max(1, Math.round((Math.ceil(searchOpts.earliest * ctx.searchRate - 1e-6) / ctx.searchRate) * fps));
   const lead = a ? 0 : leadFrames(args.delay, kMin, o.impulseLead);
+  let sent: Float32Array | null = null;
   if (lead > 0 && args.onLead && head) {
     const onLead = args.onLead;
     void head.then((h) => {
-      if (h && h.recipientPoses.length >= (lead + 1) * POSE_STRIDE) onLead(leadPoses(h.recipientPoses, lead));
+      if (h && h.recipientPoses.length >= (lead + 1) * POSE_STRIDE) onLead((sent = leadPoses(h.recipientPoses, lead)));
     });
   }
   const reach = { reach: hitReach(def, o, args, a ? rec1.blowImpulse : (args.impulse?.impulse ?? [0, 0, 0])), weight: o.reachWeight, tolerance: o.reachTolerance };
@@ -233,6 +234,10 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   const { clipFrames, transition, feet } = blendOnto(def, rec2.recipientPoses, mClip, m.clipTime, K, placement, blendHold, lead);
 
   const warnings: string[] = [];
+  // The frames handed on early are the transition's first, bit for bit (simulation 2 resumes its
+  // head, pass-head.ts); said, were they ever not.
+  const first = sent as Float32Array | null;
+  if (first && !first.every((v, i) => Object.is(v, transition[i]))) warnings.push(`the first ${lead + 1} frames streamed before the search differ from the result's`);
   if (rec1.diverged) warnings.push(`simulation 1 diverged: ${rec1.diverged}`);
   if (rec2.diverged) warnings.push(`simulation 2 diverged: ${rec2.diverged}`);
   return { K, T, m, mClip, placement, blendHold, lead, transition, clipFrames, feet, rec1, rec2, found, frames1, constraints, warnings, times: { tA, tB, tC, tD, headMs }, steps };
@@ -285,8 +290,9 @@ export const ROOT_CORRECTION_SPEED = 1.5;
  * The final blend of simulation 2's K + 1 frames over the found clip placed by `placement`, its
  * last frame at clipTime: the placed clip frames and the blended transition (simulation 2's alone
  * for its first `hold` frames: blendTransition), with its planted feet held by two-bone IK
- * (feet.ts; the first and last frames untouched). Frames 0 to `lead` are simulation 2's own, bit
- * for bit, and the blend and its feet act on frames lead to K alone (leadFrames).
+ * (feet.ts; the first and last frames untouched). Frames 0 to `lead` are simulation 2's own (as
+ * leadPoses limits their joints' speed), and the blend and its feet act on frames lead to K alone
+ * (leadFrames).
  */
 export function blendOnto(def: CharacterDefinition, sim2All: Float32Array, clip: Clip, clipTime: number, K: number, placement: Placement, hold = 0, lead = 0) {
   const fps = RECORD_RATE;
