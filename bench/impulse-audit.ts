@@ -3,16 +3,16 @@
  * over a fixed grid of hits on a walker and a runner (two moments of each clip, 8 horizontal
  * directions, 3 sizes of impulse on the chest), the rules of the believable-responses issue that
  * apply without an attacker. The no-hit counterfactual is the recipient's clip played on from the
- * hit, placed where the game's character stood (as computeImpulseResponse places it).
+ * hit, placed where the game's character stood (computeImpulseResponse's previousMotion).
  */
 import { POSE_STRIDE, VEL_STRIDE, BODY_FRAME_STRIDE } from '../src/core/character/layout.ts';
 import type { CharacterDefinition } from '../src/core/character/types.ts';
 import type { MotionLibrary } from '../src/core/motion/clip.ts';
 import { centreOfMass, computeBodyTransforms } from '../src/core/motion/fk.ts';
 import { clipDuration, samplePose, samplePoseVelocity } from '../src/core/motion/sample.ts';
-import { computeImpulseResponse } from '../src/core/response/impulse.ts';
+import { computeImpulseResponse, previousMotion } from '../src/core/response/impulse.ts';
+import { trackPose } from '../src/core/response/scene.ts';
 import type { ResponseContext } from '../src/core/response/pipeline.ts';
-import { headingOf, placementFor, placePose } from '../src/core/response/placement.ts';
 import type { ImpulseScenario, ResponseResult } from '../src/core/response/types.ts';
 import { deepestBelowGround, departure, floating, plantedSlide, RULES, sim2Bodies, stepSpeeds } from './quality-audit.ts';
 
@@ -77,14 +77,10 @@ export function auditImpulse(def: CharacterDefinition, library: MotionLibrary, h
   computeBodyTransforms(def, rp, n, rb);
   const t1 = Math.round(r.transition!.end * fps);
   // The no-hit motion: the clip on from the hit, where the game's character stands.
-  const prev = library.clips.find((c) => c.name === s.recipientClip)!;
-  const at = new Float32Array(POSE_STRIDE);
-  samplePose(prev, s.recipientTime, at);
-  const pl = placementFor(at[0]!, at[2]!, headingOf(at, 3), s.pose[0]!, s.pose[2]!, headingOf(s.pose, 3));
+  const prev = previousMotion(library.clips.find((c) => c.name === s.recipientClip)!, s);
   const k = Math.min(n - 1, Math.round(RULES.pushTime * fps));
   const cf = new Float32Array(POSE_STRIDE);
-  samplePose(prev, Math.min(clipDuration(prev), s.recipientTime + k / fps), cf);
-  placePose(pl, cf);
+  trackPose(prev, Math.min(clipDuration(prev.clip) - s.recipientTime, k / fps), cf);
   const cfb = new Float32Array(BODY_FRAME_STRIDE);
   computeBodyTransforms(def, cf, 1, cfb);
   const c1 = [0, 0, 0], c0 = [0, 0, 0];

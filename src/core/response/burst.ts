@@ -10,6 +10,7 @@ import { centreOfMass, computeBodyTransforms } from '../motion/fk.ts';
 import { samplePose } from '../motion/sample.ts';
 import type { SearchMatch } from '../search/search.ts';
 import { REACH_HORIZON } from '../search/reach.ts';
+import { firstHandoverFrame } from '../search/query.ts';
 import { blendTransition, blendWeight, limitRootSpeed, limitRotationSpeed } from './blend.ts';
 import { desiredRotations, heldTicks } from './desired.ts';
 import { lockFeet } from './feet.ts';
@@ -147,7 +148,7 @@ export async function runBurst(ctx: ResponseContext, o: ResponseOptions, args: B
   searchOpts.earliest = Math.min(latestAllowed, Math.max(o.search.earliest ?? 0.1, args.delay + o.minActiveTime, (a?.strikeAt ?? 0) + 0.1));
   // A game's hit may keep the reaction delay's frames as simulation 2 makes them (leadFrames,
   // options.impulseLead), and hand them on as soon as the head has them.
-  const kMin = Math.max(1, Math.round((Math.ceil(searchOpts.earliest * ctx.searchRate - 1e-6) / ctx.searchRate) * fps));
+  const kMin = Math.max(1, Math.round((firstHandoverFrame(searchOpts.earliest, ctx.searchRate) / ctx.searchRate) * fps));
   const lead = a ? 0 : leadFrames(args.delay, kMin, o.impulseLead);
   let sent: Float32Array | null = null;
   if (lead > 0 && args.onLead && head) {

@@ -13,6 +13,7 @@ import { keepAboveGround, moveAwayForPush } from './assemble.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
 import { clipDuration, samplePose } from '../motion/sample.ts';
 import type { ImpulseScenario, ResponseResult } from './types.ts';
+import type { Clip } from '../motion/clip.ts';
 import { measureResponseQuality } from './quality.ts';
 import { validateResponseOptions } from './validate-options.ts';
 import { handBackOf } from './handback.ts';
@@ -33,6 +34,14 @@ function checkVector(name: string, v: unknown, n: number): void {
  * (the reaction delay's, simulation 2's own: burst.ts leadFrames) as soon as simulation 2's head
  * has them, before the search is done.
  */
+/** A game's hit's previous motion: its clip playing on from recipientTime, placed where the game's character is now. */
+export function previousMotion(clip: Clip, s: Pick<ImpulseScenario, 'pose' | 'recipientTime'>): Track {
+  const at = new Float32Array(POSE_STRIDE);
+  samplePose(clip, s.recipientTime, at);
+  const placement = placementFor(at[0]!, at[2]!, headingOf(at, 3), s.pose[0]!, s.pose[2]!, headingOf(s.pose, 3));
+  return { clip, start: s.recipientTime, speed: 1, placement };
+}
+
 export async function computeImpulseResponse(
   ctx: ResponseContext, s: ImpulseScenario, extras?: ResponseExtras, onLead?: (poses: Float32Array) => void,
 ): Promise<ResponseResult> {
@@ -58,11 +67,7 @@ export async function computeImpulseResponse(
   if (!(delay >= 0 && delay <= 0.5)) throw new Error(`${E}: delay: expected 0 to 0.5 s, got ${delay}`);
   if (!(friction >= 0 && friction <= 5)) throw new Error(`${E}: friction: expected 0 to 5, got ${friction}`);
 
-  // The previous motion, placed where the game's character is now.
-  const at = new Float32Array(POSE_STRIDE);
-  samplePose(prevClip, s.recipientTime, at);
-  const placement = placementFor(at[0]!, at[2]!, headingOf(at, 3), s.pose[0]!, s.pose[2]!, headingOf(s.pose, 3));
-  const previous: Track = { clip: prevClip, start: s.recipientTime, speed: 1, placement };
+  const previous = previousMotion(prevClip, s);
   // The match must not carry the body back against the blow: measured along the impulse's
   // horizontal direction, as the distance from a point PUSH_ORIGIN_DISTANCE behind the hit (from
   // so far, a distance is the displacement along the impulse). From a point 1 m behind, as from an

@@ -69,6 +69,11 @@ export interface HandoverRange {
   framesNeeded: number;
 }
 
+/** The first search frame (at `rate` Hz, after the impact) at or after a hand-over time `earliest` (s). */
+export function firstHandoverFrame(earliest: number, rate: number): number {
+  return Math.ceil(earliest * rate - 1e-6);
+}
+
 export function handoverRange(db: SearchDatabase, contactEndTime: number, o: SearchOptions): HandoverRange {
   for (const k of ['earliest', 'latest', 'contactLimit', 'separation'] as const) {
     if (!Number.isFinite(o[k]) || o[k] < 0) throw new Error(`${E}: options: ${k} must be a finite number >= 0, got ${o[k]}`);
@@ -86,7 +91,7 @@ export function handoverRange(db: SearchDatabase, contactEndTime: number, o: Sea
   if (earliest > o.latest) {
     throw new Error(`${E}: the earliest hand-over (${earliest.toFixed(3)} s) is after the latest (${o.latest.toFixed(3)} s)`);
   }
-  const first = Math.ceil(earliest * db.rate - 1e-6);
+  const first = firstHandoverFrame(earliest, db.rate);
   const last = Math.floor(o.latest * db.rate + 1e-6);
   if (last < first) {
     throw new Error(
