@@ -46,7 +46,9 @@ const ih = hit ? Math.hypot(hit.impulse[0], hit.impulse[2]) || 1 : 1;
 const A = hit ? [B[0] - hit.impulse[0] / ih, B[1], B[2] - hit.impulse[2] / ih] : r.scenario.attackerRootAtImpact;
 let ux = B[0] - A[0], uz = B[2] - A[2];
 const n = Math.hypot(ux, uz) || 1; ux /= n; uz /= n;
-const cx = (A[0] + B[0]) / 2, cz = (A[2] + B[2]) / 2;
+// FILM_FOLLOW=1 centres each panel on the recipient's root (a body that travels far, a runner's hit).
+let cx = (A[0] + B[0]) / 2, cz = (A[2] + B[2]) / 2;
+const follow = process.env.FILM_FOLLOW === '1';
 // px per metre: each panel spans 4 m along the strike, or 4 / FILM_ZOOM m.
 const W = 220, H = 230, TOP = 170, S = 55 * (Number(process.env.FILM_ZOOM) || 1);
 const t0 = process.env.FILM_FROM ? Number(process.env.FILM_FROM) : Math.max(0, r.impactTime - 0.1);
@@ -62,6 +64,7 @@ for (let p = 0; p < panels; p++) {
   const t = t0 + p * step;
   const k = Math.min(r.frameCount - 1, Math.round(t * r.fps));
   const ox = p * W + W / 2, gy = H - 15;
+  if (follow) [cx, cz] = [r.recipient.poses[k * POSE_STRIDE]!, r.recipient.poses[k * POSE_STRIDE + 2]!];
   // Each panel drawn inside its own clip, so a body that travels off it does not show in the next.
   svg += `<clipPath id="c${p}"><rect x="${p * W}" y="0" width="${W}" height="${H + TOP}"/></clipPath><g clip-path="url(#c${p})">`;
   svg += `<line x1="${p * W}" y1="${gy}" x2="${(p + 1) * W}" y2="${gy}" stroke="#888"/><line x1="${(p + 1) * W}" y1="0" x2="${(p + 1) * W}" y2="${H + TOP}" stroke="#ddd"/>`;
