@@ -2,7 +2,8 @@
  * The hand-back (ResponseResult.handBack) and the warm start (Responder.ready), on the real
  * module and the shipped library: every frame after the transition is the found clip at the
  * stated clip time under the stated placement, for a strike and for a game's own hit; and a
- * responder that ran its warm-up response computes bit for bit what a cold one does.
+ * responder that ran its warm-up responses computes bit for bit what a cold one does, and those
+ * warm-ups strike for real.
  */
 import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -14,7 +15,9 @@ import { samplePose, samplePoseVelocity } from '../../src/core/motion/sample.ts'
 import { createLocalResponder } from '../../src/core/response/local.ts';
 import { headingOf, placePose } from '../../src/core/response/placement.ts';
 import type { Responder } from '../../src/core/response/responder.ts';
+import { findStrike } from '../../src/core/response/strike.ts';
 import { SEGMENT, type ResponseResult } from '../../src/core/response/types.ts';
+import { warmUpStrikes } from '../../src/core/response/warm.ts';
 import { WASM_PATH } from './load.ts';
 
 const SCENARIO = { attackerClip: 'humanoid3d_kick', recipientClip: 'humanoid3d_walk', recipientHold: true, facingDeg: 45 };
@@ -101,6 +104,20 @@ describe('warm start', () => {
       warm.free();
       cold.free();
     }
+  });
+
+  it('the warm-up strikes are real strikes: the library\'s fastest strike clip lands on another clip from the front and the side', async () => {
+    const scenes = warmUpStrikes(library);
+    expect(scenes.map((s) => s.facingDeg)).toEqual([0, 90]);
+    const fastest = Math.max(...library.clips.map((c) => findStrike(c, 0).peakSpeed));
+    for (const s of scenes) {
+      expect(findStrike(library.clips.find((c) => c.name === s.attackerClip)!, 0).peakSpeed).toBe(fastest);
+      expect(s.recipientClip).not.toBe(s.attackerClip);
+      const r = await responder.respond(s);
+      expect(r.contact).toBe(true);
+      expect(Math.hypot(...r.blow!.impulse)).toBeGreaterThan(10); // N s: a blow, not a touch
+    }
+    expect(warmUpStrikes({ ...library, clips: library.clips.slice(0, 1) })).toEqual([]);
   });
 });
 

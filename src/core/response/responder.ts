@@ -10,7 +10,7 @@ import { computeImpulseResponse } from './impulse.ts';
 import { computeResponse, type PhysicsService, type ResponseOptions, type SearchService } from './pipeline.ts';
 import type { ImpulseScenario, ResponseResult, Scenario } from './types.ts';
 import { validateResponseOptions } from './validate-options.ts';
-import { warmUpScenario, warmUpStrike } from './warm.ts';
+import { warmUpScenario, warmUpStrikes } from './warm.ts';
 import { filterLibrary, type MatchFilter } from './clip-filter.ts';
 import { asBurstError } from '../errors.ts';
 import { checkPlacement, placeResult } from './world.ts';
@@ -157,18 +157,17 @@ export class Responder {
 
   /**
    * Resolves once the physics module is loaded (in its worker, in a page), the search database
-   * built, and two small responses computed and thrown away (warm.ts): the first response after
-   * it costs what later ones do.
+   * built, and three responses computed and thrown away (warm.ts: a small impulse and two real
+   * strikes): the first response after it costs about what later ones do.
    */
   ready(): Promise<void> {
     this.#warm ??= (async () => {
       const s = await this.#services;
       await s.warm?.();
       const scenario = warmUpScenario(this.#library, this.character);
-      const strike = warmUpStrike(this.#library);
       // Best effort: a library the warm-up cannot use still makes a responder that is ready.
       if (scenario) await this.respondToImpulse(scenario).catch(() => undefined);
-      if (strike) await this.respond(strike).catch(() => undefined);
+      for (const strike of warmUpStrikes(this.#library)) await this.respond(strike).catch(() => undefined);
     })().catch((e: unknown) => {
       this.#warm = null; // a service that failed to start is tried again by the next call
       throw asBurstError(e);

@@ -2,8 +2,7 @@
  * The warm-up responses that Responder.ready() runs once, computed and thrown away, so that the
  * physics module, the search and the pipeline's own code have each run once (the engines compile
  * them at their first run: the first response of a page took 2.5 s where the second took 0.8): a
- * small impulse on the first clip of the library, and that clip walking into itself (a strike
- * scene, with an attacker, when the two touch). Their results are not kept, and a response does
+ * small impulse on the first clip of the library, and two real strikes (warmUpStrikes). Their results are not kept, and a response does
  * not depend on the ones before it.
  */
 import { BODY_STRIDE, BODY_FRAME_STRIDE, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
@@ -11,6 +10,7 @@ import type { CharacterDefinition } from '../character/types.ts';
 import type { MotionLibrary } from '../motion/clip.ts';
 import { computeBodyTransforms } from '../motion/fk.ts';
 import { samplePose, samplePoseVelocity } from '../motion/sample.ts';
+import { findStrike } from './strike.ts';
 import type { ImpulseScenario, Scenario } from './types.ts';
 
 /** A push on the chest of the library's first clip, 1/3 s into it; null for a library too short to use. */
@@ -30,8 +30,25 @@ export function warmUpScenario(library: MotionLibrary, def: CharacterDefinition)
   };
 }
 
-/** The first clip against itself, face to face 0.6 m apart, for the strike paths. */
-export function warmUpStrike(library: MotionLibrary): Scenario | null {
-  const clip = library.clips[0];
-  return clip && clip.frameCount >= 3 ? { attackerClip: clip.name, recipientClip: clip.name, facingDeg: 0, distance: 0.6 } : null;
+/**
+ * Real strikes for the strike paths: the library's clip with the fastest hand or foot (its strike,
+ * strike.ts findStrike) against the first other clip, held, from the front and from the side, the
+ * scene placed as for any strike. One small scene left the first real strike after ready() 1.5 to
+ * 1.9 times the cost of the second (bench/ready.bench.ts): the engines compile a function for speed
+ * only after it has run many times, and a glancing touch runs little of the contact, the search's
+ * bounds and the blend. Empty for a library without two clips of 3 frames or more.
+ */
+export function warmUpStrikes(library: MotionLibrary): Scenario[] {
+  const usable = library.clips.filter((c) => c.frameCount >= 3);
+  if (usable.length < 2) return [];
+  let attacker = usable[0]!, fastest = -1;
+  for (const c of usable) {
+    const v = findStrike(c, 0).peakSpeed;
+    if (v > fastest) {
+      fastest = v;
+      attacker = c;
+    }
+  }
+  const recipient = usable.find((c) => c !== attacker)!;
+  return [0, 90].map((facingDeg) => ({ attackerClip: attacker.name, recipientClip: recipient.name, recipientHold: true, facingDeg }));
 }
