@@ -3,7 +3,7 @@
  * module and the shipped library: every frame after the transition is the found clip at the
  * stated clip time under the stated placement, for a strike and for a game's own hit; and a
  * responder that ran its warm-up responses computes bit for bit what a cold one does, and those
- * warm-ups strike for real.
+ * warm-ups' strikes land.
  */
 import { readFileSync } from 'node:fs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -106,7 +106,7 @@ describe('warm start', () => {
     }
   });
 
-  it('the warm-up strikes are real strikes: the library\'s fastest strike clip lands on another clip from the front and the side', async () => {
+  it('the warm-up strikes land: the clip with the library\'s fastest hand or foot meets another clip, from the front and the side, with a blow', async () => {
     const scenes = warmUpStrikes(library);
     expect(scenes.map((s) => s.facingDeg)).toEqual([0, 90]);
     const fastest = Math.max(...library.clips.map((c) => findStrike(c, 0).peakSpeed));

@@ -157,8 +157,8 @@ export class Responder {
 
   /**
    * Resolves once the physics module is loaded (in its worker, in a page), the search database
-   * built, and three responses computed and thrown away (warm.ts: a small impulse and two real
-   * strikes): the first response after it costs about what later ones do.
+   * built, and three responses computed and thrown away (warm.ts: a small impulse and two strike
+   * scenes that land): the first response after it costs about what later ones do.
    */
   ready(): Promise<void> {
     this.#warm ??= (async () => {
