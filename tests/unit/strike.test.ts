@@ -3,14 +3,15 @@
  * the trunk or head first, and a contact check that cannot step over a fast limb.
  */
 import { beforeAll, describe, expect, test } from 'vitest';
-import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_NAMES, MIRROR_BODY } from '../../src/core/character/layout.ts';
+import { BODY_COUNT, BODY_FRAME_STRIDE, BODY_NAMES, MIRROR_BODY, POSE_STRIDE } from '../../src/core/character/layout.ts';
+import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { HUMANOID } from '../../src/core/character/humanoid.ts';
 import type { MotionLibrary } from '../../src/core/motion/clip.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { sweptFirstContact, type BodySource } from '../../src/core/response/contact.ts';
-import { capsuleProxies, deepestOverlap, worldSegments } from '../../src/core/response/proxies.ts';
-import { isStrikeContact, placeSceneApart } from '../../src/core/response/scene.ts';
-import { findStrike, strikeDepthAt, strikeDistance } from '../../src/core/response/strike.ts';
+import { capsuleProxies, deepestOverlap, segmentDistanceSq, worldSegments } from '../../src/core/response/proxies.ts';
+import { COVER_GAP, isStrikeContact, placeSceneApart, trackPose } from '../../src/core/response/scene.ts';
+import { findStrike, strikeDepthAt, strikeDistance, TARGET_MASK } from '../../src/core/response/strike.ts';
 import { rng } from './search.fixture.ts';
 
 let library: MotionLibrary;
@@ -46,6 +47,37 @@ describe('the scene is placed so that the strike lands first', () => {
     }
     // The straight kick and the punch land cleanly from every side.
     if (name !== 'humanoid3d_spinkick') expect(clean).toBe(8);
+  });
+
+  test('a strike that meets a hand or forearm before the trunk or head says so; an arm lying on the trunk does not', () => {
+    const proxies = capsuleProxies(HUMANOID);
+    const pose = new Float32Array(POSE_STRIDE), bodies = new Float32Array(BODY_FRAME_STRIDE), seg = new Float64Array(6 * BODY_COUNT);
+    let said = 0, lying = 0;
+    for (const name of strikes) {
+      for (let f = 0; f < 360; f += 45) {
+        const p = placeSceneApart(HUMANOID, clip(name), clip('humanoid3d_walk'), { facing: (f * Math.PI) / 180, attackerStart: 0, recipientStart: 0, recipientHold: true });
+        const c = p.contact!;
+        const says = p.warnings.some((w) => w.startsWith(`the strike meets the recipient's ${BODY_NAMES[c.recipientBody]} first`));
+        if (!isStrikeContact(p.scene, c) || ((TARGET_MASK >> c.recipientBody) & 1) === 1) {
+          expect(says, `${name} at ${f}`).toBe(false);
+          continue;
+        }
+        // The struck body's capsule surface against the trunk's and head's, at the contact.
+        trackPose(p.scene.recipient, c.time, pose);
+        computeBodyTransforms(HUMANOID, pose, 1, bodies);
+        worldSegments(proxies, bodies, 0, seg);
+        let gap = Infinity;
+        for (let j = 0; j < BODY_COUNT; j++) {
+          if (((TARGET_MASK >> j) & 1) === 1) gap = Math.min(gap, Math.sqrt(segmentDistanceSq(seg, 6 * c.recipientBody, seg, 6 * j)) - proxies[7 * c.recipientBody + 6]! - proxies[7 * j + 6]!);
+        }
+        expect(says, `${name} at ${f}: ${BODY_NAMES[c.recipientBody]} ${(gap * 100).toFixed(1)} cm from the trunk or head`).toBe(gap > COVER_GAP);
+        if (says) said++;
+        else lying++;
+      }
+    }
+    // The kick at 0 meets the walker's swinging hand, 25 cm before its belly; upper arms lie on the trunk's side.
+    expect(said).toBeGreaterThan(0);
+    expect(lying).toBeGreaterThan(0);
   });
 });
 

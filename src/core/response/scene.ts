@@ -13,7 +13,7 @@ import { clipDuration, samplePose, samplePoseVelocity } from '../motion/sample.t
 import { CONTACT_CHECK_RATE, sweptFirstContact, type ContactSource, type SweptContact } from './contact.ts';
 import { RECORD_RATE } from './passes.ts';
 import { headingOf, placementFor, placePose, placeVelocity, type Placement } from './placement.ts';
-import { capsuleProxies, worldSegments, type Proxies } from './proxies.ts';
+import { capsuleProxies, segmentDistanceSq, worldSegments, type Proxies } from './proxies.ts';
 import { DEFAULT_STRIKE_DEPTH, DEPTH_WINDOW, findStrike, strikeDistance, strikingLimb, TARGET_MASK, type Strike } from './strike.ts';
 import { datan2, dcos, dsin } from '../motion/dmath.ts';
 
@@ -295,12 +295,12 @@ export function placeSceneApart(
       if (first && r.contact === null) continue;
       first ??= r;
       const struck = r.contact === null || isStrikeContact(r.scene, r.contact);
-      if (struck && r.grazed.contact === null) return { ...r, warnings: shallowWarning(r.scene) };
+      if (struck && r.grazed.contact === null) return { ...r, warnings: [...shallowWarning(r.scene), ...throughWarning(def, r.scene, r.contact)] };
       if (struck && (grazing === null || r.grazed.depth < grazing.grazed.depth)) grazing = r;
       if (r.scene.strikeDepth < depth - 1e-9) break; // no shallower goal changes this placement
     }
   }
-  if (grazing) return { ...grazing, warnings: [...shallowWarning(grazing.scene), ...grazeWarning(grazing)] };
+  if (grazing) return { ...grazing, warnings: [...shallowWarning(grazing.scene), ...throughWarning(def, grazing.scene, grazing.contact), ...grazeWarning(grazing)] };
   const r = first!;
   const c = r.contact!;
   const warnings = shallowWarning(r.scene);
@@ -309,6 +309,34 @@ export function placeSceneApart(
       `before the strike (${BODY_NAMES[r.scene.strike.body]} at ${r.scene.strikeTime.toFixed(3)} s); the simulation starts there`,
   );
   return { ...r, warnings };
+}
+
+/** A body of the recipient this close to its trunk or head (capsule surfaces, metres) covers it: an arm lying on the trunk. */
+export const COVER_GAP = 0.02;
+
+/**
+ * The strike's first contact on a body of the recipient other than its trunk or head and not lying
+ * on them (farther than COVER_GAP: a hand or a forearm in the way; isStrikeContact counts it as
+ * the strike): said, as the simulation decides what the limb does then. It may go on through (a
+ * kick at 0 degrees on a standing walker meets the swinging hand, 25 cm in front of the belly, at
+ * 0.64 s and the belly after it: 33 N s), or stop on a raised guard (the same kick on the shared
+ * guard stance, the hand 28 cm in front: 4 N s). Placing such strikes elsewhere was measured and
+ * not kept (the walker's blows fell: that kick 33 -> 9 N s).
+ */
+function throughWarning(def: CharacterDefinition, scene: PlacedScene, c: KinematicContact | null): string[] {
+  if (!c || ((TARGET_MASK >> c.recipientBody) & 1) === 1) return [];
+  const proxies = capsuleProxies(def);
+  const seg = new Float64Array(6 * BODY_COUNT);
+  trackSegments(def, proxies, scene.recipient, c.time, seg);
+  const b = c.recipientBody;
+  let gap = Infinity;
+  for (let j = 0; j < BODY_COUNT; j++) {
+    if (((TARGET_MASK >> j) & 1) === 0) continue;
+    gap = Math.min(gap, Math.sqrt(segmentDistanceSq(seg, 6 * b, seg, 6 * j)) - proxies[7 * b + 6]! - proxies[7 * j + 6]!);
+  }
+  return gap > COVER_GAP
+    ? [`the strike meets the recipient's ${BODY_NAMES[b]} first, at ${c.time.toFixed(3)} s, ${(gap * 100).toFixed(0)} cm before its trunk or head (the simulation decides whether it goes through)`]
+    : [];
 }
 
 function grazeWarning(r: { grazed: { depth: number; contact: KinematicContact | null } }): string[] {
