@@ -6,7 +6,7 @@ import { computeBodyTransforms } from '../../src/core/motion/fk.ts';
 import { loadShippedLibrary } from '../../src/core/motion/node-library.ts';
 import { quatAngleBetween, quatFromAxisAngle, quatMul, quatRotate } from '../../src/core/motion/quat.ts';
 import { DETECT_REACH, IK_SOFTNESS, LEG_PARTS, lockFeet, twoBoneIk, type Leg } from '../../src/core/response/feet.ts';
-import { bodyLowestY, frameLowestY } from '../../src/core/response/quality.ts';
+import { bodyLowestY, footSkate, frameLowestY } from '../../src/core/response/quality.ts';
 import { keepAboveGround, LIFT_HOVER } from '../../src/core/response/assemble.ts';
 import { liftSwingFeet, SETTLE_FRAMES, settleOnGround, standOnGround, stepFeet, SUPPORT_HEIGHT, SWING_HEIGHT, SWING_LIFT_RATE } from '../../src/core/response/swing.ts';
 
@@ -516,6 +516,12 @@ describe('lockFeet', () => {
 describe('stepFeet', () => {
   /** Height of the foot's sole above the ground at frame k, metres. */
   const sole = (bodies: Float64Array, foot: number, k: number) => bodyLowestY(HUMANOID, bodies, k * BODY_FRAME_STRIDE, foot);
+  /** How far the foot's contact point slides over the steps between frames whose soles are both under `below`, metres. */
+  const slidOnGround = (bodies: Float64Array, foot: number, frames: number, below = 0.05) => {
+    let slid = 0;
+    for (let k = 1; k < frames; k++) if (sole(bodies, foot, k - 1) < below && sole(bodies, foot, k) < below) slid += contactSlide(bodies, foot, k);
+    return slid;
+  };
 
   test('a stance that the root drags along steps instead: each foot still while down, one foot in the air at a time, the ends exact', () => {
     const frames = 19;
@@ -565,13 +571,26 @@ describe('stepFeet', () => {
     }
     expect(stepFeet(HUMANOID, poses, frames)).toBe(2);
     const b = fk(poses, frames);
+    // (the hop stretches the standing leg past its reach for a few frames: a centimetre or two)
+    for (const leg of LEGS) expect(slidOnGround(b, LEG_PARTS[leg].foot, frames)).toBeLessThan(0.03);
+  });
+
+  test('a foot dragged fast along the ground from the first frame, lifted only after the drag, still steps', () => {
+    const frames = 19;
+    // Dragged at 0.9 m/s from frame 0 (no still frame, so footSkate never counts it as planted: its
+    // interval starts only under PLANTED_SPEED), 16 cm across the floor, then lifted 12 cm over
+    // frames 12 to 15: a spin kick's blend dragged a walker's foot 40 cm in 5 frames this way.
+    const poses = slidingRun(poseOf(walk, 0), frames, [0.015, 0, 0]);
+    for (let k = 12; k <= 15; k++) poses[k * POSE_STRIDE + 1]! += 0.12;
+    const b0 = fk(poses, frames);
     for (const leg of LEGS) {
       const foot = LEG_PARTS[leg].foot;
-      let slid = 0;
-      for (let k = 1; k < frames; k++) if (sole(b, foot, k - 1) < 0.05 && sole(b, foot, k) < 0.05) slid += contactSlide(b, foot, k);
-      // (the hop stretches the standing leg past its reach for a few frames: a centimetre or two)
-      expect(slid).toBeLessThan(0.03);
+      expect(slidOnGround(b0, foot, frames, 0.04)).toBeGreaterThan(0.15);
+      expect(footSkate(HUMANOID, Float32Array.from(b0), 0, frames - 1, 60, [foot])).toBeLessThan(0.04);
     }
+    expect(stepFeet(HUMANOID, poses, frames)).toBe(2);
+    const b = fk(poses, frames);
+    for (const leg of LEGS) expect(slidOnGround(b, LEG_PARTS[leg].foot, frames)).toBeLessThan(0.03);
   });
 
   test('a foot dragged along the ground that ends in the air (the found clip\'s next step) steps there through the air', () => {

@@ -76,9 +76,11 @@ function pointAt(bodies: ArrayLike<number>, t: number, v: number[]): void {
  * `from` on count). The slide is that of the sole's contact point: over each step, the point of the
  * sole lowest in the step's first frame (a foot rolling over its toe or heel does not slide). Each
  * planted interval reads the farthest the summed slide gets from zero (millimetre jitter back and
- * forth does not add up). `feet`: the support bodies to measure (default both).
+ * forth does not add up). `feet`: the support bodies to measure (default both). `dragged`: an
+ * interval may start at any speed, so a foot that the blend drags across the ground from the first
+ * frame on counts too (stepFeet's test of a slide; what a viewer sees as planted starts still).
  */
-export function footSkate(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps = 60, feet: readonly number[] = SUPPORT_BODIES): number {
+export function footSkate(def: CharacterDefinition, bodies: Float32Array, from: number, to: number, fps = 60, feet: readonly number[] = SUPPORT_BODIES, dragged = false): number {
   let worst = 0;
   for (const foot of feet) {
     const { points, radius } = solePoints(def, foot);
@@ -104,7 +106,7 @@ export function footSkate(def: CharacterDefinition, bodies: Float32Array, from: 
         continue;
       }
       if (run === null) {
-        if (speed >= PLANTED_SPEED) continue;
+        if (speed >= PLANTED_SPEED && !dragged) continue;
         run = [0, 0];
       }
       if (k - 1 < from) continue;

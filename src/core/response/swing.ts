@@ -192,9 +192,14 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
     // heel does not slide) farther than a step, however high it rises before or after, and wherever
     // it ends (a kick's blend dragged one 30 cm in 5 frames, then lifted it 5 cm; a guard stance
     // blended into a get-up slid its feet 19 and 45 cm on the floor, lifted one 10 cm in place, and
-    // ended with the other in the air on its way to the clip's next step).
+    // ended with the other in the air on its way to the clip's next step). Nor does one down at the
+    // end that the blend drags across the ground from the first frame on, already moving, and lifts
+    // only after (footSkate's `dragged`): a spin kick at 270 degrees dragged a standing walker's right
+    // foot 40 cm in 5 frames, its sole 0.3-2.9 cm up, then the found spin raised that leg 9 cm, and
+    // the left foot rose 10 cm in place and then slid 55 cm on the floor (36.5 cm of skate by the
+    // quality audit; 0.2 cm stepped).
     const low = sole(K, foot) < STEP_DOWN_HEIGHT && high <= STEP_STEPPED_HEIGHT;
-    if (!low && !(footSkate(def, bodies, 0, K, RECORD_RATE, [foot]) > STEP_DISTANCE)) continue;
+    if (!low && !(footSkate(def, bodies, 0, K, RECORD_RATE, [foot]) > STEP_DISTANCE) && !(sole(K, foot) < STEP_DOWN_HEIGHT && draggedAcross(def, bodies, foot, K))) continue;
     steps.push({ leg, foot, d });
   }
   if (steps.length === 0) return 0;
@@ -263,6 +268,26 @@ export function stepFeet(def: CharacterDefinition, poses: Float32Array, frames: 
     }
   }
   return moves.length;
+}
+
+/**
+ * Whether the blend drags a foot across the ground over frames 0..K rather than stepping: its slide
+ * on the ground (footSkate, counted from any speed) is longer than STEP_DISTANCE and than a third
+ * of its whole path. (A walk's swing foot slides a few centimetres as its heel lands, at the end of
+ * a path through the air many times as long; a spin kick's blend at 90 degrees on a walker slid its
+ * left foot 15 cm on the floor and then carried it 15 cm through the air, 17.6 cm of skate by the
+ * quality audit. With half the path, that one stayed; with no share at all, the quality grid's
+ * departure and friction rules each failed once more.)
+ */
+function draggedAcross(def: CharacterDefinition, bodies: Float32Array, foot: number, K: number): boolean {
+  const slide = footSkate(def, bodies, 0, K, RECORD_RATE, [foot], true);
+  if (!(slide > STEP_DISTANCE)) return false;
+  let path = 0;
+  for (let k = 1; k <= K; k++) {
+    const a = (k - 1) * BODY_FRAME_STRIDE + foot * BODY_STRIDE, b = a + BODY_FRAME_STRIDE;
+    path += Math.hypot(bodies[b]! - bodies[a]!, bodies[b + 2]! - bodies[a + 2]!);
+  }
+  return slide > path / 3;
 }
 
 /** A held foot's leg may fall this much shorter over a step than the other's before the other foot steps first, metres. */
