@@ -84,6 +84,15 @@ describe('issue 10 on the 24-strike grid, from the frames', () => {
     expect(median(skates), `foot skate per response, cm: ${skates.map((v) => v.toFixed(1)).join(' ')}`).toBeLessThanOrEqual(RULES.maxFootSkateMedianCm);
   });
 
+  // A blend that drags a foot across the floor from the impact on, already moving, steps it
+  // (swing.ts draggedAcross): this spin kick's blend slid the standing walker's feet 40 and 55 cm
+  // into the found spin's wide stance, 36.5 cm of skate, before it did.
+  test(`feet that stay planted where the blend drags them from the first frame: the spin kick at 270 degrees, strength 2, skates at most ${RULES.maxFootSkateMedianCm} cm`, async () => {
+    const [a] = await auditGrid(ctx, [{ attackerClip: 'humanoid3d_spinkick', recipientClip: 'humanoid3d_walk', facingDeg: 270, strength: 2, ...STANDING }]);
+    expect(a!.contact).toBe(true);
+    expect(a!.footSkateCm).toBeLessThanOrEqual(RULES.maxFootSkateMedianCm);
+  });
+
   // Where simulation 2 stands on the ground the output stands on it too, in every response: the
   // blend's body comes down where it hangs above a floor the physics had weight on (swing.ts
   // settleOnGround), and the lift out of the ground raises no frame on its feet into the air
