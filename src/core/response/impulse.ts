@@ -29,11 +29,6 @@ function checkVector(name: string, v: unknown, n: number): void {
   }
 }
 
-/**
- * Computes the response to a game's hit; `onLead`, if given, hears the result's first frames
- * (the reaction delay's, simulation 2's own: burst.ts leadFrames) as soon as simulation 2's head
- * has them, before the search is done.
- */
 /** A game's hit's previous motion: its clip playing on from recipientTime, placed where the game's character is now. */
 export function previousMotion(clip: Clip, s: Pick<ImpulseScenario, 'pose' | 'recipientTime'>): Track {
   const at = new Float32Array(POSE_STRIDE);
@@ -42,6 +37,11 @@ export function previousMotion(clip: Clip, s: Pick<ImpulseScenario, 'pose' | 're
   return { clip, start: s.recipientTime, speed: 1, placement };
 }
 
+/**
+ * Computes the response to a game's hit; `onLead`, if given, hears the result's first frames
+ * (the reaction delay's, simulation 2's own: burst.ts leadFrames) as soon as simulation 2's head
+ * has them, before the search is done.
+ */
 export async function computeImpulseResponse(
   ctx: ResponseContext, s: ImpulseScenario, extras?: ResponseExtras, onLead?: (poses: Float32Array) => void,
 ): Promise<ResponseResult> {

@@ -2,8 +2,8 @@
  * The warm-up responses that Responder.ready() runs once, computed and thrown away, so that the
  * physics module, the search and the pipeline's own code have each run once (the engines compile
  * them at their first run: the first response of a page took 2.5 s where the second took 0.8): a
- * small impulse on the first clip of the library, and two strike scenes that land (warmUpStrikes). Their results are not kept, and a response does
- * not depend on the ones before it.
+ * small impulse on the first clip of the library, and two strike scenes that land (warmUpStrikes).
+ * Their results are not kept, and a response does not depend on the ones before it.
  */
 import { BODY_STRIDE, BODY_FRAME_STRIDE, POSE_STRIDE, VEL_STRIDE } from '../character/layout.ts';
 import type { CharacterDefinition } from '../character/types.ts';
@@ -33,10 +33,11 @@ export function warmUpScenario(library: MotionLibrary, def: CharacterDefinition)
 /**
  * Real contact for the strike paths: the library's clip with the fastest hand or foot (its strike
  * as strike.ts findStrike finds it; on the shipped library the mirrored run's foot) against the
- * first other clip, held, from the front and from the side, the scene placed as for any strike. One small scene left the first real strike after ready() 1.5 to
- * 1.9 times the cost of the second (bench/ready.bench.ts): the engines compile a function for speed
- * only after it has run many times, and a glancing touch runs little of the contact, the search's
- * bounds and the blend. Empty for a library without two clips of 3 frames or more.
+ * first other clip, held, from the front and from the side, the scene placed as for any strike.
+ * One small scene left the first real strike after ready() 1.5 to 1.9 times the cost of the second
+ * (bench/ready.bench.ts): the engines compile a function for speed only after it has run many
+ * times, and a glancing touch runs little of the contact, the search's bounds and the blend. Empty
+ * for a library without two clips of 3 frames or more.
  */
 export function warmUpStrikes(library: MotionLibrary): Scenario[] {
   const usable = library.clips.filter((c) => c.frameCount >= 3);
